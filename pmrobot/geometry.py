@@ -1,0 +1,99 @@
+"""Plane geometry on plain tuples: what the world loader needs to validate polygons and circles.
+
+Pure Python (no numpy, no pymunk) so that world loading stays light; the simulation hands the
+same shapes to pymunk for collisions and terrain queries.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+Point = tuple[float, float]
+
+
+def signed_area(polygon: Sequence[Point]) -> float:
+    """Shoelace area: positive for counter-clockwise vertices, negative for clockwise."""
+    n = len(polygon)
+    return 0.5 * sum(polygon[i][0] * polygon[(i + 1) % n][1] - polygon[(i + 1) % n][0] * polygon[i][1] for i in range(n))
+
+
+def _orientation(a: Point, b: Point, c: Point) -> float:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _on_segment(a: Point, b: Point, p: Point) -> bool:
+    return min(a[0], b[0]) <= p[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= p[1] <= max(a[1], b[1])
+
+
+def segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool:
+    """True if closed segments ab and cd share at least one point."""
+    o1, o2 = _orientation(a, b, c), _orientation(a, b, d)
+    o3, o4 = _orientation(c, d, a), _orientation(c, d, b)
+    if ((o1 > 0 > o2) or (o1 < 0 < o2)) and ((o3 > 0 > o4) or (o3 < 0 < o4)):
+        return True
+    return (
+        (o1 == 0 and _on_segment(a, b, c))
+        or (o2 == 0 and _on_segment(a, b, d))
+        or (o3 == 0 and _on_segment(c, d, a))
+        or (o4 == 0 and _on_segment(c, d, b))
+    )
+
+
+def self_intersection(polygon: Sequence[Point]) -> tuple[int, int] | None:
+    """The first pair of edges (i, j) of a closed polygon that cross or touch, else None.
+
+    Edge i joins vertex i to vertex i+1. Adjacent edges share a vertex and are only reported if they
+    fold back onto each other.
+    """
+    n = len(polygon)
+    edges = [(polygon[i], polygon[(i + 1) % n]) for i in range(n)]
+    for i in range(n):
+        for j in range(i + 1, n):
+            (a, b), (c, d) = edges[i], edges[j]
+            if j == i + 1 or (i == 0 and j == n - 1):
+                # Adjacent: they meet at the shared vertex; a problem only if they overlap.
+                shared, p, q = (b, a, d) if j == i + 1 else (a, b, c)
+                if _orientation(p, shared, q) == 0 and (
+                    (p[0] - shared[0]) * (q[0] - shared[0]) + (p[1] - shared[1]) * (q[1] - shared[1]) > 0
+                ):
+                    return i, j
+                continue
+            if segments_intersect(a, b, c, d):
+                return i, j
+    return None
+
+
+def point_in_polygon(p: Point, polygon: Sequence[Point]) -> bool:
+    """Even-odd rule; points exactly on an edge may go either way."""
+    x, y = p
+    inside = False
+    n = len(polygon)
+    for i in range(n):
+        (x1, y1), (x2, y2) = polygon[i], polygon[(i + 1) % n]
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+    return inside
+
+
+def distance_to_segment(p: Point, a: Point, b: Point) -> float:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length2))
+    return math.hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy)
+
+
+def distance_to_polygon(p: Point, polygon: Sequence[Point]) -> float:
+    """Distance from p to the filled polygon: 0 inside, else to the nearest edge."""
+    if point_in_polygon(p, polygon):
+        return 0.0
+    n = len(polygon)
+    return min(distance_to_segment(p, polygon[i], polygon[(i + 1) % n]) for i in range(n))
+
+
+def regular_polygon(center: Point, radius: float, sides: int) -> list[Point]:
+    """Vertices of a regular polygon inscribed in a circle, counter-clockwise."""
+    return [
+        (center[0] + radius * math.cos(2 * math.pi * i / sides), center[1] + radius * math.sin(2 * math.pi * i / sides))
+        for i in range(sides)
+    ]

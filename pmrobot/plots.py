@@ -1,0 +1,104 @@
+"""Figures (matplotlib, Agg backend): the world map and the dynamics cross-check."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+from .files import atomic_write  # noqa: E402
+from .world import World  # noqa: E402
+
+KIND_STYLE = {
+    "obstacle": {"facecolor": "#555555", "edgecolor": "#222222"},
+    "slippery": {"facecolor": "#9ecae1", "edgecolor": "#3182bd"},
+    "danger": {"facecolor": "#fc9272", "edgecolor": "#de2d26"},
+}
+
+
+def save_figure(fig, path: str | Path) -> None:
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, bbox_inches="tight", format="png"))
+    plt.close(fig)
+
+
+def draw_world(ax, world: World) -> None:
+    """Bounds, regions filled by kind and named, the start pose as an arrow, the target."""
+    (x0, y0), (x1, y1) = world.bounds
+    ax.add_patch(Polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], closed=True, fill=False, linewidth=2, edgecolor="black"))
+    for region in world.regions:
+        style = KIND_STYLE[region.kind]
+        if region.circle is not None:
+            center, radius = region.circle
+            patch = Circle(center, radius, alpha=0.8, **style)
+            label_at = center
+        else:
+            patch = Polygon(region.polygon, closed=True, alpha=0.8, **style)
+            label_at = (
+                sum(p[0] for p in region.polygon) / len(region.polygon),
+                sum(p[1] for p in region.polygon) / len(region.polygon),
+            )
+        ax.add_patch(patch)
+        label = region.name if region.kind == "obstacle" else f"{region.name}\n×{region.torque_scale:g}"
+        ax.text(
+            *label_at,
+            label,
+            ha="center",
+            va="center",
+            fontsize=8,
+            bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.7, "linewidth": 0},
+        )
+    sx, sy = world.start_position
+    heading = math.radians(world.start_heading_deg)
+    size = 0.06 * max(world.size)
+    ax.add_patch(Circle((sx, sy), world.robot.footprint_radius, fill=False, edgecolor="green"))
+    ax.annotate(
+        "",
+        xy=(sx + size * math.cos(heading), sy + size * math.sin(heading)),
+        xytext=(sx, sy),
+        arrowprops={"arrowstyle": "->", "color": "green", "linewidth": 2},
+    )
+    ax.text(sx, sy - 1.5 * world.robot.footprint_radius, "start", ha="center", va="top", fontsize=8, color="green")
+    ax.add_patch(Circle(world.target_position, world.target_radius, facecolor="gold", edgecolor="darkgoldenrod"))
+    tx, ty = world.target_position
+    ax.text(tx, ty - 1.5 * world.target_radius, "target", ha="center", va="top", fontsize=8)
+    margin = 0.02 * max(world.size)
+    ax.set_xlim(x0 - margin, x1 + margin)
+    ax.set_ylim(y0 - margin, y1 + margin)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def plot_world(world: World, path: str | Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 6))
+    draw_world(ax, world)
+    ax.set_title(f"{world.name}" + (f": {world.description}" if world.description else ""), fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_crosscheck(results, path: str | Path) -> None:
+    """Paths and v, phi, phidot over time of pymunk (solid) and the reference (dashed), per scenario."""
+    rows = len(results)
+    fig, axes = plt.subplots(rows, 4, figsize=(14, 2.2 * rows), squeeze=False)
+    for row, result in zip(axes, results):
+        sim, ref = result.simulated, result.reference
+        t = [i * 1.0 for i in range(len(sim))]
+        row[0].plot(sim[:, 0], sim[:, 1], "C0-", label="pymunk")
+        row[0].plot(ref[:, 0], ref[:, 1], "C1--", label="reference")
+        row[0].set_aspect("equal", adjustable="datalim")
+        row[0].set_ylabel(result.name + ("" if result.passed else "  FAIL"), fontsize=8)
+        for ax, col, name in zip(row[1:], (3, 2, 4), ("v [m/s]", "phi [rad]", "phidot [rad/s]")):
+            ax.plot(t, sim[:, col], "C0-")
+            ax.plot(t, ref[:, col], "C1--")
+            ax.set_title(name, fontsize=8)
+            ax.tick_params(labelsize=7)
+        row[0].tick_params(labelsize=7)
+    axes[0][0].legend(fontsize=7)
+    axes[-1][1].set_xlabel("control step")
+    fig.tight_layout()
+    save_figure(fig, path)

@@ -1,0 +1,267 @@
+"""The robot in a pymunk space: wheel torques become forces at the wheel contact points.
+
+The body carries the effective mass `M + 2 Iw/r^2` and moment `Iv + 2 Iw l^2/r^2` (DESIGN.md §1).
+Each wheel pushes along the heading with `(k/r)·s·u − (c/r²)·v_wheel`, `s` the terrain scale under
+that wheel. The wheels' side friction is a constraint: the body never slips sideways (its velocity
+is kept along its heading), except for the push of a collision, which lasts one substep.
+
+Accuracy: explicit force integration is first order and drifts from the state-space model by
+centimetres over seconds. So the body's `velocity_func` applies the wheel forces averaged exactly
+over each substep (the mean of the exponential approach of `v` and `phidot` to their steady state),
+and its `position_func` corrects pymunk's Euler step of the pose by the exact displacement along the
+heading inside the substep (3-point Gauss-Legendre). Both keep pymunk's own position update, so the
+contact solver's penetration correction (`v_bias`) still acts. The terrain under each wheel is
+sampled once per control step, at its start.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+import pymunk.autogeometry
+
+from .world import Region, World
+
+COLLISION_SLOP = 1e-3
+"""allowed overlap of shapes [m]; pymunk's default 0.1 assumes pixels"""
+WALL_THICKNESS = 1.0
+"""[m] thick walls: no speed the robot can reach crosses one in a substep"""
+
+ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY = 1, 2, 4, 8
+ROBOT_TYPE, SOLID_TYPE = 1, 2
+
+_GL_NODES = (0.5 - math.sqrt(15) / 10, 0.5, 0.5 + math.sqrt(15) / 10)
+_GL_WEIGHTS = (5 / 18, 8 / 18, 5 / 18)
+
+
+def convex_pieces(polygon: tuple[tuple[float, float], ...]) -> list[list[tuple[float, float]]]:
+    """Convex pieces of a simple counter-clockwise polygon (a convex one is returned whole).
+
+    `pymunk.Poly` takes the convex hull of what it is given, which would fill in a concave
+    obstacle; so concave polygons are decomposed first.
+    """
+    n = len(polygon)
+    turns = [
+        (polygon[(i + 1) % n][0] - polygon[i][0]) * (polygon[(i + 2) % n][1] - polygon[i][1])
+        - (polygon[(i + 1) % n][1] - polygon[i][1]) * (polygon[(i + 2) % n][0] - polygon[i][0])
+        for i in range(n)
+    ]
+    if all(t >= 0 for t in turns):
+        return [list(polygon)]
+    closed = [*polygon, polygon[0]]
+    return [[tuple(p) for p in piece[:-1]] for piece in pymunk.autogeometry.convex_decomposition(closed, 0.0)]
+
+
+class Simulation:
+    """One robot in one world. `step(u_r, u_l)` holds the torques for `dt` seconds.
+
+    Read-outs (the robot's pose and what lies under its wheels) are the only way tasks see the
+    simulation; see `state`, `position`, `heading`, `speed`, `yaw_rate`, `wheel_scales`.
+    """
+
+    def __init__(self, world: World, dt: float = 0.1, substeps: int = 4):
+        if dt <= 0 or substeps < 1:
+            raise ValueError("dt must be positive and substeps at least 1")
+        self.world = world
+        self.dt = dt
+        self.substeps = substeps
+        p = world.robot
+        self.mass = p.mass + 2 * p.wheel_inertia / p.wheel_radius**2
+        self.moment = p.inertia + 2 * p.wheel_inertia * p.half_track**2 / p.wheel_radius**2
+        self._half_track = p.half_track
+        self._force_per_torque = p.drive_gain / p.wheel_radius  # N per unit torque input
+        self._damping = p.wheel_friction / p.wheel_radius**2  # N per m/s of wheel ground speed
+        h = dt / substeps
+        self._h = h
+        a = 2 * self._damping / self.mass  # 1/s, speed's rate of approach to steady state
+        b = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
+        self._ea, self._eb = math.exp(-a * h), math.exp(-b * h)
+        self._mean_a = (1 - self._ea) / (a * h)  # mean over a substep of exp(-a t), / 1
+        self._mean_b = (1 - self._eb) / (b * h)
+        self._phi_b = (1 - self._eb) / b  # integral over a substep of exp(-b t)
+        self._nodes = tuple(
+            (weight * h, t * h, math.exp(-a * t * h), (1 - math.exp(-b * t * h)) / b) for t, weight in zip(_GL_NODES, _GL_WEIGHTS)
+        )
+        self._build_space()
+        self.reset()
+
+    # -- construction -------------------------------------------------------------------------
+
+    def _build_space(self) -> None:
+        space = pymunk.Space()
+        space.collision_slop = COLLISION_SLOP
+        self.space = space
+        static = space.static_body
+        solid = pymunk.ShapeFilter(categories=SOLID_CATEGORY)
+        terrain = pymunk.ShapeFilter(categories=TERRAIN_CATEGORY, mask=QUERY_CATEGORY)
+        self._terrain_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=TERRAIN_CATEGORY)
+
+        (x0, y0), (x1, y1) = self.world.bounds
+        t = WALL_THICKNESS
+        walls = [
+            [(x0 - t, y0 - t), (x1 + t, y0 - t), (x1 + t, y0), (x0 - t, y0)],
+            [(x0 - t, y1), (x1 + t, y1), (x1 + t, y1 + t), (x0 - t, y1 + t)],
+            [(x0 - t, y0), (x0, y0), (x0, y1), (x0 - t, y1)],
+            [(x1, y0), (x1 + t, y0), (x1 + t, y1), (x1, y1)],
+        ]
+        shapes = [pymunk.Poly(static, wall) for wall in walls]
+        for region in self.world.regions:
+            for shape in self._region_shapes(static, region):
+                if region.kind == "obstacle":
+                    shapes.append(shape)
+                else:
+                    shape.sensor = True
+                    shape.filter = terrain
+                    shape.region = region
+                    space.add(shape)
+        for shape in shapes:
+            shape.filter = solid
+            shape.collision_type = SOLID_TYPE
+            shape.elasticity = 0.0
+            shape.friction = 0.2
+            space.add(shape)
+
+        body = pymunk.Body(self.mass, self.moment)
+        body.velocity_func = self._update_velocity
+        body.position_func = self._update_position
+        shape = pymunk.Circle(body, self.world.robot.footprint_radius)
+        shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY, mask=SOLID_CATEGORY)
+        shape.collision_type = ROBOT_TYPE
+        shape.elasticity = 0.0  # a bumper, not a ball: no bounce-back launch
+        shape.friction = 0.2
+        space.add(body, shape)
+        self.body, self.shape = body, shape
+        space.on_collision(ROBOT_TYPE, SOLID_TYPE, begin=self._on_contact)
+
+    @staticmethod
+    def _region_shapes(static: pymunk.Body, region: Region) -> list[pymunk.Shape]:
+        if region.circle is not None:
+            center, radius = region.circle
+            return [pymunk.Circle(static, radius, center)]
+        return [pymunk.Poly(static, piece) for piece in convex_pieces(region.polygon)]
+
+    def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data) -> None:
+        self.collisions += 1
+
+    # -- the wheel model, called by pymunk every substep ---------------------------------------
+
+    def _update_position(self, body: pymunk.Body, h: float) -> None:
+        phi = body.angle
+        c, s = math.cos(phi), math.sin(phi)
+        vx, vy = body.velocity
+        v = vx * c + vy * s
+        w = body.angular_velocity
+        self._v0, self._w0 = v, w
+        pymunk.Body.update_position(body, h)  # Euler, with the contact solver's bias velocity
+        # Exact displacement along the heading within the substep, minus what Euler already moved.
+        v_ss, w_ss = self._v_ss, self._w_ss
+        dx = dy = 0.0
+        for weight, t, ea, eb in self._nodes:
+            speed = v_ss + (v - v_ss) * ea
+            angle = phi + w_ss * t + (w - w_ss) * eb
+            dx += weight * speed * math.cos(angle)
+            dy += weight * speed * math.sin(angle)
+        x, y = body.position
+        body.position = (x + dx - v * c * h, y + dy - v * s * h)
+        body.angle = body.angle + w_ss * h + (w - w_ss) * self._phi_b - w * h
+
+    def _update_velocity(self, body: pymunk.Body, gravity, damping: float, h: float) -> None:
+        v, w = self._v0, self._w0
+        # Wheel ground speeds averaged over the substep make the averaged wheel forces exact.
+        v_mean = self._v_ss + (v - self._v_ss) * self._mean_a
+        w_mean = self._w_ss + (w - self._w_ss) * self._mean_b
+        l = self._half_track
+        f_right = self._drive_right - self._damping * (v_mean + l * w_mean)
+        f_left = self._drive_left - self._damping * (v_mean - l * w_mean)
+        v += h * (f_right + f_left) / self.mass
+        w += h * l * (f_right - f_left) / self.moment
+        phi = body.angle
+        body.velocity = (v * math.cos(phi), v * math.sin(phi))  # no lateral slip
+        body.angular_velocity = w
+
+    # -- public API -----------------------------------------------------------------------------
+
+    def reset(
+        self,
+        position: tuple[float, float] | None = None,
+        heading: float | None = None,
+        speed: float = 0.0,
+        yaw_rate: float = 0.0,
+    ) -> None:
+        """Place the robot (default: the world's start pose, at rest). `heading` in radians."""
+        body = self.body
+        body.position = self.world.start_position if position is None else position
+        body.angle = math.radians(self.world.start_heading_deg) if heading is None else heading
+        body.velocity = (speed * math.cos(body.angle), speed * math.sin(body.angle))
+        body.angular_velocity = yaw_rate
+        body.force, body.torque = (0.0, 0.0), 0.0
+        self.space.reindex_shapes_for_body(body)
+        self.time = 0.0
+        self.collisions = 0
+        self.last_scales = self.wheel_scales()
+
+    def step(self, u_r: float, u_l: float) -> tuple[float, float]:
+        """Hold wheel torques (u_r, u_l) for one control step; returns the wheel scales used."""
+        s_r, s_l = self.last_scales = self.wheel_scales()
+        self._drive_right = self._force_per_torque * s_r * u_r
+        self._drive_left = self._force_per_torque * s_l * u_l
+        drive = self._drive_right + self._drive_left
+        turn = self._half_track * (self._drive_right - self._drive_left)
+        self._v_ss = drive / (2 * self._damping)
+        self._w_ss = turn / (2 * self._damping * self._half_track**2)
+        for _ in range(self.substeps):
+            self.space.step(self._h)
+        self.time += self.dt
+        return s_r, s_l
+
+    @property
+    def position(self) -> tuple[float, float]:
+        x, y = self.body.position
+        return x, y
+
+    @property
+    def heading(self) -> float:
+        """phi [rad], counter-clockwise from +x, not wrapped."""
+        return self.body.angle
+
+    @property
+    def speed(self) -> float:
+        """v [m/s], the velocity along the heading."""
+        vx, vy = self.body.velocity
+        return vx * math.cos(self.body.angle) + vy * math.sin(self.body.angle)
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """(vx, vy) [m/s] in the world frame."""
+        vx, vy = self.body.velocity
+        return vx, vy
+
+    @property
+    def yaw_rate(self) -> float:
+        """phidot [rad/s]."""
+        return self.body.angular_velocity
+
+    def state(self) -> np.ndarray:
+        """[x, y, phi, v, phidot], the order of `model.POSE_NAMES`."""
+        x, y = self.position
+        return np.array([x, y, self.heading, self.speed, self.yaw_rate])
+
+    def wheel_points(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """World positions of the (right, left) wheel contact points."""
+        x, y = self.body.position
+        ox, oy = -math.sin(self.body.angle) * self._half_track, math.cos(self.body.angle) * self._half_track
+        return (x - ox, y - oy), (x + ox, y + oy)
+
+    def terrain_at(self, point: tuple[float, float]) -> Region | None:
+        """The region of lowest torque scale containing `point`, or None on plain ground."""
+        hits = self.space.point_query(point, 0.0, self._terrain_query)
+        return min((hit.shape.region for hit in hits), key=lambda r: r.torque_scale, default=None)
+
+    def wheel_scales(self) -> tuple[float, float]:
+        """Torque scale under the (right, left) wheel: 1 on plain ground, lowest where regions overlap."""
+        right, left = self.wheel_points()
+        return tuple(
+            region.torque_scale if region is not None else 1.0 for region in (self.terrain_at(right), self.terrain_at(left))
+        )

@@ -1,0 +1,492 @@
+"""World files: YAML in, frozen plain data out, and one readable message per problem.
+
+A world is bounds (solid walls), a start pose, a target and a list of regions (obstacle, slippery,
+danger), each a simple polygon or a circle. `load_world` returns a `World` or raises `WorldError`
+holding every problem found, each with the file, line, column and key path. This module knows
+nothing of pymunk or torch: it is the data the simulation is built from.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import yaml
+
+from . import geometry
+from .schema import REGION_KINDS, keys_of
+
+Point = tuple[float, float]
+
+DEFAULT_TORQUE_SCALE = {"obstacle": 1.0, "slippery": 0.8, "danger": 0.2}
+DEFAULT_TARGET_RADIUS = 0.3
+_NAME_RE = re.compile(r"^[a-z0-9_-]+$")
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """The paper's robot (§2). Every field can be overridden in a world's `robot:` mapping."""
+
+    mass: float = 25.5
+    """M [kg]"""
+    inertia: float = 0.6541
+    """Iv, about the centre of gravity [kg m^2]"""
+    half_track: float = 0.165
+    """l, centre to each wheel [m]"""
+    wheel_radius: float = 0.05
+    """r [m]"""
+    wheel_inertia: float = 0.4419e-3
+    """Iw, one wheel [kg m^2]"""
+    drive_gain: float = 90.0
+    """k, ground force per unit torque input is k/r"""
+    wheel_friction: float = 0.0479
+    """c, viscous friction of a wheel [kg m^2/s]"""
+    footprint_radius: float = 0.25
+    """radius of the circular collision footprint [m]; not in the paper"""
+
+
+@dataclass(frozen=True)
+class Region:
+    """A named area of one kind. Exactly one of `polygon` (counter-clockwise) and `circle` is set."""
+
+    name: str
+    kind: str
+    torque_scale: float
+    """fraction of the commanded torque that reaches the ground here (1.0 for obstacles)"""
+    polygon: tuple[Point, ...] | None = None
+    circle: tuple[Point, float] | None = None
+    """(centre, radius)"""
+
+    def distance(self, p: Point) -> float:
+        """Distance from p to the region: 0 inside, else to its boundary [m]."""
+        if self.circle is not None:
+            (cx, cy), radius = self.circle
+            return max(0.0, math.hypot(p[0] - cx, p[1] - cy) - radius)
+        return geometry.distance_to_polygon(p, self.polygon)
+
+    def contains(self, p: Point) -> bool:
+        return self.distance(p) == 0.0
+
+    def outline(self, segments: int = 64) -> tuple[Point, ...]:
+        """The polygon, or the circle as a `segments`-gon (for drawing)."""
+        if self.polygon is not None:
+            return self.polygon
+        (cx, cy), radius = self.circle
+        return tuple(
+            (cx + radius * math.cos(2 * math.pi * i / segments), cy + radius * math.sin(2 * math.pi * i / segments))
+            for i in range(segments)
+        )
+
+
+@dataclass(frozen=True)
+class World:
+    name: str
+    bounds: tuple[Point, Point]
+    """((xmin, ymin), (xmax, ymax)) [m]"""
+    start_position: Point
+    start_heading_deg: float
+    target_position: Point
+    target_radius: float
+    robot: RobotParams = field(default_factory=RobotParams)
+    regions: tuple[Region, ...] = ()
+    description: str = ""
+    source: str = "<string>"
+    """where the world was read from, for messages"""
+
+    def of_kind(self, kind: str) -> tuple[Region, ...]:
+        return tuple(r for r in self.regions if r.kind == kind)
+
+    @property
+    def size(self) -> tuple[float, float]:
+        (x0, y0), (x1, y1) = self.bounds
+        return x1 - x0, y1 - y0
+
+
+@dataclass(frozen=True)
+class Problem:
+    file: str
+    line: int
+    column: int
+    path: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}:{self.column}"
+        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+
+
+class WorldError(Exception):
+    """A world file could not be loaded; `problems` lists every reason."""
+
+    def __init__(self, problems: list[Problem]):
+        self.problems = problems
+        super().__init__("\n".join(str(p) for p in problems))
+
+
+def load_world(path: str | Path) -> World:
+    """Read and validate a world file."""
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise WorldError([Problem(str(path), 1, 1, "", f"cannot read the file: {exc.strerror or exc}")]) from None
+    except UnicodeDecodeError as exc:
+        raise WorldError([Problem(str(path), 1, 1, "", f"not UTF-8 text ({exc.reason} at byte {exc.start})")]) from None
+    return load_world_text(text, str(path))
+
+
+def load_world_text(text: str, filename: str = "<string>") -> World:
+    """Validate a world given as YAML text; `filename` appears in messages."""
+    return _Loader(filename).load(text)
+
+
+# --------------------------------------------------------------------------------------------
+# The loader walks PyYAML's node tree (not plain dicts) so every message keeps its line and column.
+
+
+class _Invalid(Exception):
+    """A value failed its check; its problem is already recorded."""
+
+
+def _describe(node: yaml.Node) -> str:
+    if isinstance(node, yaml.MappingNode):
+        return "a mapping"
+    if isinstance(node, yaml.SequenceNode):
+        return "a list"
+    tag = node.tag.rsplit(":", 1)[-1]
+    value = node.value if len(node.value) <= 40 else node.value[:37] + "..."
+    return {
+        "null": "nothing (null)",
+        "bool": f"the boolean {value}",
+        "int": f"the number {value}",
+        "float": f"the number {value}",
+        "str": f"the text {value!r}",
+    }.get(tag, f"{tag} {value!r}")
+
+
+class _Loader:
+    def __init__(self, filename: str):
+        self.filename = filename
+        self.problems: list[Problem] = []
+
+    # -- reporting ----------------------------------------------------------------------------
+
+    def report(self, node: yaml.Node | None, path: str, message: str) -> None:
+        mark = node.start_mark if node is not None else None
+        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+        self.problems.append(Problem(self.filename, line, column, path, message))
+
+    def fail(self, node: yaml.Node, path: str, message: str) -> _Invalid:
+        self.report(node, path, message)
+        return _Invalid()
+
+    # -- typed readers: each returns the value or raises _Invalid after reporting -------------
+
+    def mapping(self, node: yaml.Node, path: str, *schema_path: str) -> dict[str, yaml.Node]:
+        allowed, required = keys_of(*schema_path) if schema_path else keys_of()
+        if not isinstance(node, yaml.MappingNode):
+            raise self.fail(node, path, f"expected a mapping, got {_describe(node)}")
+        out: dict[str, yaml.Node] = {}
+        for key_node, value_node in node.value:
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
+            if key is None or key_node.tag != "tag:yaml.org,2002:str":
+                self.report(key_node, path, f"keys must be plain names, got {_describe(key_node)}")
+                continue
+            sub = f"{path}.{key}" if path else key
+            if key not in allowed:
+                guess = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+                hint = f"; did you mean '{guess[0]}'?" if guess else f"; allowed: {', '.join(allowed)}"
+                self.report(key_node, sub, f"unknown key '{key}'{hint}")
+                continue
+            if key in out:
+                self.report(key_node, sub, f"duplicate key '{key}' (first at line {out[key].start_mark.line + 1})")
+                continue
+            out[key] = value_node
+        for key in required:
+            if key not in out:
+                self.report(node, path, f"missing required key '{key}'")
+        return out
+
+    def number(self, node: yaml.Node, path: str) -> float:
+        if isinstance(node, yaml.ScalarNode) and node.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float"):
+            try:
+                value = float(yaml.SafeLoader("").construct_object(node))
+            except (ValueError, OverflowError, yaml.YAMLError):
+                raise self.fail(node, path, f"cannot read {node.value!r} as a number") from None
+            if not math.isfinite(value):
+                raise self.fail(node, path, f"must be a finite number, got {node.value}")
+            return value
+        message = f"expected a number, got {_describe(node)}"
+        if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
+            try:
+                float(node.value)
+                message += " (YAML reads it as text: write it unquoted, with a decimal point, e.g. 1.0e5)"
+            except ValueError:
+                pass
+        raise self.fail(node, path, message)
+
+    def positive(self, node: yaml.Node, path: str) -> float:
+        value = self.number(node, path)
+        if value <= 0:
+            raise self.fail(node, path, f"must be greater than 0, got {node.value}")
+        return value
+
+    def text(self, node: yaml.Node, path: str) -> str:
+        if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
+            return node.value
+        hint = " (quote it)" if isinstance(node, yaml.ScalarNode) and node.tag != "tag:yaml.org,2002:null" else ""
+        raise self.fail(node, path, f"expected text, got {_describe(node)}{hint}")
+
+    def sequence(self, node: yaml.Node, path: str) -> list[yaml.Node]:
+        if not isinstance(node, yaml.SequenceNode):
+            raise self.fail(node, path, f"expected a list, got {_describe(node)}")
+        return node.value
+
+    def point(self, node: yaml.Node, path: str) -> Point:
+        items = self.sequence(node, path)
+        if len(items) != 2:
+            raise self.fail(node, path, f"expected a point [x, y], got a list of {len(items)}")
+        values = []
+        for i, item in enumerate(items):
+            try:
+                values.append(self.number(item, f"{path}[{i}]"))
+            except _Invalid:
+                pass
+        if len(values) != 2:
+            raise _Invalid()
+        return values[0], values[1]
+
+    def optional(self, read, mapping: dict[str, yaml.Node], key: str, path: str, default=None):
+        """Read mapping[key] with `read` if present; the default if absent or invalid."""
+        if key not in mapping:
+            return default
+        try:
+            return read(mapping[key], f"{path}.{key}" if path else key)
+        except _Invalid:
+            return default
+
+    # -- the document -------------------------------------------------------------------------
+
+    def load(self, text: str) -> World:
+        try:
+            root = yaml.compose(text, Loader=yaml.SafeLoader)
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark or exc.context_mark
+            line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+            what = " ".join(s for s in (exc.context, exc.problem) if s) or "invalid YAML"
+            raise WorldError([Problem(self.filename, line, column, "", f"YAML syntax error: {what}")]) from None
+        except (yaml.YAMLError, RecursionError, ValueError) as exc:
+            raise WorldError([Problem(self.filename, 1, 1, "", f"YAML syntax error: {exc}")]) from None
+        if root is None:
+            raise WorldError(
+                [Problem(self.filename, 1, 1, "", "the file is empty; a world needs name, bounds, start and target")]
+            )
+        try:
+            world = self.world(root)
+        except _Invalid:
+            world = None
+        if self.problems or world is None:
+            if not self.problems:  # pragma: no cover - every _Invalid reports first
+                self.report(root, "", "invalid world")
+            raise WorldError(sorted(self.problems, key=lambda p: (p.line, p.column)))
+        return world
+
+    def world(self, root: yaml.Node) -> World:
+        top = self.mapping(root, "")
+        name = self.optional(self.text, top, "name", "")
+        if name is not None and not _NAME_RE.match(name):
+            self.report(top["name"], "name", f"'{name}' must be lower-case letters, digits, '_' or '-'")
+        description = self.optional(self.text, top, "description", "", "")
+        bounds = self.optional(self.bounds, top, "bounds", "")
+        robot = self.optional(self.robot, top, "robot", "", RobotParams())
+        start = self.optional(self.pose, top, "start", "")
+        target = self.optional(self.target, top, "target", "")
+        regions = self.optional(self.regions, top, "regions", "", [])
+        if bounds is not None:
+            self.check_placement(top, bounds, robot, start, target, regions)
+        if self.problems or None in (name, bounds, start, target):
+            raise _Invalid()
+        return World(
+            name=name,
+            description=description,
+            bounds=bounds,
+            start_position=start[0],
+            start_heading_deg=start[1],
+            target_position=target[0],
+            target_radius=target[1],
+            robot=robot,
+            regions=tuple(region for region, _, _ in regions),
+            source=self.filename,
+        )
+
+    def bounds(self, node: yaml.Node, path: str) -> tuple[Point, Point]:
+        items = self.sequence(node, path)
+        if len(items) != 2:
+            raise self.fail(node, path, f"expected [[xmin, ymin], [xmax, ymax]], got a list of {len(items)}")
+        lo, hi = self.point(items[0], f"{path}[0]"), self.point(items[1], f"{path}[1]")
+        if not (lo[0] < hi[0] and lo[1] < hi[1]):
+            raise self.fail(node, path, f"the max corner {list(hi)} must be above and right of the min corner {list(lo)}")
+        return lo, hi
+
+    def robot(self, node: yaml.Node, path: str) -> RobotParams:
+        given = self.mapping(node, path, "robot")
+        values = {}
+        for f in fields(RobotParams):
+            value = self.optional(self.positive, given, f.name, path)
+            if value is not None:
+                values[f.name] = value
+        return RobotParams(**values)
+
+    def pose(self, node: yaml.Node, path: str) -> tuple[Point, float]:
+        m = self.mapping(node, path, "start")
+        position = self.optional(self.point, m, "position", path)
+        heading = self.optional(self.number, m, "heading_deg", path, 0.0)
+        if position is None:
+            raise _Invalid()
+        return position, heading
+
+    def target(self, node: yaml.Node, path: str) -> tuple[Point, float]:
+        m = self.mapping(node, path, "target")
+        position = self.optional(self.point, m, "position", path)
+        radius = self.optional(self.positive, m, "radius", path, DEFAULT_TARGET_RADIUS)
+        if position is None:
+            raise _Invalid()
+        return position, radius
+
+    def regions(self, node: yaml.Node, path: str) -> list[tuple[Region, yaml.Node, str]]:
+        out = []
+        first_seen: dict[str, int] = {}
+        for i, item in enumerate(self.sequence(node, path)):
+            sub = f"{path}[{i}]"
+            try:
+                region, name_node = self.region(item, sub)
+            except _Invalid:
+                continue
+            if region.name in first_seen:
+                self.report(
+                    name_node, f"{sub}.name", f"duplicate region name '{region.name}' (first at line {first_seen[region.name]})"
+                )
+            else:
+                first_seen[region.name] = name_node.start_mark.line + 1
+            out.append((region, item, sub))
+        return out
+
+    def region(self, node: yaml.Node, path: str) -> tuple[Region, yaml.Node]:
+        """The region and the node of its name (for duplicate-name messages)."""
+        m = self.mapping(node, path, "regions")
+        name = self.optional(self.text, m, "name", path)
+        kind = self.optional(self.text, m, "kind", path)
+        if kind is not None and kind not in REGION_KINDS:
+            guess = difflib.get_close_matches(kind, REGION_KINDS, n=1)
+            hint = f"; did you mean '{guess[0]}'?" if guess else ""
+            self.report(m["kind"], f"{path}.kind", f"'{kind}' is not one of {', '.join(REGION_KINDS)}{hint}")
+            kind = None
+        has_polygon, has_circle = "polygon" in m, "circle" in m
+        if has_polygon and has_circle:
+            self.report(m["circle"], f"{path}.circle", "a region has a polygon or a circle, not both")
+        elif not (has_polygon or has_circle):
+            self.report(node, path, "a region needs a 'polygon' or a 'circle'")
+        polygon = self.optional(self.polygon, m, "polygon", path) if has_polygon and not has_circle else None
+        circle = self.optional(self.circle, m, "circle", path) if has_circle and not has_polygon else None
+        scale = self.optional(self.number, m, "torque_scale", path)
+        if scale is not None:
+            if kind == "obstacle":
+                self.report(
+                    m["torque_scale"],
+                    f"{path}.torque_scale",
+                    "obstacles are solid; torque_scale is for slippery and danger regions",
+                )
+            elif not 0 < scale <= 1:
+                self.report(m["torque_scale"], f"{path}.torque_scale", f"must be in (0, 1], got {m['torque_scale'].value}")
+        if None in (name, kind) or (polygon is None and circle is None):
+            raise _Invalid()
+        if scale is None or kind == "obstacle" or not 0 < scale <= 1:
+            scale = DEFAULT_TORQUE_SCALE[kind]
+        return Region(name=name, kind=kind, torque_scale=scale, polygon=polygon, circle=circle), m["name"]
+
+    def polygon(self, node: yaml.Node, path: str) -> tuple[Point, ...]:
+        items = self.sequence(node, path)
+        points = []
+        for i, item in enumerate(items):
+            try:
+                points.append(self.point(item, f"{path}[{i}]"))
+            except _Invalid:
+                pass
+        if len(points) != len(items):
+            raise _Invalid()
+        if len(points) < 3:
+            raise self.fail(node, path, f"a polygon needs at least 3 vertices, got {len(points)}")
+        for i in range(len(points)):
+            if points[i] == points[i - 1]:
+                raise self.fail(items[i], f"{path}[{i}]", f"vertex {list(points[i])} repeats the vertex before it")
+        area = geometry.signed_area(points)
+        extent = max(max(abs(x), abs(y)) for x, y in points)
+        if abs(area) <= 1e-12 * max(extent, 1.0) ** 2:
+            raise self.fail(node, path, "the polygon has zero area (its vertices are collinear)")
+        crossing = geometry.self_intersection(points)
+        if crossing is not None:
+            i, j = crossing
+            n = len(points)
+            raise self.fail(
+                node,
+                path,
+                f"the polygon intersects itself: edge {list(points[i])}->{list(points[(i + 1) % n])} "
+                f"meets edge {list(points[j])}->{list(points[(j + 1) % n])}",
+            )
+        return tuple(points) if area > 0 else tuple(reversed(points))
+
+    def circle(self, node: yaml.Node, path: str) -> tuple[Point, float]:
+        m = self.mapping(node, path, "regions", "circle")
+        center = self.optional(self.point, m, "center", path)
+        radius = self.optional(self.positive, m, "radius", path)
+        if center is None or radius is None:
+            raise _Invalid()
+        return center, radius
+
+    # -- cross-field checks -------------------------------------------------------------------
+
+    def check_placement(self, top, bounds, robot, start, target, regions) -> None:
+        (x0, y0), (x1, y1) = bounds
+
+        def inside(p: Point, margin: float = 0.0) -> bool:
+            return x0 + margin <= p[0] <= x1 - margin and y0 + margin <= p[1] <= y1 - margin
+
+        for region, node, path in regions:
+            if region.polygon is not None:
+                outside = [p for p in region.polygon if not inside(p)]
+                if outside:
+                    self.report(node, path, f"region '{region.name}' has vertex {list(outside[0])} outside the bounds")
+            else:
+                (cx, cy), radius = region.circle
+                if not (x0 <= cx - radius and cx + radius <= x1 and y0 <= cy - radius and cy + radius <= y1):
+                    self.report(node, path, f"circle '{region.name}' reaches outside the bounds")
+        obstacles = [r for r, _, _ in regions if r.kind == "obstacle"]
+        footprint = robot.footprint_radius
+        if start is not None:
+            node = top["start"]
+            if not inside(start[0], footprint):
+                self.report(
+                    node,
+                    "start.position",
+                    f"the robot (footprint radius {footprint} m) at {list(start[0])} does not fit inside the bounds",
+                )
+            for obstacle in obstacles:
+                if obstacle.distance(start[0]) < footprint:
+                    self.report(
+                        node,
+                        "start.position",
+                        f"the robot (footprint radius {footprint} m) at {list(start[0])} overlaps obstacle '{obstacle.name}'",
+                    )
+        if target is not None:
+            node = top["target"]
+            if not inside(target[0]):
+                self.report(node, "target.position", f"{list(target[0])} is outside the bounds")
+            for obstacle in obstacles:
+                if obstacle.contains(target[0]):
+                    self.report(node, "target.position", f"{list(target[0])} is inside obstacle '{obstacle.name}'")
+        if start is not None and target is not None:
+            if math.dist(start[0], target[0]) <= target[1]:
+                self.report(top["start"], "start.position", "the start is already inside the target")

@@ -1,0 +1,90 @@
+"""The command line end to end: exit codes, outputs, and no tracebacks on bad input."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from pmrobot.cli import main
+from pmrobot.schema import world_schema
+
+from .conftest import ROOT, WORLDS
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pmrobot.cli", *args], capture_output=True, text=True, cwd=ROOT)
+
+
+def test_check_world_on_every_shipped_world():
+    proc = run("check-world", *map(str, WORLDS))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.count(": ok: ") == len(WORLDS)
+
+
+def test_check_world_reports_bad_files_and_exits_1(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nbounds: [[0, 0], [5, 5]]\nstart: {position: [1, 1], heading: 3}\ntarget: {position: [4, 4]}\n")
+    proc = run("check-world", str(ROOT / "worlds" / "paper.yaml"), str(bad))
+    assert proc.returncode == 1
+    assert ": ok: " in proc.stdout
+    assert f"{bad}:3:27: start.heading: unknown key 'heading'; did you mean 'heading_deg'?" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_show_world_writes_a_png_and_never_overwrites_unasked(tmp_path):
+    out = tmp_path / "paper.png"
+    assert main(["show-world", str(ROOT / "worlds" / "paper.yaml"), "-o", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    out.write_bytes(b"mine")
+    proc = run("show-world", "worlds/paper.yaml", "-o", str(out))
+    assert proc.returncode == 1 and "--force" in proc.stderr
+    assert out.read_bytes() == b"mine"
+    assert main(["show-world", "worlds/paper.yaml", "-o", str(out), "--force"]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_schema_is_json_and_lists_the_loader_keys():
+    proc = run("schema")
+    assert proc.returncode == 0
+    schema = json.loads(proc.stdout)
+    assert schema == world_schema()
+    assert set(schema["required"]) == {"name", "bounds", "start", "target"}
+    assert set(schema["properties"]["regions"]["items"]["properties"]) == {"name", "kind", "polygon", "circle", "torque_scale"}
+
+
+def test_validate_dynamics_json_and_plot(tmp_path):
+    plot = tmp_path / "check.png"
+    proc = run("validate-dynamics", "--world", "worlds/paper.yaml", "--json", "--plot", str(plot))
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["passed"] is True and len(out["scenarios"]) == 17
+    assert plot.stat().st_size > 10_000
+
+
+def test_validate_dynamics_table():
+    proc = run("validate-dynamics")
+    assert proc.returncode == 0
+    assert "16/16 scenarios within tolerance" in proc.stdout
+
+
+@pytest.mark.parametrize(
+    "args,fragment",
+    [
+        (["validate-dynamics", "--dt", "-1"], "must be a positive number"),
+        (["validate-dynamics", "--substeps", "x"], "expected a whole number"),
+        (["frobnicate"], "invalid choice"),
+        (["show-world", "worlds/paper.yaml"], "required: -o/--output"),
+        (["check-world", "no/such/world.yaml"], "cannot read the file"),
+    ],
+)
+def test_bad_options_exit_1_with_one_line(args, fragment):
+    proc = run(*args)
+    assert proc.returncode == 1
+    assert fragment in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_console_script_is_installed():
+    proc = subprocess.run(["pmrobot", "--help"], capture_output=True, text=True)
+    assert proc.returncode == 0 and "validate-dynamics" in proc.stdout

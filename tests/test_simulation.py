@@ -1,0 +1,151 @@
+"""The pymunk simulation: analytic cases, terrain under each wheel, collisions."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pmrobot.model import steady_speed
+from pmrobot.simulation import COLLISION_SLOP, Simulation, convex_pieces
+from pmrobot.world import RobotParams, load_world, load_world_text
+
+OPEN = """
+name: open
+bounds: [[-50, -50], [50, 50]]
+start: {position: [0, 0], heading_deg: 0}
+target: {position: [40, 40]}
+"""
+
+
+def open_sim(**kw) -> Simulation:
+    return Simulation(load_world_text(OPEN), **kw)
+
+
+def test_straight_line_reaches_the_steady_speed():
+    sim = open_sim()
+    for _ in range(100):  # 10 s, 15 time constants
+        sim.step(0.01, 0.01)
+    assert sim.speed == pytest.approx(steady_speed(RobotParams(), 0.01, 0.01)[0], rel=1e-5)
+    assert abs(sim.position[1]) < 1e-9 and abs(sim.heading) < 1e-12
+
+
+def test_spin_in_place_stays_put():
+    sim = open_sim()
+    for _ in range(50):
+        sim.step(0.01, -0.01)
+    assert math.dist(sim.position, (0, 0)) < 1e-9
+    assert sim.yaw_rate == pytest.approx(steady_speed(RobotParams(), 0.01, -0.01)[1], rel=1e-3)
+    assert sim.heading > 2 * math.pi, "the heading is not wrapped"
+
+
+def test_no_lateral_slip_while_turning():
+    sim = open_sim()
+    for _ in range(40):
+        sim.step(0.015, 0.005)
+        vx, vy = sim.velocity
+        lateral = -vx * math.sin(sim.heading) + vy * math.cos(sim.heading)
+        assert abs(lateral) < 1e-12
+
+
+def test_collision_slop_is_in_metres():
+    assert open_sim().space.collision_slop == COLLISION_SLOP <= 0.01
+
+
+OVERLAP = """
+name: terrain
+bounds: [[-10, -10], [10, 10]]
+start: {position: [0, 0]}
+target: {position: [9, 9]}
+regions:
+  - {name: ice, kind: slippery, polygon: [[-5, -5], [5, -5], [5, 5], [-5, 5]]}
+  - {name: bog, kind: danger, circle: {center: [3, 0], radius: 1}}
+  - {name: slush, kind: slippery, torque_scale: 0.5, polygon: [[-5, -5], [-1, -5], [-1, 5], [-5, 5]]}
+"""
+
+
+def test_terrain_is_read_under_each_wheel_and_overlaps_take_the_lowest_scale():
+    sim = Simulation(load_world_text(OVERLAP))
+    assert sim.wheel_scales() == (0.8, 0.8)
+    sim.reset(position=(3, 0))
+    assert sim.wheel_scales() == (0.2, 0.2), "ice over the bog counts as bog"
+    sim.reset(position=(-3, 0))
+    assert sim.wheel_scales() == (0.5, 0.5)
+    sim.reset(position=(7, 0))
+    assert sim.wheel_scales() == (1.0, 1.0)
+    # Facing +y astride the ice's edge x = 5: the right wheel is off the ice, the left on it.
+    sim.reset(position=(5.0, 0.0), heading=math.pi / 2)
+    right, left = sim.wheel_points()
+    assert right[0] > 5 > left[0]
+    assert sim.wheel_scales() == (1.0, 0.8)
+
+
+def test_one_wheel_on_ice_turns_the_robot_towards_it():
+    sim = Simulation(load_world_text(OVERLAP))
+    sim.reset(position=(5.0, -8.0), heading=math.pi / 2)  # left wheel on ice at x < 5 once y > -5
+    headings = []
+    for _ in range(60):
+        sim.step(0.01, 0.01)
+        headings.append(sim.heading)
+    assert headings[-1] > math.pi / 2 + 0.01, "less push on the left: the robot turns left, onto the ice"
+
+
+def test_concave_obstacles_are_not_filled_in():
+    world = load_world("worlds/concave.yaml")
+    cup = world.regions[0]
+    pieces = convex_pieces(cup.polygon)
+    assert len(pieces) > 1
+    area = sum(
+        abs(0.5 * sum(p[i][0] * p[(i + 1) % len(p)][1] - p[(i + 1) % len(p)][0] * p[i][1] for i in range(len(p)))) for p in pieces
+    )
+    assert area == pytest.approx(2 * 4 - 1.2 * 2.4, rel=1e-9), "pieces cover the U exactly, not its hull"
+    sim = Simulation(world)
+    sim.reset(position=(5.6, 4.0), heading=0.0)  # inside the cup's mouth: free space
+    for _ in range(5):
+        sim.step(0.0, 0.0)
+    assert sim.collisions == 0 and math.dist(sim.position, (5.6, 4.0)) < 1e-9
+
+
+WALL = """
+name: wall
+bounds: [[0, 0], [30, 4]]
+start: {position: [2, 2]}
+target: {position: [29, 2]}
+regions:
+  - {name: plank, kind: obstacle, polygon: [[20, 0.5], [20.1, 0.5], [20.1, 3.5], [20, 3.5]]}
+"""
+
+
+@pytest.mark.parametrize("speed", [1.0, 2.5, 4.0])
+def test_obstacle_stops_the_robot_without_tunnelling_or_bouncing(speed):
+    sim = Simulation(load_world_text(WALL))
+    radius = sim.world.robot.footprint_radius
+    u = speed / steady_speed(RobotParams(), 1.0, 1.0)[0]  # torque that keeps this speed
+    sim.reset(position=(16.0, 2.0), heading=0.0, speed=speed)
+    xs, vs = [], []
+    for _ in range(40):
+        sim.step(u, u)
+        xs.append(sim.position[0])
+        vs.append(sim.speed)
+    assert sim.collisions >= 1
+    assert max(xs) < 20.0, "the centre never reaches the plank: no tunnelling"
+    assert xs[-1] == pytest.approx(20.0 - radius, abs=0.02), "pressed against the plank"
+    assert min(vs) > -0.05, "no bounce-back launch"
+
+
+def test_wall_stops_the_robot_at_the_bounds():
+    sim = Simulation(load_world_text(WALL))
+    sim.reset(position=(2.0, 2.0), heading=math.pi, speed=4.0)
+    for _ in range(30):
+        sim.step(0.0425, 0.0425)
+    assert sim.position[0] == pytest.approx(sim.world.robot.footprint_radius, abs=0.02)
+
+
+def test_same_inputs_same_trajectory():
+    def run():
+        sim = Simulation(load_world("worlds/paper.yaml"))
+        rng = np.random.default_rng(3)
+        for u in rng.uniform(-0.01, 0.03, size=(200, 2)):
+            sim.step(*u)
+        return sim.state()
+
+    np.testing.assert_array_equal(run(), run())

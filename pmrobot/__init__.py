@@ -9,6 +9,11 @@ from .simulation import Simulation
 from .world import Problem, Region, RobotParams, World, WorldError, load_world, load_world_text
 
 __version__ = "0.1.0"
+
+import gymnasium as _gymnasium
+
+if "pmrobot/World-v0" not in _gymnasium.registry:
+    _gymnasium.register(id="pmrobot/World-v0", entry_point="pmrobot.env:WorldEnv")
 __all__ = [
     "Problem",
     "ReferenceModel",

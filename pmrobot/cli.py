@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from collections.abc import Sequence
 
 from .files import OutputExists, check_writable
 from .world import WorldError, load_world
+from .yamlread import Problem
 
 
 class UsageError(Exception):
@@ -78,6 +80,94 @@ def _cmd_validate_dynamics(args) -> int:
     return 0 if summary["passed"] else 1
 
 
+def _progress_printer():
+    """A one-line progress bar on stderr (a line every 50 trials when stderr is not a terminal)."""
+    tty = sys.stderr.isatty()
+    returns: dict[str, list[float]] = {}
+
+    def show(count: int, total: int, episode, rate: float) -> None:
+        from .rewards import OBJECTIVES
+
+        history = returns.setdefault(episode.behaviour + (" random" if episode.random else ""), [])
+        history.append(float(episode.returns[OBJECTIVES.index(episode.behaviour)]))
+        del history[:-20]
+        if not tty and count % 50 and count != total:
+            return
+        width = 24
+        filled = int(width * count / total)
+        eta = (total - count) / rate if rate > 0 else 0.0
+        running = " ".join(f"{name[0].upper()}{'*' if 'random' in name else ''} {sum(v) / len(v):+.1f}" for name, v in sorted(returns.items()))
+        line = (
+            f"[{'#' * filled}{'.' * (width - filled)}] trial {count}/{total} {episode.behaviour:<6}"
+            f"{' random' if episode.random else '       '} | own return (last 20) {running} | {rate:.1f} trials/s, {eta:.0f} s left"
+        )
+        print(("\r" + line) if tty else line, end="" if tty and count < total else "\n", file=sys.stderr, flush=True)
+
+    return show
+
+
+def _cmd_train(args) -> int:
+    from pathlib import Path
+
+    from .config import TrainConfig, load_config
+    from .training import default_run_dir, train
+
+    if args.resume:
+        cfg = load_config(Path(args.resume) / "config.yaml")
+        if args.trials is not None:
+            cfg = dataclasses.replace(cfg, trials=args.trials)
+        run_dir = Path(args.resume)
+        world_path = None
+    else:
+        if args.world is None:
+            raise UsageError("pmrobot train: give a WORLD file (or --resume DIR)")
+        world = load_world(args.world)
+        cfg = load_config(args.config) if args.config else TrainConfig()
+        overrides = {k: v for k, v in (("trials", args.trials), ("seed", args.seed)) if v is not None}
+        cfg = dataclasses.replace(cfg, **overrides)
+        if args.no_cross_criticism:
+            cfg = dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, cross_criticism=False))
+        run_dir = Path(args.out) if args.out else default_run_dir(world, cfg)
+        world_path = args.world
+    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed {cfg.seed}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {run_dir}", file=sys.stderr)
+    try:
+        train(world_path, cfg, run_dir, resume=bool(args.resume), progress=None if args.quiet else _progress_printer())
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: the last checkpoint in {run_dir} is kept; continue with: pmrobot train --resume {run_dir}", file=sys.stderr)
+        return 130
+    print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
+    return 0
+
+
+def _cmd_evaluate(args) -> int:
+    from .evaluation import evaluate_run, format_evaluation
+
+    result = evaluate_run(args.run_dir, figures=not args.no_figures)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(format_evaluation(result))
+        if not args.no_figures:
+            print(f"\nfigures: {args.run_dir}/trajectories.png, torques.png, learning_curves.png")
+    return 0
+
+
+def _cmd_compare(args) -> int:
+    from .evaluation import compare_runs, format_comparison, mean_curves
+
+    groups = compare_runs(args.run_dirs)
+    if args.json:
+        print(json.dumps(groups, indent=2))
+    else:
+        print(format_comparison(groups))
+    if args.plot:
+        from .plots import plot_group_curves
+
+        check_writable(args.plot, args.force)
+        plot_group_curves(mean_curves(groups), args.plot)
+    return 0
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -138,22 +228,65 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=_positive_float, default=0.1, help="control step [s] (default 0.1, the trainer's)")
     p.add_argument("--substeps", type=_positive_int, default=4, help="pymunk steps per control step (default 4)")
     p.set_defaults(run=_cmd_validate_dynamics)
+
+    p = sub.add_parser(
+        "train",
+        help="train the vector Q-net on a world",
+        description="Train the vector Q-net with cross-criticism (the dynamics cross-check runs first; "
+        "training refuses to start if it fails). Writes a run folder: config.yaml, world.yaml, "
+        "metrics.csv, evals.csv, checkpoint.pt, model.pt. Ctrl-C keeps the last checkpoint.",
+    )
+    p.add_argument("world", nargs="?", metavar="WORLD", help="world YAML file (not with --resume)")
+    p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: the built-in defaults, which are train/paper.yaml)")
+    p.add_argument("--trials", type=_positive_int, help="number of trials (default: the config's, 1000)")
+    p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
+    p.add_argument("--out", metavar="DIR", help="run folder to create (default: runs/<world>-<recipe>-seed<S>, never an existing one)")
+    p.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its last checkpoint (--trials extends it)")
+    p.add_argument("--no-cross-criticism", action="store_true", help="ablation: component k learns only in behaviour k's trials")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=_cmd_train)
+
+    p = sub.add_parser(
+        "evaluate",
+        help="greedy rollouts of a trained run, with figures",
+        description="Greedy rollouts of each behaviour and of the potential-field controller alone; "
+        "writes evaluation.json, trajectories.png, torques.png and learning_curves.png into RUN_DIR.",
+    )
+    p.add_argument("run_dir", metavar="RUN_DIR", help="a folder made by pmrobot train")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.set_defaults(run=_cmd_evaluate)
+
+    p = sub.add_parser(
+        "compare",
+        help="tables over several runs (seeds, ablation)",
+        description="Group runs by recipe and cross-criticism; print Markdown tables of the metrics "
+        "(mean ± std), the orderings held per seed, and trials until each behaviour beats the controller.",
+    )
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train")
+    p.add_argument("--json", action="store_true", help="print JSON instead of Markdown")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw the mean learning curves of each group")
+    p.add_argument("--force", action="store_true", help="overwrite the --plot file if it exists")
+    p.set_defaults(run=_cmd_compare)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .training import TrainingRefused
+
     try:
         args = build_parser().parse_args(argv)
         return args.run(args)
-    except UsageError as exc:
-        print(exc, file=sys.stderr)
+    except (UsageError, OutputExists, TrainingRefused) as exc:
+        print(exc if isinstance(exc, UsageError) else f"pmrobot: {exc}", file=sys.stderr)
         return 1
-    except WorldError as exc:
-        for problem in exc.problems:
+    except Exception as exc:
+        # A bad world or config file: one line per problem, no traceback. Anything else is a bug.
+        problems = getattr(exc, "problems", None)
+        if not problems or not all(isinstance(p, Problem) for p in problems):
+            raise
+        for problem in problems:
             print(problem, file=sys.stderr)
-        return 1
-    except OutputExists as exc:
-        print(f"pmrobot: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("pmrobot: interrupted", file=sys.stderr)

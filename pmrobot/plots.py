@@ -102,3 +102,91 @@ def plot_crosscheck(results, path: str | Path) -> None:
     axes[-1][1].set_xlabel("control step")
     fig.tight_layout()
     save_figure(fig, path)
+
+
+BEHAVIOUR_COLOURS = {"energy": "tab:green", "hasty": "tab:red", "safe": "tab:blue", "potential_field": "tab:gray"}
+BEHAVIOUR_TITLES = {
+    "energy": "(a) energy minimum",
+    "hasty": "(b) hasty",
+    "safe": "(c) safe",
+    "potential_field": "potential field alone",
+}
+
+
+def plot_trajectories(world: World, episodes, path: str | Path) -> None:
+    """Paper Fig. 4: each behaviour's greedy path on the world map."""
+    fig, axes = plt.subplots(1, len(episodes), figsize=(4.2 * len(episodes), 4.4))
+    for ax, ep in zip(axes, episodes):
+        draw_world(ax, world)
+        tr = ep.trajectory
+        ax.plot(tr["x"], tr["y"], color=BEHAVIOUR_COLOURS[ep.behaviour], linewidth=2)
+        ax.set_title(
+            f"{BEHAVIOUR_TITLES[ep.behaviour]}\n{'reached' if ep.reached else 'NOT reached'} in {ep.time_s:.1f} s, "
+            f"energy {ep.energy:.3f}, danger {ep.danger_time_s:.1f} s",
+            fontsize=8,
+        )
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_torques(episodes, path: str | Path) -> None:
+    """Paper Fig. 5: right and left wheel torques over time, total (u_c + u_q) and the controller's share."""
+    fig, axes = plt.subplots(len(episodes), 1, figsize=(8, 2.2 * len(episodes)), sharex=True, squeeze=False)
+    for ax, ep in zip(axes[:, 0], episodes):
+        tr = ep.trajectory
+        t = tr["t"][1:]
+        ax.plot(t, tr["u_r"], color="tab:red", label="u_r")
+        ax.plot(t, tr["u_l"], color="tab:blue", label="u_l")
+        ax.plot(t, tr["u_cr"], color="tab:red", linestyle=":", linewidth=1, label="u_cr (controller)")
+        ax.plot(t, tr["u_cl"], color="tab:blue", linestyle=":", linewidth=1, label="u_cl (controller)")
+        ax.set_ylabel("torque")
+        ax.set_title(f"{BEHAVIOUR_TITLES[ep.behaviour]}: energy {ep.energy:.3f}", fontsize=9)
+    axes[0, 0].legend(fontsize=7, ncol=4, loc="upper right")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_learning_curves(evals: list[dict], trials: list[dict], controller_returns: dict, path: str | Path) -> None:
+    """Per objective: the greedy behaviour's own return at each evaluation, the training trials' returns
+    of that objective (all behaviours, smoothed), and the potential field's return for reference."""
+    import numpy as np
+
+    from .rewards import OBJECTIVES
+
+    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
+    for ax, objective in zip(axes, OBJECTIVES):
+        key = f"return_{objective}"
+        x = np.array([int(r["trial"]) for r in trials])
+        y = np.array([float(r[key]) for r in trials])
+        if len(y):
+            window = max(1, min(30, len(y) // 5))
+            smooth = np.convolve(y, np.ones(window) / window, mode="valid")
+            ax.plot(x, y, ".", color="lightgray", markersize=2, label="training trials")
+            ax.plot(x[window - 1 :], smooth, color="gray", linewidth=1, label=f"training, mean of {window}")
+        own = [r for r in evals if r["behaviour"] == objective]
+        ax.plot([int(r["trial"]) for r in own], [float(r[key]) for r in own], "o-", color=BEHAVIOUR_COLOURS[objective], markersize=3, label=f"greedy {objective} behaviour")
+        ax.axhline(controller_returns[objective], color="black", linestyle="--", linewidth=1, label="potential field alone")
+        ax.set_title(f"{objective} objective", fontsize=10)
+        ax.set_xlabel("trial")
+        ax.set_ylabel("return")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_group_curves(curves: dict, path: str | Path) -> None:
+    """Mean ± std across runs of each group's greedy own-objective return (the ablation figure)."""
+    from .rewards import OBJECTIVES
+
+    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
+    for ax, objective in zip(axes, OBJECTIVES):
+        for i, (group, by_objective) in enumerate(curves.items()):
+            t, mean, std = by_objective[objective]
+            ax.plot(t, mean, color=f"C{i}", label=group)
+            ax.fill_between(t, mean - std, mean + std, color=f"C{i}", alpha=0.2)
+        ax.set_title(f"{objective}: greedy return (mean ± std over seeds)", fontsize=9)
+        ax.set_xlabel("trial")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, path)

@@ -107,8 +107,11 @@ class Simulation:
             [(x1, y0), (x1 + t, y0), (x1 + t, y1), (x1, y1)],
         ]
         shapes = [pymunk.Poly(static, wall) for wall in walls]
+        self._shapes_of_region = []
         for region in self.world.regions:
-            for shape in self._region_shapes(static, region):
+            pieces = self._region_shapes(static, region)
+            self._shapes_of_region.append(pieces)
+            for shape in pieces:
                 if region.kind == "obstacle":
                     shapes.append(shape)
                 else:
@@ -200,11 +203,13 @@ class Simulation:
         self.space.reindex_shapes_for_body(body)
         self.time = 0.0
         self.collisions = 0
-        self.last_scales = self.wheel_scales()
+        self.last_terrain: tuple[Region | None, Region | None] = self.wheel_terrain()
+        """the regions under the (right, left) wheel that the last step used"""
 
     def step(self, u_r: float, u_l: float) -> tuple[float, float]:
         """Hold wheel torques (u_r, u_l) for one control step; returns the wheel scales used."""
-        s_r, s_l = self.last_scales = self.wheel_scales()
+        self.last_terrain = self.wheel_terrain()
+        s_r, s_l = (1.0 if r is None else r.torque_scale for r in self.last_terrain)
         self._drive_right = self._force_per_torque * s_r * u_r
         self._drive_left = self._force_per_torque * s_l * u_l
         drive = self._drive_right + self._drive_left
@@ -259,9 +264,22 @@ class Simulation:
         hits = self.space.point_query(point, 0.0, self._terrain_query)
         return min((hit.shape.region for hit in hits), key=lambda r: r.torque_scale, default=None)
 
+    def region_distances(self, point: tuple[float, float]) -> list[tuple[float, tuple[float, float]]]:
+        """For each world region, in world order: (distance from `point` to it, nearest point).
+
+        The distance is to the region's boundary, 0 inside; the nearest point is on the boundary.
+        """
+        out = []
+        for pieces in self._shapes_of_region:
+            best = min((shape.point_query(point) for shape in pieces), key=lambda info: info.distance)
+            out.append((max(0.0, best.distance), (best.point.x, best.point.y)))
+        return out
+
+    def wheel_terrain(self) -> tuple[Region | None, Region | None]:
+        """The region under the (right, left) wheel (lowest scale where regions overlap), or None."""
+        right, left = self.wheel_points()
+        return self.terrain_at(right), self.terrain_at(left)
+
     def wheel_scales(self) -> tuple[float, float]:
         """Torque scale under the (right, left) wheel: 1 on plain ground, lowest where regions overlap."""
-        right, left = self.wheel_points()
-        return tuple(
-            region.torque_scale if region is not None else 1.0 for region in (self.terrain_at(right), self.terrain_at(left))
-        )
+        return tuple(1.0 if region is None else region.torque_scale for region in self.wheel_terrain())

@@ -18,6 +18,7 @@ import yaml
 
 from . import geometry
 from .schema import REGION_KINDS, keys_of
+from .yamlread import Invalid, NodeReader, Problem
 
 Point = tuple[float, float]
 
@@ -105,19 +106,6 @@ class World:
         return x1 - x0, y1 - y0
 
 
-@dataclass(frozen=True)
-class Problem:
-    file: str
-    line: int
-    column: int
-    path: str
-    message: str
-
-    def __str__(self) -> str:
-        where = f"{self.file}:{self.line}:{self.column}"
-        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
-
-
 class WorldError(Exception):
     """A world file could not be loaded; `problems` lists every reason."""
 
@@ -143,130 +131,12 @@ def load_world_text(text: str, filename: str = "<string>") -> World:
     return _Loader(filename).load(text)
 
 
-# --------------------------------------------------------------------------------------------
-# The loader walks PyYAML's node tree (not plain dicts) so every message keeps its line and column.
-
-
-class _Invalid(Exception):
-    """A value failed its check; its problem is already recorded."""
-
-
-def _describe(node: yaml.Node) -> str:
-    if isinstance(node, yaml.MappingNode):
-        return "a mapping"
-    if isinstance(node, yaml.SequenceNode):
-        return "a list"
-    tag = node.tag.rsplit(":", 1)[-1]
-    value = node.value if len(node.value) <= 40 else node.value[:37] + "..."
-    return {
-        "null": "nothing (null)",
-        "bool": f"the boolean {value}",
-        "int": f"the number {value}",
-        "float": f"the number {value}",
-        "str": f"the text {value!r}",
-    }.get(tag, f"{tag} {value!r}")
-
-
-class _Loader:
-    def __init__(self, filename: str):
-        self.filename = filename
-        self.problems: list[Problem] = []
-
-    # -- reporting ----------------------------------------------------------------------------
-
-    def report(self, node: yaml.Node | None, path: str, message: str) -> None:
-        mark = node.start_mark if node is not None else None
-        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
-        self.problems.append(Problem(self.filename, line, column, path, message))
-
-    def fail(self, node: yaml.Node, path: str, message: str) -> _Invalid:
-        self.report(node, path, message)
-        return _Invalid()
-
-    # -- typed readers: each returns the value or raises _Invalid after reporting -------------
+class _Loader(NodeReader):
+    """The world's structure on top of the generic typed readers."""
 
     def mapping(self, node: yaml.Node, path: str, *schema_path: str) -> dict[str, yaml.Node]:
-        allowed, required = keys_of(*schema_path) if schema_path else keys_of()
-        if not isinstance(node, yaml.MappingNode):
-            raise self.fail(node, path, f"expected a mapping, got {_describe(node)}")
-        out: dict[str, yaml.Node] = {}
-        for key_node, value_node in node.value:
-            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
-            if key is None or key_node.tag != "tag:yaml.org,2002:str":
-                self.report(key_node, path, f"keys must be plain names, got {_describe(key_node)}")
-                continue
-            sub = f"{path}.{key}" if path else key
-            if key not in allowed:
-                guess = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
-                hint = f"; did you mean '{guess[0]}'?" if guess else f"; allowed: {', '.join(allowed)}"
-                self.report(key_node, sub, f"unknown key '{key}'{hint}")
-                continue
-            if key in out:
-                self.report(key_node, sub, f"duplicate key '{key}' (first at line {out[key].start_mark.line + 1})")
-                continue
-            out[key] = value_node
-        for key in required:
-            if key not in out:
-                self.report(node, path, f"missing required key '{key}'")
-        return out
-
-    def number(self, node: yaml.Node, path: str) -> float:
-        if isinstance(node, yaml.ScalarNode) and node.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float"):
-            try:
-                value = float(yaml.SafeLoader("").construct_object(node))
-            except (ValueError, OverflowError, yaml.YAMLError):
-                raise self.fail(node, path, f"cannot read {node.value!r} as a number") from None
-            if not math.isfinite(value):
-                raise self.fail(node, path, f"must be a finite number, got {node.value}")
-            return value
-        message = f"expected a number, got {_describe(node)}"
-        if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
-            try:
-                float(node.value)
-                message += " (YAML reads it as text: write it unquoted, with a decimal point, e.g. 1.0e5)"
-            except ValueError:
-                pass
-        raise self.fail(node, path, message)
-
-    def positive(self, node: yaml.Node, path: str) -> float:
-        value = self.number(node, path)
-        if value <= 0:
-            raise self.fail(node, path, f"must be greater than 0, got {node.value}")
-        return value
-
-    def text(self, node: yaml.Node, path: str) -> str:
-        if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
-            return node.value
-        hint = " (quote it)" if isinstance(node, yaml.ScalarNode) and node.tag != "tag:yaml.org,2002:null" else ""
-        raise self.fail(node, path, f"expected text, got {_describe(node)}{hint}")
-
-    def sequence(self, node: yaml.Node, path: str) -> list[yaml.Node]:
-        if not isinstance(node, yaml.SequenceNode):
-            raise self.fail(node, path, f"expected a list, got {_describe(node)}")
-        return node.value
-
-    def point(self, node: yaml.Node, path: str) -> Point:
-        items = self.sequence(node, path)
-        if len(items) != 2:
-            raise self.fail(node, path, f"expected a point [x, y], got a list of {len(items)}")
-        values = []
-        for i, item in enumerate(items):
-            try:
-                values.append(self.number(item, f"{path}[{i}]"))
-            except _Invalid:
-                pass
-        if len(values) != 2:
-            raise _Invalid()
-        return values[0], values[1]
-
-    def optional(self, read, mapping: dict[str, yaml.Node], key: str, path: str, default=None):
-        """Read mapping[key] with `read` if present; the default if absent or invalid."""
-        if key not in mapping:
-            return default
-        try:
-            return read(mapping[key], f"{path}.{key}" if path else key)
-        except _Invalid:
-            return default
+        allowed, required = keys_of(*schema_path)
+        return self.keys(node, path, allowed, required)
 
     # -- the document -------------------------------------------------------------------------
 
@@ -286,10 +156,10 @@ class _Loader:
             )
         try:
             world = self.world(root)
-        except _Invalid:
+        except Invalid:
             world = None
         if self.problems or world is None:
-            if not self.problems:  # pragma: no cover - every _Invalid reports first
+            if not self.problems:  # pragma: no cover - every Invalid reports first
                 self.report(root, "", "invalid world")
             raise WorldError(sorted(self.problems, key=lambda p: (p.line, p.column)))
         return world
@@ -308,7 +178,7 @@ class _Loader:
         if bounds is not None:
             self.check_placement(top, bounds, robot, start, target, regions)
         if self.problems or None in (name, bounds, start, target):
-            raise _Invalid()
+            raise Invalid()
         return World(
             name=name,
             description=description,
@@ -345,7 +215,7 @@ class _Loader:
         position = self.optional(self.point, m, "position", path)
         heading = self.optional(self.number, m, "heading_deg", path, 0.0)
         if position is None:
-            raise _Invalid()
+            raise Invalid()
         return position, heading
 
     def target(self, node: yaml.Node, path: str) -> tuple[Point, float]:
@@ -353,7 +223,7 @@ class _Loader:
         position = self.optional(self.point, m, "position", path)
         radius = self.optional(self.positive, m, "radius", path, DEFAULT_TARGET_RADIUS)
         if position is None:
-            raise _Invalid()
+            raise Invalid()
         return position, radius
 
     def regions(self, node: yaml.Node, path: str) -> list[tuple[Region, yaml.Node, str]]:
@@ -363,7 +233,7 @@ class _Loader:
             sub = f"{path}[{i}]"
             try:
                 region, name_node = self.region(item, sub)
-            except _Invalid:
+            except Invalid:
                 continue
             if region.name in first_seen:
                 self.report(
@@ -402,7 +272,7 @@ class _Loader:
             elif not 0 < scale <= 1:
                 self.report(m["torque_scale"], f"{path}.torque_scale", f"must be in (0, 1], got {m['torque_scale'].value}")
         if None in (name, kind) or (polygon is None and circle is None):
-            raise _Invalid()
+            raise Invalid()
         if scale is None or kind == "obstacle" or not 0 < scale <= 1:
             scale = DEFAULT_TORQUE_SCALE[kind]
         return Region(name=name, kind=kind, torque_scale=scale, polygon=polygon, circle=circle), m["name"]
@@ -413,10 +283,10 @@ class _Loader:
         for i, item in enumerate(items):
             try:
                 points.append(self.point(item, f"{path}[{i}]"))
-            except _Invalid:
+            except Invalid:
                 pass
         if len(points) != len(items):
-            raise _Invalid()
+            raise Invalid()
         if len(points) < 3:
             raise self.fail(node, path, f"a polygon needs at least 3 vertices, got {len(points)}")
         for i in range(len(points)):
@@ -443,7 +313,7 @@ class _Loader:
         center = self.optional(self.point, m, "center", path)
         radius = self.optional(self.positive, m, "radius", path)
         if center is None or radius is None:
-            raise _Invalid()
+            raise Invalid()
         return center, radius
 
     # -- cross-field checks -------------------------------------------------------------------

@@ -1,0 +1,184 @@
+"""Training configurations: `train/*.yaml` -> `TrainConfig`, every key checked like a world file.
+
+A config file has the top-level keys of `TrainConfig` and one section per settings class:
+
+    seed: 0
+    trials: 1000
+    env:        {dt: 0.1, substeps: 4, time_limit_s: 40, qnet_torque_bound: 0.004}
+    controller: {forward_torque: 0.012, ...}     # PotentialFieldConfig
+    rewards:    {recipe: aligned, ...}           # RewardConfig
+    learner:    {gamma: 0.7, lr: 0.001, ...}     # LearnerConfig
+
+Omitted keys take the defaults documented on the dataclasses. The resolved config (every key) is
+written beside each run as `config.yaml`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import yaml
+
+from .controller import PotentialFieldConfig
+from .env import EnvConfig
+from .learner import LearnerConfig
+from .rewards import ENERGY_TERMS, RECIPES, RewardConfig
+from .yamlread import Invalid, NodeReader, Problem
+
+CHOICES = {("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS}
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    seed: int = 0
+    """seeds the Q-net's initial weights and all exploration noise"""
+    trials: int = 1000
+    """trials (episodes) in all; the behaviours take turns (paper Fig. 3)"""
+    eval_every: int = 30
+    """greedy rollouts of every behaviour after every this many trials (learning curves); 0: never"""
+    checkpoint_every: int = 50
+    """write a checkpoint after every this many trials"""
+    env: EnvConfig = field(default_factory=EnvConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+
+    @property
+    def recipe(self) -> str:
+        return self.env.rewards.recipe
+
+
+class ConfigError(Exception):
+    def __init__(self, problems: list[Problem]):
+        self.problems = problems
+        super().__init__("\n".join(map(str, problems)))
+
+
+_ENV_FIELDS = tuple(f.name for f in fields(EnvConfig) if f.name not in ("controller", "rewards"))
+_TOP_FIELDS = tuple(f.name for f in fields(TrainConfig) if f.name not in ("env", "learner"))
+SECTIONS = {"env": EnvConfig, "controller": PotentialFieldConfig, "rewards": RewardConfig, "learner": LearnerConfig}
+
+
+def _read_fields(reader: NodeReader, cls, node: yaml.Node, section: str, names: tuple[str, ...]) -> dict:
+    given = reader.keys(node, section, names)
+    defaults = {f.name: f.default for f in fields(cls)}
+    values = {}
+    for name, value_node in given.items():
+        path = f"{section}.{name}" if section else name
+        default = defaults[name]
+        try:
+            if isinstance(default, bool):
+                values[name] = reader.boolean(value_node, path)
+            elif isinstance(default, int):
+                values[name] = reader.integer(value_node, path)
+            elif isinstance(default, float):
+                values[name] = reader.number(value_node, path)
+            else:
+                text = reader.text(value_node, path)
+                choices = CHOICES.get((section, name))
+                if choices and text not in choices:
+                    guess = difflib.get_close_matches(text, choices, n=1)
+                    hint = f"; did you mean '{guess[0]}'?" if guess else ""
+                    raise reader.fail(value_node, path, f"'{text}' is not one of {', '.join(choices)}{hint}")
+                values[name] = text
+        except Invalid:
+            continue
+    return values
+
+
+def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
+    checks = [
+        ("trials", cfg.trials >= 1, "must be at least 1"),
+        ("eval_every", cfg.eval_every >= 0, "must be 0 (never) or more"),
+        ("checkpoint_every", cfg.checkpoint_every >= 1, "must be at least 1"),
+        ("env.dt", cfg.env.dt > 0, "must be positive"),
+        ("env.substeps", cfg.env.substeps >= 1, "must be at least 1"),
+        ("env.time_limit_s", cfg.env.time_limit_s > 0, "must be positive"),
+        ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
+        ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
+        ("learner.lr", cfg.learner.lr > 0, "must be positive"),
+        ("learner.grid_size", cfg.learner.grid_size >= 2, "must be at least 2"),
+        ("learner.hidden", cfg.learner.hidden >= 1, "must be at least 1"),
+        ("learner.sigma_max_factor", cfg.learner.sigma_max_factor >= 0, "must be 0 or more"),
+    ]
+    for path, ok, message in checks:
+        if not ok:
+            reader.report(nodes.get(path), path, message)
+
+
+def _nodes_by_path(root: yaml.Node) -> dict[str, yaml.Node]:
+    """'section.key' -> value node, for range messages."""
+    out = {}
+    if isinstance(root, yaml.MappingNode):
+        for k, v in root.value:
+            out[k.value] = v
+            if isinstance(v, yaml.MappingNode):
+                for k2, v2 in v.value:
+                    out[f"{k.value}.{k2.value}"] = v2
+    return out
+
+
+def parse_config(text: str, filename: str = "<string>", base: TrainConfig | None = None) -> TrainConfig:
+    """A TrainConfig from YAML text: `base` (default: the defaults) with the file's keys replaced."""
+    reader = NodeReader(filename)
+    base = base or TrainConfig()
+    root = reader.compose(text, "the file is empty")
+    if root is None and reader.problems and "empty" in reader.problems[0].message:
+        reader.problems.clear()
+        return base
+    if root is None:
+        raise ConfigError(reader.problems)
+    try:
+        top = reader.keys(root, "", _TOP_FIELDS + tuple(SECTIONS))
+    except Invalid:
+        raise ConfigError(reader.sorted_problems()) from None
+    top_values = {}
+    for name in _TOP_FIELDS:  # all whole numbers
+        if name in top:
+            try:
+                top_values[name] = reader.integer(top[name], name)
+            except Invalid:
+                pass
+    section_values = {}
+    for section, cls in SECTIONS.items():
+        if section in top:
+            names = _ENV_FIELDS if section == "env" else tuple(f.name for f in fields(cls))
+            try:
+                section_values[section] = _read_fields(reader, cls, top[section], section, names)
+            except Invalid:
+                section_values[section] = {}
+    env = dataclasses.replace(
+        base.env,
+        **section_values.get("env", {}),
+        controller=dataclasses.replace(base.env.controller, **section_values.get("controller", {})),
+        rewards=dataclasses.replace(base.env.rewards, **section_values.get("rewards", {})),
+    )
+    cfg = dataclasses.replace(base, **top_values, env=env, learner=dataclasses.replace(base.learner, **section_values.get("learner", {})))
+    _check_ranges(reader, cfg, _nodes_by_path(root))
+    if reader.problems:
+        raise ConfigError(reader.sorted_problems())
+    return cfg
+
+
+def load_config(path: str | Path) -> TrainConfig:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError([Problem(str(path), 1, 1, "", f"cannot read the file: {getattr(exc, 'strerror', None) or exc}")]) from None
+    return parse_config(text, str(path))
+
+
+def config_to_dict(cfg: TrainConfig) -> dict:
+    """The file form of a config: top-level keys and the four sections, every key present."""
+    out = {name: getattr(cfg, name) for name in _TOP_FIELDS}
+    out["env"] = {name: getattr(cfg.env, name) for name in _ENV_FIELDS}
+    out["controller"] = dataclasses.asdict(cfg.env.controller)
+    out["rewards"] = dataclasses.asdict(cfg.env.rewards)
+    out["learner"] = dataclasses.asdict(cfg.learner)
+    return out
+
+
+def config_to_yaml(cfg: TrainConfig) -> str:
+    return yaml.safe_dump(config_to_dict(cfg), sort_keys=False)

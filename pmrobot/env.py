@@ -1,0 +1,181 @@
+"""`WorldEnv`: a Gymnasium environment over a world file, with a vector reward (MO-Gymnasium style)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from .controller import PotentialFieldConfig, potential_field
+from .model import steady_speed
+from .rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
+from .sensors import Readout, far_distance, observation_bounds, observe
+from .simulation import Simulation
+from .world import World, load_world
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    dt: float = 0.1
+    """control step [s]: the torques are held this long"""
+    substeps: int = 4
+    """pymunk steps per control step"""
+    time_limit_s: float = 40.0
+    """an episode is truncated after this much simulated time"""
+    qnet_torque_bound: float = 0.004
+    """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
+    controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+
+
+def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
+    """The reward config with `reference_speed` and `energy_per_metre` derived where they are 0."""
+    rewards, robot = cfg.rewards, world.robot
+    cruise, _ = steady_speed(robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
+    return dataclasses.replace(
+        rewards,
+        reference_speed=rewards.reference_speed or cruise,
+        energy_per_metre=rewards.energy_per_metre or 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius),
+    )
+
+
+class WorldEnv(gym.Env):
+    """The differential-drive robot of Kiguchi et al. (2003) in a pymunk world.
+
+    ## Action Space
+    `Box(-b, b, (2,), float32)`, `b = qnet_torque_bound` (0.004 by default): the Q-net's torques
+    `u_q = [u_qr, u_ql]` (right, left wheel). The environment adds the potential-field controller's
+    `u_c` (eq. 9) and applies `u = u_c + u_q`, held for `dt` (0.1 s).
+
+    ## Observation Space
+    `Box(14,)`, float32, the paper's Q-net inputs 1-14 in its order; angles relative to the heading:
+
+    | # | observation | unit | range |
+    |---|---|---|---|
+    | 0 | distance to the target | m | [0, diagonal] |
+    | 1 | angle to the target | rad | [-pi, pi) |
+    | 2 | distance to the nearest obstacle (boundary; 0 inside) | m | [0, diagonal] |
+    | 3 | angle to its nearest point | rad | [-pi, pi) |
+    | 4, 5 | distance, angle to the nearest slippery region | m, rad | |
+    | 6, 7 | distance, angle to the second-nearest slippery region | m, rad | |
+    | 8, 9 | x, y | m | the world's bounds |
+    | 10, 11 | vx, vy | m/s | |
+    | 12 | azimuth (heading) | rad | [-pi, pi) |
+    | 13 | azimuth rate | rad/s | |
+
+    A region the world lacks reads as the world's diagonal away, angle 0.
+
+    ## Rewards
+    A vector `[r_energy, r_hasty, r_safe]` (float32), `reward_space = Box(-inf, inf, (3,))`,
+    `reward_dim = 3`. Recipe `paper`: eqs. (5)-(8) as read; `aligned`: each objective's return is
+    minus its metric plus an arrival bonus (see `pmrobot.rewards`).
+
+    | # | objective | paper (eqs. 6-8) | aligned (per step) |
+    |---|---|---|---|
+    | 0 | energy | torque term + r_obs + e^-D + P | progress - torque spent (as metres of driving) |
+    | 1 | hasty | 4 (v_tar + e^-D) + r_obs | progress - 1 |
+    | 2 | safe | -100 e^(-5 d_danger) + r_obs + e^-D | progress - 2 e^(-d_danger / 0.5 m) |
+
+    ## Starting State
+    The world's start pose, at rest; `reset(options={"position": (x, y), "heading_deg": a})`
+    places it elsewhere. Nothing is random: the seed only seeds `np_random` for wrappers.
+
+    ## Episode End
+    `terminated` when the robot's centre is within the target radius; `truncated` when
+    `time_limit_s` of simulated time have passed first.
+
+    ## Info
+    `energy` (this step's commanded torque-seconds), `u_c`, `u` (torques), `wheel_scales` and
+    `terrain` (region name or None under the right and left wheel), `target_distance`,
+    `obstacle_clearance`, `danger_distance` [m], `collisions` (contacts begun this episode),
+    `time_s`.
+    """
+
+    metadata = {"render_modes": []}
+    reward_dim = len(OBJECTIVES)
+
+    def __init__(self, world: str | Path | World = "worlds/paper.yaml", config: EnvConfig | None = None, **overrides):
+        self.world = world if isinstance(world, World) else load_world(world)
+        config = config or EnvConfig()
+        config = dataclasses.replace(config, **overrides) if overrides else config
+        self.config = cfg = dataclasses.replace(config, rewards=resolve_reward_units(config, self.world))
+        self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps)
+        b = cfg.qnet_torque_bound
+        self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
+        low, high = observation_bounds(self.world)
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
+        self._max_steps = int(round(cfg.time_limit_s / cfg.dt))
+        self._danger = [i for i, r in enumerate(self.world.regions) if r.kind == "danger"]
+        self._obstacles = [i for i, r in enumerate(self.world.regions) if r.kind == "obstacle"]
+        self._far = far_distance(self.world)
+        self._readout: Readout | None = None
+
+    # -- read-outs ------------------------------------------------------------------------------
+
+    def _read(self) -> Readout:
+        sim = self.sim
+        position = sim.position
+        return Readout(position, sim.heading, sim.velocity, sim.yaw_rate, tuple(sim.region_distances(position)))
+
+    def _distances(self, readout: Readout) -> tuple[float, float, float]:
+        """(target distance, obstacle clearance, danger distance) [m]."""
+        d = readout.region_distances
+        clearance = min((d[i][0] for i in self._obstacles), default=self._far) - self.world.robot.footprint_radius
+        danger = min((d[i][0] for i in self._danger), default=self._far)
+        return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
+
+    # -- gymnasium API ---------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        heading = options.get("heading_deg")
+        self.sim.reset(position=options.get("position"), heading=None if heading is None else math.radians(heading))
+        self._steps = 0
+        self._readout = self._read()
+        target, clearance, danger = self._distances(self._readout)
+        info = {"target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0}
+        return observe(self.world, self._readout), info
+
+    def controller_torques(self) -> tuple[float, float]:
+        """u_c at the current state."""
+        return potential_field(self.config.controller, self.world, self._readout)
+
+    def step(self, action):
+        if self._readout is None:
+            raise RuntimeError("call reset() before step()")
+        cfg = self.config
+        b = cfg.qnet_torque_bound
+        u_qr = min(max(float(action[0]), -b), b)
+        u_ql = min(max(float(action[1]), -b), b)
+        u_cr, u_cl = self.controller_torques()
+        u_r, u_l = u_cr + u_qr, u_cl + u_ql
+        target_before = math.dist(self._readout.position, self.world.target_position)
+        collisions_before = self.sim.collisions
+        scales = self.sim.step(u_r, u_l)
+        self._steps += 1
+        self._readout = self._read()
+        target, clearance, danger = self._distances(self._readout)
+        reached = target <= self.world.target_radius
+        outcome = StepOutcome(u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before)
+        reward = reward_vector(cfg.rewards, outcome)
+        truncated = not reached and self._steps >= self._max_steps
+        info = {
+            "energy": energy(u_r, u_l, cfg.dt),
+            "u_c": (u_cr, u_cl),
+            "u": (u_r, u_l),
+            "wheel_scales": scales,
+            "terrain": tuple(None if r is None else r.name for r in self.sim.last_terrain),
+            "target_distance": target,
+            "obstacle_clearance": clearance,
+            "danger_distance": danger,
+            "collisions": self.sim.collisions,
+            "time_s": self._steps * cfg.dt,
+        }
+        return observe(self.world, self._readout), reward, reached, truncated, info

@@ -1,0 +1,158 @@
+"""The reward vector `[r_energy, r_hasty, r_safe]`: small pure terms and two recipes.
+
+`paper` is eqs. (5)-(8) as read (DESIGN.md §4), every constant a setting. `aligned` is ours: the
+same three intents, but each objective's undiscounted return equals, up to a constant, minus the
+metric that judges it (energy spent, time taken, danger exposure), plus a bonus for arriving; no
+positive per-step reward makes arriving a loss. The "progress" term in `aligned` telescopes to the
+start's distance to the target, a constant: it guides the learner without changing what is best.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+OBJECTIVES = ("energy", "hasty", "safe")
+"""Component order of every reward and Q vector, and the names used in logs."""
+
+RECIPES = ("paper", "aligned")
+ENERGY_TERMS = ("printed", "exp100")
+
+
+@dataclass(frozen=True)
+class StepOutcome:
+    """What one control step did: everything a reward term may look at."""
+
+    u_r: float
+    u_l: float
+    """commanded wheel torques, u_c + u_q"""
+    dt: float
+    target_distance_before: float
+    target_distance: float
+    """D [m] before and after the step"""
+    obstacle_clearance: float
+    """distance from the footprint's edge to the nearest obstacle [m], 0 in contact"""
+    danger_distance: float
+    """distance from the robot's centre to the nearest danger region [m], 0 inside"""
+    reached: bool
+    collided: bool
+    """a contact with an obstacle or a wall began during the step"""
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    recipe: str = "paper"
+    """'paper' (eqs. 5-8 as read) or 'aligned' (ours)"""
+    # -- paper ---------------------------------------------------------------------------
+    energy_term: str = "exp100"
+    """r1's torque term: 'printed' 4/(1+100 e^(|u_r|+|u_l|)) (flat: varies by 0.0016 over the sensible
+    range) or 'exp100' 4/(1+e^(100(|u_r|+|u_l|)))"""
+    torque_limit: float = 0.04
+    """P = overpower_penalty when |u_r| or |u_l| exceeds this (eq. 6)"""
+    overpower_penalty: float = -10.0
+    obstacle_amplitude: float = 10.0
+    """r_obs = -amplitude e^(-obstacle_decay d_obs) when close; the paper prints 100"""
+    obstacle_decay: float = 5.0
+    """[1/m]"""
+    obstacle_close_m: float = 0.5
+    """r_obs applies its penalty within this clearance, else +obstacle_far_reward"""
+    obstacle_far_reward: float = 1.0
+    danger_amplitude: float = 100.0
+    """r3's -amplitude e^(-danger_decay d_da) (eq. 8)"""
+    danger_decay: float = 5.0
+    """[1/m]"""
+    hasty_gain: float = 4.0
+    """r2 = hasty_gain (v_tar + e^-D) + r_obs (eq. 7)"""
+    # -- aligned ---------------------------------------------------------------------------
+    reference_speed: float = 0.0
+    """[m/s] progress is counted in steps at this speed; 0: the potential field's cruising speed
+    on plain ground (1.13 m/s with the defaults)"""
+    energy_per_metre: float = 0.0
+    """commanded torque-seconds per metre on plain ground at steady state; 0: the robot's 2c/(k r)
+    (0.0213 for the paper's robot)"""
+    arrival_bonus: float = 10.0
+    """added to every objective on reaching the target"""
+    collision_penalty: float = 5.0
+    """subtracted from every objective when a contact begins"""
+    safe_danger_cost: float = 2.0
+    """per step at the danger boundary (and inside); decays as e^(-d/safe_danger_length_m) outside"""
+    safe_danger_length_m: float = 0.5
+
+
+# -- terms ------------------------------------------------------------------------------------
+
+
+def energy(u_r: float, u_l: float, dt: float) -> float:
+    """Commanded torque spent in a step, (|u_r| + |u_l|) dt: the energy metric's increment."""
+    return (abs(u_r) + abs(u_l)) * dt
+
+
+def torque_reward(u_r: float, u_l: float, reading: str) -> float:
+    """Eq. (6)'s first term, in the reading chosen."""
+    total = abs(u_r) + abs(u_l)
+    if reading == "printed":
+        return 4.0 / (1.0 + 100.0 * math.exp(total))
+    return 4.0 / (1.0 + math.exp(min(100.0 * total, 700.0)))
+
+
+def overpower(u_r: float, u_l: float, limit: float, penalty: float) -> float:
+    """P of eq. (6)."""
+    return penalty if abs(u_r) > limit or abs(u_l) > limit else 0.0
+
+
+def obstacle_reward(clearance: float, close: float, amplitude: float, decay: float, far_reward: float) -> float:
+    """r_obs: a penalty growing towards contact when close, a reward for keeping away."""
+    return -amplitude * math.exp(-decay * clearance) if clearance < close else far_reward
+
+
+def target_attraction(distance: float) -> float:
+    """e^(-D)."""
+    return math.exp(-distance)
+
+
+def approach_speed(before: float, after: float, dt: float) -> float:
+    """v_tar = -dD/dt [m/s]."""
+    return (before - after) / dt
+
+
+def danger_penalty(distance: float, amplitude: float, decay: float) -> float:
+    """Eq. (8)'s -amplitude e^(-decay d_da), d_da the distance to the danger region (0 inside)."""
+    return -amplitude * math.exp(-decay * distance)
+
+
+# -- recipes ----------------------------------------------------------------------------------
+
+
+def paper_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, float]:
+    r_obs = obstacle_reward(o.obstacle_clearance, cfg.obstacle_close_m, cfg.obstacle_amplitude, cfg.obstacle_decay, cfg.obstacle_far_reward)
+    attraction = target_attraction(o.target_distance)
+    r_energy = (
+        torque_reward(o.u_r, o.u_l, cfg.energy_term) + r_obs + attraction + overpower(o.u_r, o.u_l, cfg.torque_limit, cfg.overpower_penalty)
+    )
+    r_hasty = cfg.hasty_gain * (approach_speed(o.target_distance_before, o.target_distance, o.dt) + attraction) + r_obs
+    r_safe = danger_penalty(o.danger_distance, cfg.danger_amplitude, cfg.danger_decay) + r_obs + attraction
+    return r_energy, r_hasty, r_safe
+
+
+def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, float]:
+    """Per step, in units of one step's travel at the reference speed on plain ground:
+
+    - energy: progress - energy spent as metres of plain-ground driving (return: D0 - E/energy_per_metre)
+    - hasty:  progress - 1                  (return: D0/step - steps taken)
+    - safe:   progress - danger exposure    (return: D0/step - sum of safe_danger_cost e^(-d/length))
+    each + arrival_bonus on arrival and - collision_penalty per contact begun.
+    """
+    step = cfg.reference_speed * o.dt
+    progress = (o.target_distance_before - o.target_distance) / step
+    spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
+    exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m)
+    common = (cfg.arrival_bonus if o.reached else 0.0) - (cfg.collision_penalty if o.collided else 0.0)
+    return progress - spent + common, progress - 1.0 + common, progress - exposure + common
+
+
+def reward_vector(cfg: RewardConfig, outcome: StepOutcome) -> np.ndarray:
+    """[r_energy, r_hasty, r_safe] as float32."""
+    terms = paper_rewards(cfg, outcome) if cfg.recipe == "paper" else aligned_rewards(cfg, outcome)
+    return np.asarray(terms, dtype=np.float32)

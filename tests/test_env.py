@@ -1,0 +1,89 @@
+"""The Gymnasium environment: its contract, spaces, episode end, and the potential field alone."""
+
+import math
+import warnings
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
+from pmrobot.env import EnvConfig, WorldEnv
+from pmrobot.sensors import OBSERVATION_NAMES
+
+
+def test_check_env_passes():
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*reward returned by `step\\(\\)` must be a float.*")
+        check_env(WorldEnv("worlds/paper.yaml"), skip_render_check=True)
+
+
+@pytest.mark.filterwarnings("ignore:.*reward returned by")
+def test_registered_with_gymnasium():
+    env = gymnasium.make("pmrobot/World-v0", world="worlds/paper.yaml")
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (14,) and len(OBSERVATION_NAMES) == 14
+    obs, reward, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
+    assert reward.dtype == np.float32 and reward.shape == (3,)
+    assert env.unwrapped.reward_space.contains(reward)
+    assert env.unwrapped.reward_dim == 3
+
+
+def test_observation_in_paper_order():
+    env = WorldEnv("worlds/paper.yaml")
+    obs, _ = env.reset()
+    assert obs[0] == pytest.approx(math.dist((1, 1), (9, 9)), rel=1e-6)
+    assert obs[1] == pytest.approx(0.0, abs=1e-6), "the start heading points at the target"
+    assert (obs[8], obs[9]) == (1.0, 1.0)
+    assert obs[12] == pytest.approx(math.pi / 4)
+    assert obs[2] == pytest.approx(math.dist((1, 1), (3.5, 2.2)), rel=1e-6), "distance to the rock's nearest corner"
+    assert env.observation_space.contains(obs)
+
+
+def test_action_is_clipped_and_added_to_the_controller():
+    env = WorldEnv("worlds/paper.yaml")
+    env.reset()
+    u_c = env.controller_torques()
+    _, _, _, _, info = env.step(np.array([1.0, -1.0]))
+    assert info["u"] == pytest.approx((u_c[0] + 0.004, u_c[1] - 0.004))
+    assert info["energy"] == pytest.approx((abs(info["u"][0]) + abs(info["u"][1])) * 0.1)
+
+
+def test_potential_field_alone_reaches_the_paper_target():
+    env = WorldEnv("worlds/paper.yaml")
+    env.reset()
+    for _ in range(400):
+        _, _, terminated, truncated, info = env.step(np.zeros(2))
+        if terminated or truncated:
+            break
+    assert terminated and not truncated
+    assert info["target_distance"] <= 0.3 and info["collisions"] == 0
+
+
+def test_truncated_at_the_time_limit():
+    env = WorldEnv("worlds/paper.yaml", EnvConfig(time_limit_s=1.0))
+    env.reset()
+    ends = [env.step(np.zeros(2))[2:4] for _ in range(10)]
+    assert ends[-1] == (False, True) and all(e == (False, False) for e in ends[:-1])
+
+
+def test_terrain_and_danger_in_info():
+    env = WorldEnv("worlds/paper.yaml")
+    env.reset(options={"position": (6.5, 6.5), "heading_deg": 45})
+    _, _, _, _, info = env.step(np.zeros(2))
+    assert info["terrain"] == ("mud", "mud") and info["wheel_scales"] == (0.2, 0.2)
+    assert info["danger_distance"] == 0.0
+
+
+def test_same_actions_same_rollout():
+    def rollout(env, steps=30):
+        rng = np.random.default_rng(0)
+        return [env.step(rng.uniform(-0.004, 0.004, 2))[:2] for _ in range(steps)]
+
+    a, b = WorldEnv("worlds/paper.yaml"), WorldEnv("worlds/paper.yaml")
+    a.reset(seed=1)
+    b.reset(seed=1)
+    for (oa, ra), (ob, rb) in zip(rollout(a), rollout(b)):
+        np.testing.assert_array_equal(oa, ob)
+        np.testing.assert_array_equal(ra, rb)

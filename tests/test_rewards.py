@@ -1,0 +1,94 @@
+"""Reward terms on hand-computed cases."""
+
+import math
+
+import pytest
+
+from pmrobot import rewards as R
+from pmrobot.rewards import RewardConfig, StepOutcome, aligned_rewards, paper_rewards, reward_vector
+
+
+def outcome(**kw) -> StepOutcome:
+    base = dict(u_r=0.01, u_l=0.01, dt=0.1, target_distance_before=5.0, target_distance=4.9, obstacle_clearance=2.0, danger_distance=3.0, reached=False, collided=False)
+    base.update(kw)
+    return StepOutcome(**base)
+
+
+def test_energy_is_commanded_torque_seconds():
+    assert R.energy(0.01, -0.02, 0.1) == pytest.approx(0.003)
+
+
+def test_torque_term_readings():
+    assert R.torque_reward(0.0, 0.0, "printed") == pytest.approx(4 / 101)
+    assert R.torque_reward(0.0, 0.0, "exp100") == pytest.approx(2.0)
+    assert R.torque_reward(0.012, 0.012, "exp100") == pytest.approx(4 / (1 + math.exp(2.4)))
+    # the printed reading is flat over the sensible range (DESIGN.md §4)
+    assert R.torque_reward(0.0, 0.0, "printed") - R.torque_reward(0.04, 0.04, "printed") < 0.0032
+    assert R.torque_reward(1.0, 1.0, "exp100") == pytest.approx(0.0, abs=1e-80)  # no overflow
+
+
+def test_overpower_penalty():
+    assert R.overpower(0.041, 0.0, 0.04, -10) == -10
+    assert R.overpower(0.04, -0.04, 0.04, -10) == 0
+
+
+def test_obstacle_reward_close_and_far():
+    assert R.obstacle_reward(0.1, 0.5, 100, 5, 1) == pytest.approx(-100 * math.exp(-0.5))
+    assert R.obstacle_reward(0.6, 0.5, 100, 5, 1) == 1
+
+
+def test_approach_speed_and_attraction():
+    assert R.approach_speed(5.0, 4.9, 0.1) == pytest.approx(1.0)
+    assert R.target_attraction(0.0) == 1.0
+
+
+def test_danger_penalty_inside_is_full_amplitude():
+    assert R.danger_penalty(0.0, 100, 5) == -100
+    assert R.danger_penalty(0.2, 100, 5) == pytest.approx(-100 * math.exp(-1))
+
+
+def test_paper_recipe_by_hand():
+    cfg = RewardConfig(recipe="paper", energy_term="exp100", obstacle_amplitude=10)
+    o = outcome()
+    r1, r2, r3 = paper_rewards(cfg, o)
+    attraction = math.exp(-4.9)
+    assert r1 == pytest.approx(4 / (1 + math.exp(2.0)) + 1 + attraction)
+    assert r2 == pytest.approx(4 * (1.0 + attraction) + 1)
+    assert r3 == pytest.approx(-100 * math.exp(-15) + 1 + attraction)
+
+
+def test_paper_rewards_make_arriving_a_loss():
+    """Every per-step term is positive away from obstacles and danger: the feasibility finding."""
+    cfg = RewardConfig(recipe="paper")
+    assert all(r > 0 for r in paper_rewards(cfg, outcome(u_r=0.004, u_l=0.004)))
+
+
+def test_aligned_recipe_by_hand():
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, arrival_bonus=10, collision_penalty=5)
+    o = outcome(u_r=0.01, u_l=0.01, target_distance_before=5.0, target_distance=4.9, danger_distance=0.5)
+    step = 1.0 * 0.1
+    e, h, s = aligned_rewards(cfg, o)
+    assert e == pytest.approx(0.1 / step - (0.002 / 0.02) / step)
+    assert h == pytest.approx(1.0 - 1.0)
+    assert s == pytest.approx(1.0 - 2.0 * math.exp(-1.0))
+    e2, h2, s2 = aligned_rewards(cfg, outcome(reached=True, collided=True, target_distance=5.0))
+    assert (e2 - (-(0.002 / 0.02) / step), h2 + 1, s2 + 2 * math.exp(-3 / 0.5)) == pytest.approx((5, 5, 5))
+
+
+def test_aligned_energy_return_is_minus_energy_spent():
+    """Progress telescopes: the undiscounted energy return is D0 - E/energy_per_metre (in steps) + bonus."""
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02)
+    distances = [3.0, 2.5, 2.2, 1.0, 0.2]
+    torques = [(0.01, 0.012), (0.02, 0.0), (0.005, 0.005), (0.03, -0.01)]
+    total = sum(
+        aligned_rewards(cfg, outcome(u_r=u[0], u_l=u[1], target_distance_before=a, target_distance=b, reached=i == 3))[0]
+        for i, (u, a, b) in enumerate(zip(torques, distances, distances[1:]))
+    )
+    spent = sum(R.energy(*u, 0.1) for u in torques)
+    assert total == pytest.approx((3.0 - 0.2 - spent / 0.02) / 0.1 + cfg.arrival_bonus)
+
+
+def test_reward_vector_is_float32_in_objective_order():
+    v = reward_vector(RewardConfig(recipe="paper"), outcome())
+    assert v.dtype.name == "float32" and v.shape == (3,)
+    assert R.OBJECTIVES == ("energy", "hasty", "safe")

@@ -1,0 +1,138 @@
+"""Training: the schedule, determinism, resume, refusal, and the train/evaluate CLI on a tiny budget."""
+
+import dataclasses
+import json
+import subprocess
+import sys
+
+import pytest
+import torch
+
+from pmrobot.config import ConfigError, TrainConfig, load_config, parse_config
+from pmrobot.training import TrainingRefused, read_csv, schedule, train
+
+from .conftest import ROOT
+
+TINY = TrainConfig(trials=6, eval_every=3, checkpoint_every=2)
+PAPER = str(ROOT / "worlds" / "paper.yaml")
+
+
+def test_schedule_takes_behaviours_in_turn_and_every_other_is_random():
+    got = [schedule(t) for t in range(12)]
+    assert [b for b, _ in got] == [0, 1, 2] * 4
+    assert [r for _, r in got] == [False] * 3 + [True] * 3 + [False] * 3 + [True] * 3
+    for behaviour in range(3):
+        mine = [r for b, r in got if b == behaviour]
+        assert mine == [False, True, False, True], "each behaviour alternates greedy and random trials"
+
+
+def test_same_seed_same_metrics(tmp_path):
+    a = train(PAPER, TINY, tmp_path / "a")
+    b = train(PAPER, TINY, tmp_path / "b")
+    assert (a / "metrics.csv").read_text() == (b / "metrics.csv").read_text()
+    assert (a / "evals.csv").read_text() == (b / "evals.csv").read_text()
+    c = train(PAPER, dataclasses.replace(TINY, seed=1), tmp_path / "c")
+    assert (a / "metrics.csv").read_text() != (c / "metrics.csv").read_text()
+
+
+def test_run_folder_contents(tmp_path):
+    run = train(PAPER, TINY, tmp_path / "run")
+    assert {p.name for p in run.iterdir()} >= {"config.yaml", "world.yaml", "metrics.csv", "evals.csv", "checkpoint.pt", "model.pt"}
+    rows = read_csv(run / "metrics.csv")
+    assert [int(r["trial"]) for r in rows] == list(range(1, 7))
+    assert set(rows[0]) >= {"trial", "behaviour", "steps", "return_energy", "return_hasty", "return_safe", "energy", "time_s", "reached", "danger_time_s"}
+    assert load_config(run / "config.yaml") == TINY
+
+
+def test_resume_equals_uninterrupted(tmp_path):
+    whole = train(PAPER, TINY, tmp_path / "whole")
+    part = train(PAPER, TINY, tmp_path / "part", stop_after=5)  # stopped after trial 5: last checkpoint at 4
+    assert torch.load(part / "checkpoint.pt", weights_only=False)["trial"] == 4
+    assert not (part / "model.pt").exists()
+    train(None, None, part, resume=True)
+    assert (whole / "metrics.csv").read_text() == (part / "metrics.csv").read_text()
+    assert (whole / "evals.csv").read_text() == (part / "evals.csv").read_text()
+    a, b = torch.load(whole / "model.pt")["net"], torch.load(part / "model.pt")["net"]
+    assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_never_overwrites_a_run(tmp_path):
+    (tmp_path / "taken").mkdir()
+    (tmp_path / "taken" / "notes.txt").write_text("mine")
+    with pytest.raises(TrainingRefused, match="already exists"):
+        train(PAPER, TINY, tmp_path / "taken")
+    assert (tmp_path / "taken" / "notes.txt").read_text() == "mine"
+
+
+def test_refuses_to_train_when_the_cross_check_fails(tmp_path, monkeypatch):
+    from pmrobot.simulation import Simulation
+
+    original = Simulation.__init__
+
+    def wrong(self, *args, **kwargs):
+        original(self, *args, **kwargs)
+        self.body.moment *= 2
+        self.moment *= 2
+
+    monkeypatch.setattr(Simulation, "__init__", wrong)
+    with pytest.raises(TrainingRefused, match="cross-check failed"):
+        train(PAPER, TINY, tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
+def test_config_errors_name_line_and_key():
+    with pytest.raises(ConfigError) as info:
+        parse_config("trials: ten\nlearner:\n  gama: 0.9\n  lr: 1e-3\nrewards: {recipe: papr}\n", "c.yaml")
+    messages = [str(p) for p in info.value.problems]
+    assert any(m.startswith("c.yaml:1:9: trials: expected a number") for m in messages), messages
+    assert any("c.yaml:3:3: learner.gama: unknown key 'gama'; did you mean 'gamma'?" in m for m in messages)
+    assert any("learner.lr" in m and "YAML reads it as text" in m for m in messages)
+    assert any("did you mean 'paper'?" in m for m in messages)
+    with pytest.raises(ConfigError, match="must be in"):
+        parse_config("learner: {gamma: 1.0}")
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "train").glob("*.yaml")), ids=lambda p: p.name)
+def test_shipped_configs_load(path):
+    cfg = load_config(path)
+    assert cfg.trials == 1000 and cfg.recipe in ("paper", "aligned")
+
+
+def run_cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "pmrobot.cli", *args], capture_output=True, text=True, cwd=ROOT, **kw)
+
+
+def test_train_and_evaluate_cli_end_to_end(tmp_path):
+    run = tmp_path / "run"
+    proc = run_cli("train", "worlds/paper.yaml", "--config", "train/paper.yaml", "--trials", "3", "--seed", "2", "--out", str(run))
+    assert proc.returncode == 0, proc.stderr
+    assert "trial 3/3" in proc.stderr
+    proc = run_cli("evaluate", str(run), "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["world"] == "paper" and out["recipe"] == "paper" and out["seed"] == 2
+    assert set(out["behaviours"]) == {"energy", "hasty", "safe", "potential_field"}
+    for metrics in out["behaviours"].values():
+        assert set(metrics) >= {"reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m"}
+    for figure in ("trajectories.png", "torques.png", "learning_curves.png"):
+        assert (run / figure).stat().st_size > 10_000
+    assert out["behaviours"]["potential_field"]["reached"] is True
+    proc = run_cli("train", "worlds/paper.yaml", "--trials", "3", "--out", str(run))
+    assert proc.returncode == 1 and "already exists" in proc.stderr
+    proc = run_cli("compare", str(run))
+    assert proc.returncode == 0 and "| energy |" in proc.stdout
+
+
+def test_train_cli_bad_input(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("learner: {gamma: 2}\n")
+    proc = run_cli("train", "worlds/paper.yaml", "--config", str(bad), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 1 and f"{bad}:1:18: learner.gamma: must be in [0, 1)" in proc.stderr
+    proc = run_cli("train")
+    assert proc.returncode == 1 and "give a WORLD" in proc.stderr
+    proc = run_cli("evaluate", str(tmp_path))
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+
+
+def test_the_default_config_is_train_paper_yaml():
+    assert load_config(ROOT / "train" / "paper.yaml") == TrainConfig()

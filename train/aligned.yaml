@@ -1,0 +1,37 @@
+# The project's own recipe: the paper's three intents (least energy, fastest, safest), with a
+# reward vector whose undiscounted return per objective is minus the metric that judges it, plus an
+# arrival bonus: energy = progress - torque spent, hasty = progress - 1 per step, safe = progress -
+# danger exposure (pmrobot/rewards.py). Progress telescopes to a constant: it guides, it does not
+# change what is best. No per-step reward is positive on its own, so arriving is never a loss.
+seed: 0
+trials: 1000            # the paper's 1000 trials, behaviours in turn, every other one random
+eval_every: 30          # greedy rollouts of all behaviours every 30 trials (learning curves)
+checkpoint_every: 50
+env:
+  dt: 0.1               # control step [s]
+  substeps: 4           # pymunk steps per control step
+  time_limit_s: 40.0    # a trial is truncated after this much simulated time
+  qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
+controller:             # the potential field u_c (pmrobot/controller.py)
+  forward_torque: 0.012 # per wheel when aligned with the field: cruises at 1.13 m/s
+  heading_gain: 0.01    # differential torque per rad of heading error
+  yaw_damping: 0.006    # differential torque per rad/s of yaw rate
+  influence_m: 1.5      # obstacles and walls repel within this clearance
+  repulsion_gain: 0.5   # Khatib repulsion strength, relative to the unit attraction
+  walls: true
+rewards:
+  recipe: aligned
+  reference_speed: 0.0       # [m/s] progress unit; 0 = the controller's cruising speed (1.13)
+  energy_per_metre: 0.0      # torque-seconds per metre on plain ground; 0 = the robot's 2c/(k r)
+  arrival_bonus: 10.0        # added to every objective on arrival
+  collision_penalty: 5.0     # subtracted from every objective per contact begun
+  safe_danger_cost: 2.0      # safe: per-step cost at the danger region's edge and inside
+  safe_danger_length_m: 0.5  # ... decaying as e^(-d / 0.5 m) outside
+learner:
+  gamma: 0.9            # per step: a horizon of about 1 s
+  lr: 0.001             # SGD step on 0.5 TD^2
+  grid_size: 5          # the max over U_q searches 5 x 5 candidate torque pairs
+  hidden: 50            # paper: 50 sigmoid units per objective
+  init_scale: 0.1
+  sigma_max_factor: 2.0 # sigma_max = 2 x the torque bound (Step 8's sigma is unitless)
+  cross_criticism: true

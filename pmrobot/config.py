@@ -25,10 +25,10 @@ import yaml
 from .controller import PotentialFieldConfig
 from .env import EnvConfig
 from .learner import LearnerConfig
-from .rewards import ENERGY_TERMS, RECIPES, RewardConfig
+from .rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from .yamlread import Invalid, NodeReader, Problem
 
-CHOICES = {("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS}
+CHOICES = {("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from gymnasium import spaces
 from .controller import PotentialFieldConfig, potential_field
 from .model import steady_speed
 from .rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
-from .sensors import Readout, far_distance, observation_bounds, observe
+from .sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance
 from .simulation import Simulation
 from .world import World, load_world
 
@@ -130,6 +130,15 @@ class WorldEnv(gym.Env):
         danger = min((d[i][0] for i in self._danger), default=self._far)
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
+    def _potentials(self, readout: Readout) -> tuple[float, float]:
+        """(terrain distance, danger exposure ahead) for the aligned recipe's progress terms."""
+        rewards = self.config.rewards
+        if rewards.recipe != "aligned":
+            return 0.0, 0.0
+        terrain = terrain_distance(self.world, readout.position) if rewards.progress == "terrain" else 0.0
+        ahead = exposure_ahead(self.world, readout.position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
+        return terrain, ahead
+
     # -- gymnasium API ---------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -139,6 +148,7 @@ class WorldEnv(gym.Env):
         self.sim.reset(position=options.get("position"), heading=None if heading is None else math.radians(heading))
         self._steps = 0
         self._readout = self._read()
+        self._potential = self._potentials(self._readout)
         target, clearance, danger = self._distances(self._readout)
         info = {"target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0}
         return observe(self.world, self._readout), info
@@ -157,13 +167,18 @@ class WorldEnv(gym.Env):
         u_cr, u_cl = self.controller_torques()
         u_r, u_l = u_cr + u_qr, u_cl + u_ql
         target_before = math.dist(self._readout.position, self.world.target_position)
+        potential_before = self._potential
         collisions_before = self.sim.collisions
         scales = self.sim.step(u_r, u_l)
         self._steps += 1
         self._readout = self._read()
         target, clearance, danger = self._distances(self._readout)
         reached = target <= self.world.target_radius
-        outcome = StepOutcome(u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before)
+        self._potential = self._potentials(self._readout)
+        outcome = StepOutcome(
+            u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before,
+            potential_before[0], self._potential[0], potential_before[1], self._potential[1],
+        )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps
         info = {

@@ -97,3 +97,50 @@ def regular_polygon(center: Point, radius: float, sides: int) -> list[Point]:
         (center[0] + radius * math.cos(2 * math.pi * i / sides), center[1] + radius * math.sin(2 * math.pi * i / sides))
         for i in range(sides)
     ]
+
+
+def _segment_crossings(a: Point, b: Point, polygon: Sequence[Point]) -> list[float]:
+    """Parameters t in (0, 1) where segment a->b crosses the polygon's edges."""
+    out = []
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    n = len(polygon)
+    for i in range(n):
+        (x1, y1), (x2, y2) = polygon[i], polygon[(i + 1) % n]
+        ex, ey = x2 - x1, y2 - y1
+        denom = dx * ey - dy * ex
+        if denom == 0:
+            continue
+        t = ((x1 - a[0]) * ey - (y1 - a[1]) * ex) / denom
+        s = ((x1 - a[0]) * dy - (y1 - a[1]) * dx) / denom
+        if 0 < t < 1 and 0 <= s <= 1:
+            out.append(t)
+    return out
+
+
+def length_inside_polygon(a: Point, b: Point, polygon: Sequence[Point]) -> float:
+    """Length of the segment a->b that lies inside a simple polygon (concave allowed)."""
+    ts = sorted({0.0, 1.0, *_segment_crossings(a, b, polygon)})
+    length = math.dist(a, b)
+    inside = 0.0
+    for t0, t1 in zip(ts, ts[1:]):
+        mid = (t0 + t1) / 2
+        if point_in_polygon((a[0] + mid * (b[0] - a[0]), a[1] + mid * (b[1] - a[1])), polygon):
+            inside += (t1 - t0) * length
+    return inside
+
+
+def length_inside_circle(a: Point, b: Point, center: Point, radius: float) -> float:
+    """Length of the segment a->b that lies inside a circle."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    fx, fy = a[0] - center[0], a[1] - center[1]
+    qa = dx * dx + dy * dy
+    if qa == 0:
+        return 0.0
+    qb = 2 * (fx * dx + fy * dy)
+    qc = fx * fx + fy * fy - radius * radius
+    disc = qb * qb - 4 * qa * qc
+    if disc <= 0:
+        return 0.0
+    root = math.sqrt(disc)
+    t0, t1 = max(0.0, (-qb - root) / (2 * qa)), min(1.0, (-qb + root) / (2 * qa))
+    return max(0.0, t1 - t0) * math.sqrt(qa)

@@ -19,6 +19,7 @@ OBJECTIVES = ("energy", "hasty", "safe")
 
 RECIPES = ("paper", "aligned")
 ENERGY_TERMS = ("printed", "exp100")
+PROGRESS_POTENTIALS = ("straight", "terrain")
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,14 @@ class StepOutcome:
     reached: bool
     collided: bool
     """a contact with an obstacle or a wall began during the step"""
+    terrain_distance_before: float = 0.0
+    terrain_distance: float = 0.0
+    """the straight-line distance to the target with terrain surcharges (sensors.terrain_distance),
+    before and after the step; used by the aligned recipe's 'terrain' progress"""
+    exposure_ahead_before: float = 0.0
+    exposure_ahead: float = 0.0
+    """danger exposure along the straight line to the target (sensors.exposure_ahead) [m], before and
+    after the step; used by the aligned recipe's safe look-ahead"""
 
 
 @dataclass(frozen=True)
@@ -79,6 +88,13 @@ class RewardConfig:
     safe_danger_cost: float = 2.0
     """per step at the danger boundary (and inside); decays as e^(-d/safe_danger_length_m) outside"""
     safe_danger_length_m: float = 0.5
+    safe_lookahead: bool = True
+    """aligned: safe's progress also counts the drop of the danger exposure along the straight line to
+    the target (a potential: it telescopes too), so that the danger ahead is seen before it is near"""
+    progress: str = "terrain"
+    """aligned: the potential whose decrease counts as progress: 'straight' (the distance to the
+    target) or 'terrain' (that distance with each metre of slippery or danger ground on the straight
+    line counted as 1/torque_scale metres). Either way the progress telescopes to a constant."""
 
 
 # -- terms ------------------------------------------------------------------------------------
@@ -141,15 +157,22 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
 
     - energy: progress - energy spent as metres of plain-ground driving (return: D0 - E/energy_per_metre)
     - hasty:  progress - 1                  (return: D0/step - steps taken)
-    - safe:   progress - danger exposure    (return: D0/step - sum of safe_danger_cost e^(-d/length))
+    - safe:   progress - danger exposure    (return: D0/step - sum of safe_danger_cost e^(-d/length));
+              its progress is the plain distance's, plus the drop of the exposure ahead (safe_lookahead)
     each + arrival_bonus on arrival and - collision_penalty per contact begun.
     """
     step = cfg.reference_speed * o.dt
-    progress = (o.target_distance_before - o.target_distance) / step
+    if cfg.progress == "terrain":
+        progress = (o.terrain_distance_before - o.terrain_distance) / step
+    else:
+        progress = (o.target_distance_before - o.target_distance) / step
     spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m)
+    safe_progress = (o.target_distance_before - o.target_distance) / step
+    if cfg.safe_lookahead:
+        safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step
     common = (cfg.arrival_bonus if o.reached else 0.0) - (cfg.collision_penalty if o.collided else 0.0)
-    return progress - spent + common, progress - 1.0 + common, progress - exposure + common
+    return progress - spent + common, progress - 1.0 + common, safe_progress - exposure + common
 
 
 def reward_vector(cfg: RewardConfig, outcome: StepOutcome) -> np.ndarray:

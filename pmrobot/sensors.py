@@ -114,3 +114,35 @@ def input_scale(world: World, speed_scale: float = 2.0, yaw_rate_scale: float = 
         dtype=np.float32,
     )
     return offset, scale
+
+
+def terrain_distance(world: World, position: tuple[float, float]) -> float:
+    """The straight-line distance to the target, each metre on terrain of torque scale s counted as 1/s
+    metres (what it costs in torque-seconds, or in time at a given torque, relative to plain ground).
+
+    Overlapping regions each add their own surcharge (an overestimate where they overlap).
+    """
+    target = world.target_position
+    total = math.dist(position, target)
+    for region in world.regions:
+        if region.kind != "obstacle":
+            inside = region.length_inside(position, target)
+            if inside:
+                total += inside * (1.0 / region.torque_scale - 1.0)
+    return total
+
+
+def exposure_ahead(world: World, position: tuple[float, float], length_m: float, samples: int = 16) -> float:
+    """Danger exposure along the straight line to the target: the integral of e^(-d/length_m) ds [m],
+    d the distance to the nearest danger region (midpoint rule over `samples` pieces)."""
+    danger = world.of_kind("danger")
+    if not danger:
+        return 0.0
+    (x0, y0), (x1, y1) = position, world.target_position
+    piece = math.dist(position, world.target_position) / samples
+    total = 0.0
+    for i in range(samples):
+        t = (i + 0.5) / samples
+        p = (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+        total += math.exp(-min(r.distance(p) for r in danger) / length_m)
+    return total * piece

@@ -71,6 +71,12 @@ class Region:
     def contains(self, p: Point) -> bool:
         return self.distance(p) == 0.0
 
+    def length_inside(self, a: Point, b: Point) -> float:
+        """Length of the segment a->b inside the region [m]."""
+        if self.circle is not None:
+            return geometry.length_inside_circle(a, b, *self.circle)
+        return geometry.length_inside_polygon(a, b, self.polygon)
+
     def outline(self, segments: int = 64) -> tuple[Point, ...]:
         """The polygon, or the circle as a `segments`-gon (for drawing)."""
         if self.polygon is not None:

@@ -64,7 +64,7 @@ def test_paper_rewards_make_arriving_a_loss():
 
 
 def test_aligned_recipe_by_hand():
-    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, arrival_bonus=10, collision_penalty=5)
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, arrival_bonus=10, collision_penalty=5, progress="straight")
     o = outcome(u_r=0.01, u_l=0.01, target_distance_before=5.0, target_distance=4.9, danger_distance=0.5)
     step = 1.0 * 0.1
     e, h, s = aligned_rewards(cfg, o)
@@ -77,7 +77,7 @@ def test_aligned_recipe_by_hand():
 
 def test_aligned_energy_return_is_minus_energy_spent():
     """Progress telescopes: the undiscounted energy return is D0 - E/energy_per_metre (in steps) + bonus."""
-    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02)
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, progress="straight")
     distances = [3.0, 2.5, 2.2, 1.0, 0.2]
     torques = [(0.01, 0.012), (0.02, 0.0), (0.005, 0.005), (0.03, -0.01)]
     total = sum(
@@ -92,3 +92,25 @@ def test_reward_vector_is_float32_in_objective_order():
     v = reward_vector(RewardConfig(recipe="paper"), outcome())
     assert v.dtype.name == "float32" and v.shape == (3,)
     assert R.OBJECTIVES == ("energy", "hasty", "safe")
+
+
+def test_terrain_progress_uses_the_surcharged_distance():
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, progress="terrain")
+    o = outcome(u_r=0.0, u_l=0.0, target_distance_before=5.0, target_distance=5.0, terrain_distance_before=9.0, terrain_distance=8.0)
+    e, h, s = aligned_rewards(cfg, o)
+    assert h == pytest.approx(1.0 / 0.1 - 1.0), "steering so the straight line crosses less mud is progress"
+
+
+def test_terrain_distance_by_hand():
+    from pmrobot.sensors import terrain_distance
+    from pmrobot.world import load_world_text
+
+    world = load_world_text(
+        "name: t\nbounds: [[0, 0], [10, 10]]\nstart: {position: [1, 5]}\ntarget: {position: [9, 5]}\nregions:\n"
+        "  - {name: mud, kind: danger, polygon: [[4, 4], [6, 4], [6, 6], [4, 6]]}\n"
+        "  - {name: ice, kind: slippery, circle: {center: [8, 5], radius: 0.5}}\n"
+        "  - {name: cup, kind: slippery, polygon: [[2, 4], [3, 4], [3, 6], [2.8, 6], [2.8, 4.2], [2.2, 4.2], [2.2, 6], [2, 6]]}\n"
+    )
+    # 8 m straight; 2 m of mud cost 5x (+8); 1 m of ice 1.25x (+0.25); the cup's two 0.2 m walls (+0.1)
+    assert terrain_distance(world, (1, 5)) == pytest.approx(8 + 8 + 0.25 + 0.1)
+    assert terrain_distance(world, (9, 9)) == pytest.approx(4.0), "a line clear of all terrain"

@@ -27,6 +27,8 @@ rewards:
   collision_penalty: 5.0     # subtracted from every objective per contact begun
   safe_danger_cost: 2.0      # safe: per-step cost at the danger region's edge and inside
   safe_danger_length_m: 0.5  # ... decaying as e^(-d / 0.5 m) outside
+  progress: terrain          # progress = decrease of the distance to the target with terrain
+                             # surcharges (1/torque_scale per metre on the straight line); or straight
 learner:
   gamma: 0.9            # per step: a horizon of about 1 s
   lr: 0.001             # SGD step on 0.5 TD^2

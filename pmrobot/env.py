@@ -166,7 +166,8 @@ class WorldEnv(gym.Env):
         u_ql = min(max(float(action[1]), -b), b)
         u_cr, u_cl = self.controller_torques()
         u_r, u_l = u_cr + u_qr, u_cl + u_ql
-        target_before = math.dist(self._readout.position, self.world.target_position)
+        position_before = self._readout.position
+        target_before = math.dist(position_before, self.world.target_position)
         potential_before = self._potential
         collisions_before = self.sim.collisions
         scales = self.sim.step(u_r, u_l)
@@ -177,7 +178,8 @@ class WorldEnv(gym.Env):
         self._potential = self._potentials(self._readout)
         outcome = StepOutcome(
             u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before,
-            potential_before[0], self._potential[0], potential_before[1], self._potential[1],
+            potential_before[0], self._potential[0], math.dist(position_before, self._readout.position),
+            potential_before[1], self._potential[1],
         )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps

@@ -85,13 +85,24 @@ def format_evaluation(result: dict) -> str:
 # -- several runs -------------------------------------------------------------------------------
 
 
+THRESHOLD_FRACTION = 0.8
+"""trials to threshold: the first evaluation at which a behaviour's greedy return on its own objective
+has come this fraction of the way from the potential field's return to the final level (the mean over
+all compared runs of the last 200 trials' evaluations)"""
+
+
 def trials_to_threshold(evals: list[dict], objective: str, threshold: float) -> int | None:
-    """First evaluated trial at which behaviour `objective`'s greedy return on its own objective is at least
-    `threshold` (the potential field's return on it), or None if never."""
+    """First evaluated trial at which behaviour `objective`'s greedy return on its own objective is at
+    least `threshold`, or None if never."""
     for row in evals:
         if row["behaviour"] == objective and float(row[f"return_{objective}"]) >= threshold:
             return int(row["trial"])
     return None
+
+
+def _final_level(evals: list[dict], objective: str, trials: int, window: int = 200) -> float | None:
+    own = [float(r[f"return_{objective}"]) for r in evals if r["behaviour"] == objective and int(r["trial"]) > trials - window]
+    return float(np.mean(own)) if own else None
 
 
 def _mean_std(values: list[float]) -> str:
@@ -103,14 +114,23 @@ def _mean_std(values: list[float]) -> str:
 
 def compare_runs(run_dirs: list[str | Path]) -> dict:
     """Evaluations of several runs (evaluated now where evaluation.json is missing), grouped by
-    recipe and cross-criticism: metrics mean ± std, orderings held per seed, trials to threshold."""
-    groups: dict[str, list[dict]] = {}
+    recipe and cross-criticism: metrics, orderings held per seed, and trials to threshold."""
+    loaded = []
     for run_dir in map(Path, run_dirs):
         path = run_dir / "evaluation.json"
         result = json.loads(path.read_text()) if path.exists() else evaluate_run(run_dir, figures=False)
         evals = read_csv(run_dir / "evals.csv") if (run_dir / "evals.csv").exists() else []
+        loaded.append((result, evals))
+    thresholds = {}
+    for o in OBJECTIVES:
+        finals = [f for r, e in loaded if (f := _final_level(e, o, r["trials"])) is not None]
+        controller = float(np.mean([r["behaviours"]["potential_field"]["returns"][o] for r, _ in loaded]))
+        thresholds[o] = controller + THRESHOLD_FRACTION * (float(np.mean(finals)) - controller) if finals else None
+    groups: dict[str, list[dict]] = {}
+    for result, evals in loaded:
+        result["thresholds"] = thresholds
         result["trials_to_threshold"] = {
-            o: trials_to_threshold(evals, o, result["behaviours"]["potential_field"]["returns"][o]) for o in OBJECTIVES
+            o: None if thresholds[o] is None else trials_to_threshold(evals, o, thresholds[o]) for o in OBJECTIVES
         }
         key = f"{result['recipe']}{'' if result['cross_criticism'] else ' (no cross-criticism)'}"
         groups.setdefault(key, []).append(result)
@@ -133,14 +153,23 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]
         for claim in results[0]["orderings"]:
             lines.append(f"| {claim.replace('_', ' ')} | {sum(r['orderings'][claim] for r in results)}/{n} |")
-        lines += ["", "| objective | trials until the greedy behaviour's own return beats the potential field's (per seed) |", "|---|---|"]
+        lines += [
+            "",
+            "| objective | threshold (return) | trials until the greedy behaviour's own return first reaches it, per seed |",
+            "|---|---|---|",
+        ]
         for o in OBJECTIVES:
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
             shown = ", ".join("never" if v is None else str(v) for v in values)
             median = f"median {float(np.median(reached)):g}" if reached else "never"
-            lines.append(f"| {o} | {shown} ({median}; {len(reached)}/{n} reach it) |")
+            threshold = results[0]["thresholds"][o]
+            lines.append(f"| {o} | {'n/a' if threshold is None else f'{threshold:.1f}'} | {shown} ({median}; {len(reached)}/{n} reach it) |")
         lines.append("")
+    lines.append(
+        f"Threshold: {THRESHOLD_FRACTION:.0%} of the way from the potential field's return to the final level "
+        "(mean over all runs compared of the greedy evaluations in the last 200 trials)."
+    )
     return "\n".join(lines)
 
 

@@ -29,7 +29,7 @@ class LearnerConfig:
     """the max over U_q searches a grid_size x grid_size grid of (u_qr, u_ql)"""
     hidden: int = 50
     """hidden sigmoid units per objective (paper: 50)"""
-    init_scale: float = 0.1
+    init_scale: float = 0.5
     """initial weights uniform in [-init_scale, init_scale]"""
     sigma_max_factor: float = 2.0
     """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""

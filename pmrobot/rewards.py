@@ -44,6 +44,8 @@ class StepOutcome:
     terrain_distance: float = 0.0
     """the straight-line distance to the target with terrain surcharges (sensors.terrain_distance),
     before and after the step; used by the aligned recipe's 'terrain' progress"""
+    travelled: float = 0.0
+    """path length of the step [m]"""
     exposure_ahead_before: float = 0.0
     exposure_ahead: float = 0.0
     """danger exposure along the straight line to the target (sensors.exposure_ahead) [m], before and
@@ -85,9 +87,11 @@ class RewardConfig:
     """added to every objective on reaching the target"""
     collision_penalty: float = 5.0
     """subtracted from every objective when a contact begins"""
-    safe_danger_cost: float = 2.0
-    """per step at the danger boundary (and inside); decays as e^(-d/safe_danger_length_m) outside"""
-    safe_danger_length_m: float = 0.5
+    safe_danger_cost: float = 5.0
+    """safe's cost per step's length of path (at the reference speed) at the danger boundary and
+    inside; decays as e^(-d/safe_danger_length_m) outside. Per metre, not per second: passing the
+    danger quickly is not safer"""
+    safe_danger_length_m: float = 1.0
     safe_lookahead: bool = True
     """aligned: safe's progress also counts the drop of the danger exposure along the straight line to
     the target (a potential: it telescopes too), so that the danger ahead is seen before it is near"""
@@ -157,7 +161,7 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
 
     - energy: progress - energy spent as metres of plain-ground driving (return: D0 - E/energy_per_metre)
     - hasty:  progress - 1                  (return: D0/step - steps taken)
-    - safe:   progress - danger exposure    (return: D0/step - sum of safe_danger_cost e^(-d/length));
+    - safe:   progress - danger exposure    (return: D0/step - the path integral of safe_danger_cost e^(-d/length));
               its progress is the plain distance's, plus the drop of the exposure ahead (safe_lookahead)
     each + arrival_bonus on arrival and - collision_penalty per contact begun.
     """
@@ -167,7 +171,7 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     else:
         progress = (o.target_distance_before - o.target_distance) / step
     spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
-    exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m)
+    exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * o.travelled / step
     safe_progress = (o.target_distance_before - o.target_distance) / step
     if cfg.safe_lookahead:
         safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step

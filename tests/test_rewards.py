@@ -65,14 +65,14 @@ def test_paper_rewards_make_arriving_a_loss():
 
 def test_aligned_recipe_by_hand():
     cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, arrival_bonus=10, collision_penalty=5, progress="straight")
-    o = outcome(u_r=0.01, u_l=0.01, target_distance_before=5.0, target_distance=4.9, danger_distance=0.5)
+    o = outcome(u_r=0.01, u_l=0.01, target_distance_before=5.0, target_distance=4.9, danger_distance=0.5, travelled=0.12)
     step = 1.0 * 0.1
     e, h, s = aligned_rewards(cfg, o)
     assert e == pytest.approx(0.1 / step - (0.002 / 0.02) / step)
     assert h == pytest.approx(1.0 - 1.0)
-    assert s == pytest.approx(1.0 - 2.0 * math.exp(-1.0))
+    assert s == pytest.approx(1.0 - 5.0 * math.exp(-0.5) * 0.12 / step), "exposure per metre of path"
     e2, h2, s2 = aligned_rewards(cfg, outcome(reached=True, collided=True, target_distance=5.0))
-    assert (e2 - (-(0.002 / 0.02) / step), h2 + 1, s2 + 2 * math.exp(-3 / 0.5)) == pytest.approx((5, 5, 5))
+    assert (e2 - (-(0.002 / 0.02) / step), h2 + 1, s2) == pytest.approx((5, 5, 5))
 
 
 def test_aligned_energy_return_is_minus_energy_spent():
@@ -114,3 +114,17 @@ def test_terrain_distance_by_hand():
     # 8 m straight; 2 m of mud cost 5x (+8); 1 m of ice 1.25x (+0.25); the cup's two 0.2 m walls (+0.1)
     assert terrain_distance(world, (1, 5)) == pytest.approx(8 + 8 + 0.25 + 0.1)
     assert terrain_distance(world, (9, 9)) == pytest.approx(4.0), "a line clear of all terrain"
+
+
+def test_exposure_ahead_by_hand():
+    from pmrobot.sensors import exposure_ahead
+    from pmrobot.world import load_world_text
+
+    world = load_world_text(
+        "name: t\nbounds: [[0, 0], [10, 10]]\nstart: {position: [1, 5]}\ntarget: {position: [9, 5]}\nregions:\n"
+        "  - {name: mud, kind: danger, polygon: [[4, 4], [6, 4], [6, 6], [4, 6]]}\n"
+    )
+    # along y = 5 from x = 1 to 9: 2 m inside (e^0 = 1) plus twice the integral of e^-s over 0..3 m
+    expected = 2.0 + 2 * (1 - math.exp(-3.0))
+    assert exposure_ahead(world, (1, 5), 1.0, samples=4000) == pytest.approx(expected, rel=1e-4)
+    assert exposure_ahead(world, (1, 5), 1.0) == pytest.approx(expected, rel=0.02)

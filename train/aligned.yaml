@@ -25,15 +25,15 @@ rewards:
   energy_per_metre: 0.0      # torque-seconds per metre on plain ground; 0 = the robot's 2c/(k r)
   arrival_bonus: 10.0        # added to every objective on arrival
   collision_penalty: 5.0     # subtracted from every objective per contact begun
-  safe_danger_cost: 2.0      # safe: per-step cost at the danger region's edge and inside
-  safe_danger_length_m: 0.5  # ... decaying as e^(-d / 0.5 m) outside
+  safe_danger_cost: 5.0      # safe: cost per step-length of path at the danger edge and inside
+  safe_danger_length_m: 1.0  # ... decaying as e^(-d / 1 m) outside
   progress: terrain          # progress = decrease of the distance to the target with terrain
                              # surcharges (1/torque_scale per metre on the straight line); or straight
 learner:
-  gamma: 0.9            # per step: a horizon of about 1 s
+  gamma: 0.8            # per step: a horizon of about half a second (0.9 was worse on tuning seeds 100-101)
   lr: 0.001             # SGD step on 0.5 TD^2
   grid_size: 5          # the max over U_q searches 5 x 5 candidate torque pairs
   hidden: 50            # paper: 50 sigmoid units per objective
-  init_scale: 0.1
+  init_scale: 0.5
   sigma_max_factor: 2.0 # sigma_max = 2 x the torque bound (Step 8's sigma is unitless)
   cross_criticism: true

@@ -39,6 +39,6 @@ learner:
   lr: 0.001             # SGD step on 0.5 TD^2
   grid_size: 5          # the max over U_q searches 5 x 5 candidate torque pairs
   hidden: 50            # paper: 50 sigmoid units per objective
-  init_scale: 0.1
+  init_scale: 0.5
   sigma_max_factor: 2.0 # sigma_max = 2 x the torque bound (Step 8's sigma is unitless)
   cross_criticism: true

@@ -113,6 +113,8 @@ def _cmd_train(args) -> int:
     from .training import default_run_dir, train
 
     if args.resume:
+        if args.world or args.config or args.seed is not None or args.out or args.no_cross_criticism:
+            raise UsageError("pmrobot train: --resume DIR continues a run as it was configured; give only --trials with it")
         cfg = load_config(Path(args.resume) / "config.yaml")
         if args.trials is not None:
             cfg = dataclasses.replace(cfg, trials=args.trials)

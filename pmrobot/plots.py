@@ -81,6 +81,14 @@ def plot_world(world: World, path: str | Path) -> None:
     save_figure(fig, path)
 
 
+def _min_span(ax, values, span: float, axis: str = "y") -> None:
+    """Widen an axis to at least `span`, so that round-off (1e-17) is not drawn as a curve."""
+    lo, hi = float(min(values)), float(max(values))
+    if hi - lo < span:
+        mid = (hi + lo) / 2
+        (ax.set_ylim if axis == "y" else ax.set_xlim)(mid - span / 2, mid + span / 2)
+
+
 def plot_crosscheck(results, path: str | Path) -> None:
     """Paths and v, phi, phidot over time of pymunk (solid) and the reference (dashed), per scenario."""
     rows = len(results)
@@ -90,11 +98,13 @@ def plot_crosscheck(results, path: str | Path) -> None:
         t = [i * 1.0 for i in range(len(sim))]
         row[0].plot(sim[:, 0], sim[:, 1], "C0-", label="pymunk")
         row[0].plot(ref[:, 0], ref[:, 1], "C1--", label="reference")
-        row[0].set_aspect("equal", adjustable="datalim")
+        _min_span(row[0], sim[:, 0], 1.0, "x")
+        _min_span(row[0], sim[:, 1], 1.0, "y")
         row[0].set_ylabel(result.name + ("" if result.passed else "  FAIL"), fontsize=8)
         for ax, col, name in zip(row[1:], (3, 2, 4), ("v [m/s]", "phi [rad]", "phidot [rad/s]")):
             ax.plot(t, sim[:, col], "C0-")
             ax.plot(t, ref[:, col], "C1--")
+            _min_span(ax, [*sim[:, col], *ref[:, col]], 0.1)
             ax.set_title(name, fontsize=8)
             ax.tick_params(labelsize=7)
         row[0].tick_params(labelsize=7)

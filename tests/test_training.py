@@ -136,3 +136,10 @@ def test_train_cli_bad_input(tmp_path):
 
 def test_the_default_config_is_train_paper_yaml():
     assert load_config(ROOT / "train" / "paper.yaml") == TrainConfig()
+
+
+def test_resume_takes_no_new_configuration(tmp_path):
+    proc = run_cli("train", "worlds/paper.yaml", "--resume", str(tmp_path))
+    assert proc.returncode == 1 and "give only --trials" in proc.stderr
+    proc = run_cli("train", "--resume", str(tmp_path))
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr

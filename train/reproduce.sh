@@ -13,7 +13,7 @@ for seed in 0 1 2 3 4; do
          "paper-nocc $seed --config train/paper.yaml --no-cross-criticism")
 done
 printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-2}" -L 1 sh -c '
-  name=$0 seed=$1; shift 2
+  name=$0 seed=$1; shift
   run='"$out"'/$name-seed$seed
   if [ ! -f "$run/model.pt" ]; then
     rm -rf "$run"

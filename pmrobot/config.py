@@ -97,6 +97,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("env.time_limit_s", cfg.env.time_limit_s > 0, "must be positive"),
         ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
+        *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
         ("learner.lr", cfg.learner.lr > 0, "must be positive"),
         ("learner.grid_size", cfg.learner.grid_size >= 2, "must be at least 2"),
         ("learner.hidden", cfg.learner.hidden >= 1, "must be at least 1"),

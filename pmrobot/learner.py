@@ -23,6 +23,16 @@ from .qnet import VectorQNet
 class LearnerConfig:
     gamma: float = 0.7
     """discount per control step"""
+    gamma_energy: float = 0.0
+    """the energy component's own discount; 0: gamma"""
+    gamma_hasty: float = 0.0
+    """the hasty component's own discount; 0: gamma"""
+    gamma_safe: float = 0.0
+    """the safe component's own discount; 0: gamma"""
+
+    def gammas(self) -> tuple[float, float, float]:
+        """Discount per objective, in OBJECTIVES order."""
+        return tuple(g or self.gamma for g in (self.gamma_energy, self.gamma_hasty, self.gamma_safe))
     lr: float = 0.001
     """SGD step size on 0.5 * TD error^2"""
     grid_size: int = 5
@@ -53,6 +63,7 @@ class Learner:
         self.grid = np.stack([u_r.ravel(), u_l.ravel()], axis=1)  # (candidates, 2) as [u_qr, u_ql]
         self._grid_inputs = self.action_inputs(self.grid)  # (candidates, 2)
         self.sigma_max = cfg.sigma_max_factor * bound
+        self._gammas = torch.tensor(cfg.gammas()[:objectives], dtype=torch.float32)
 
     def state_inputs(self, observation: np.ndarray) -> torch.Tensor:
         """Q-net inputs 1-14: the observation normalised to O(1)."""
@@ -82,8 +93,9 @@ class Learner:
 
     def update(self, state: torch.Tensor, u_q: np.ndarray, reward: np.ndarray, next_max: torch.Tensor, terminal: bool, behaviour: int) -> torch.Tensor:
         """Steps 6-7 for every learning component; returns the TD errors."""
-        bootstrap = 0.0 if terminal else self.cfg.gamma
-        target = torch.as_tensor(reward, dtype=torch.float32) + bootstrap * next_max
+        target = torch.as_tensor(reward, dtype=torch.float32)
+        if not terminal:
+            target = target + self._gammas * next_max
         if self.cfg.cross_criticism:
             mask = torch.ones(self.objectives)
         else:

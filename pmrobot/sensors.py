@@ -138,11 +138,8 @@ def exposure_ahead(world: World, position: tuple[float, float], length_m: float,
     danger = world.of_kind("danger")
     if not danger:
         return 0.0
-    (x0, y0), (x1, y1) = position, world.target_position
-    piece = math.dist(position, world.target_position) / samples
-    total = 0.0
-    for i in range(samples):
-        t = (i + 0.5) / samples
-        p = (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
-        total += math.exp(-min(r.distance(p) for r in danger) / length_m)
-    return total * piece
+    start, target = np.asarray(position, dtype=float), np.asarray(world.target_position, dtype=float)
+    t = (np.arange(samples) + 0.5) / samples
+    points = start + t[:, None] * (target - start)  # (samples, 2)
+    d = np.min([region.distances(points) for region in danger], axis=0)
+    return float(np.exp(-d / length_m).sum() * math.dist(position, world.target_position) / samples)

@@ -68,6 +68,16 @@ class Region:
             return max(0.0, math.hypot(p[0] - cx, p[1] - cy) - radius)
         return geometry.distance_to_polygon(p, self.polygon)
 
+    def distances(self, points):
+        """`distance` for an (N, 2) array of points: an (N,) array."""
+        import numpy as np
+
+        points = np.asarray(points, dtype=float)
+        if self.circle is not None:
+            (cx, cy), radius = self.circle
+            return np.maximum(0.0, np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius)
+        return geometry.distances_to_polygon(points, self.polygon)
+
     def contains(self, p: Point) -> bool:
         return self.distance(p) == 0.0
 

@@ -105,3 +105,12 @@ def test_terminal_steps_do_not_bootstrap():
     da = a.update(state, u, np.zeros(3), big, True, 0)
     db = b.update(state, u, np.zeros(3), torch.zeros(3), False, 0)
     torch.testing.assert_close(da, db)
+
+
+def test_each_objective_bootstraps_with_its_own_discount():
+    a = _learner(gamma=0.8, gamma_energy=0.95)
+    assert LearnerConfig(gamma=0.8, gamma_energy=0.95).gammas() == (0.95, 0.8, 0.8)
+    state, u = torch.randn(14), np.array([0.0, 0.0])
+    q = a.net.q(state, a.action_inputs(u))
+    delta = a.update(state, u, np.zeros(3), torch.ones(3), False, 0)
+    torch.testing.assert_close(delta, torch.tensor([0.95, 0.8, 0.8]) - q)

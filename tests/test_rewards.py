@@ -128,3 +128,15 @@ def test_exposure_ahead_by_hand():
     expected = 2.0 + 2 * (1 - math.exp(-3.0))
     assert exposure_ahead(world, (1, 5), 1.0, samples=4000) == pytest.approx(expected, rel=1e-4)
     assert exposure_ahead(world, (1, 5), 1.0) == pytest.approx(expected, rel=0.02)
+
+
+def test_vectorised_region_distances_equal_the_scalar_ones():
+    import numpy as np
+
+    from pmrobot.world import load_world
+
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-1, 13, size=(500, 2))
+    for path in ("worlds/paper.yaml", "worlds/concave.yaml", "worlds/overlap.yaml"):
+        for region in load_world(path).regions:
+            np.testing.assert_allclose(region.distances(points), [region.distance(tuple(p)) for p in points], atol=1e-12)

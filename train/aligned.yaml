@@ -30,7 +30,9 @@ rewards:
   progress: terrain          # progress = decrease of the distance to the target with terrain
                              # surcharges (1/torque_scale per metre on the straight line); or straight
 learner:
-  gamma: 0.8            # per step: a horizon of about half a second (0.9 was worse on tuning seeds 100-101)
+  gamma: 0.9            # per step (energy and safe): a horizon of about 1 s, longer than the
+                        # speed's 0.67 s time constant, so that less torque is seen to mean less progress
+  gamma_hasty: 0.8      # hasty's own discount (0: gamma). Chosen on tuning seeds 100-102, not 0-4
   lr: 0.001             # SGD step on 0.5 TD^2
   grid_size: 5          # the max over U_q searches 5 x 5 candidate torque pairs
   hidden: 50            # paper: 50 sigmoid units per objective

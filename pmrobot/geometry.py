@@ -91,14 +91,6 @@ def distance_to_polygon(p: Point, polygon: Sequence[Point]) -> float:
     return min(distance_to_segment(p, polygon[i], polygon[(i + 1) % n]) for i in range(n))
 
 
-def regular_polygon(center: Point, radius: float, sides: int) -> list[Point]:
-    """Vertices of a regular polygon inscribed in a circle, counter-clockwise."""
-    return [
-        (center[0] + radius * math.cos(2 * math.pi * i / sides), center[1] + radius * math.sin(2 * math.pi * i / sides))
-        for i in range(sides)
-    ]
-
-
 def _segment_crossings(a: Point, b: Point, polygon: Sequence[Point]) -> list[float]:
     """Parameters t in (0, 1) where segment a->b crosses the polygon's edges."""
     out = []

@@ -87,16 +87,6 @@ class Region:
             return geometry.length_inside_circle(a, b, *self.circle)
         return geometry.length_inside_polygon(a, b, self.polygon)
 
-    def outline(self, segments: int = 64) -> tuple[Point, ...]:
-        """The polygon, or the circle as a `segments`-gon (for drawing)."""
-        if self.polygon is not None:
-            return self.polygon
-        (cx, cy), radius = self.circle
-        return tuple(
-            (cx + radius * math.cos(2 * math.pi * i / segments), cy + radius * math.sin(2 * math.pi * i / segments))
-            for i in range(segments)
-        )
-
 
 @dataclass(frozen=True)
 class World:

@@ -78,4 +78,4 @@ def test_plain_euler_pose_misses_the_tolerance(monkeypatch):
         4,
     )
     assert not result.passed
-    assert result.max_errors["x"] > 10 * TOLERANCES["x"]
+    assert result.max_errors["x"] > 10 * TOLERANCES["x"]  # about 6 cm (README)

@@ -263,7 +263,8 @@ def build_parser() -> argparse.ArgumentParser:
         "compare",
         help="tables over several runs (seeds, ablation)",
         description="Group runs by recipe and cross-criticism; print Markdown tables of the metrics "
-        "(mean ± std), the orderings held per seed, and trials until each behaviour beats the controller.",
+        "(mean ± std), the orderings held per seed, and the trials each behaviour takes to reach a threshold "
+        "(80 % of the way from the controller's return to the final level).",
     )
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train")
     p.add_argument("--json", action="store_true", help="print JSON instead of Markdown")

@@ -285,14 +285,7 @@ class _Loader(NodeReader):
 
     def polygon(self, node: yaml.Node, path: str) -> tuple[Point, ...]:
         items = self.sequence(node, path)
-        points = []
-        for i, item in enumerate(items):
-            try:
-                points.append(self.point(item, f"{path}[{i}]"))
-            except Invalid:
-                pass
-        if len(points) != len(items):
-            raise Invalid()
+        points = self.each(self.point, items, path)
         if len(points) < 3:
             raise self.fail(node, path, f"a polygon needs at least 3 vertices, got {len(points)}")
         for i in range(len(points)):

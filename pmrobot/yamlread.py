@@ -129,19 +129,24 @@ class NodeReader:
             raise self.fail(node, path, f"expected a list, got {describe(node)}")
         return node.value
 
+    def each(self, read, items: list[yaml.Node], path: str) -> list:
+        """`read` every item (all of them, so that every problem is reported); Invalid if any failed."""
+        values, failed = [], False
+        for i, item in enumerate(items):
+            try:
+                values.append(read(item, f"{path}[{i}]"))
+            except Invalid:
+                failed = True
+        if failed:
+            raise Invalid()
+        return values
+
     def point(self, node: yaml.Node, path: str) -> Point:
         items = self.sequence(node, path)
         if len(items) != 2:
             raise self.fail(node, path, f"expected a point [x, y], got a list of {len(items)}")
-        values = []
-        for i, item in enumerate(items):
-            try:
-                values.append(self.number(item, f"{path}[{i}]"))
-            except Invalid:
-                pass
-        if len(values) != 2:
-            raise Invalid()
-        return values[0], values[1]
+        x, y = self.each(self.number, items, path)
+        return x, y
 
     def optional(self, read, mapping: dict[str, yaml.Node], key: str, path: str, default=None):
         """Read mapping[key] with `read` if present; the default if absent or invalid."""

@@ -143,3 +143,25 @@ def test_resume_takes_no_new_configuration(tmp_path):
     assert proc.returncode == 1 and "give only --trials" in proc.stderr
     proc = run_cli("train", "--resume", str(tmp_path))
     assert proc.returncode == 1 and "Traceback" not in proc.stderr
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_config_keys = st.sampled_from(["seed", "trials", "env", "learner", "rewards", "controller", "dt", "gamma", "recipe", "lr", "grid_size", "walls", "x"])
+_config_values = st.recursive(
+    st.one_of(st.none(), st.booleans(), st.integers(-5, 5000), st.floats(allow_nan=True), st.sampled_from(["paper", "aligned", "1e-3", "terrain"])),
+    lambda inner: st.one_of(st.lists(inner, max_size=3), st.dictionaries(_config_keys, inner, max_size=5)),
+    max_leaves=20,
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.dictionaries(_config_keys, _config_values, max_size=6))
+def test_random_configs_never_crash_the_loader(doc):
+    import yaml
+
+    try:
+        parse_config(yaml.safe_dump(doc))
+    except ConfigError as exc:
+        assert exc.problems and all(str(p) for p in exc.problems)

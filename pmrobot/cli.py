@@ -81,7 +81,9 @@ def _cmd_validate_dynamics(args) -> int:
 
 
 def _progress_printer():
-    """A one-line progress bar on stderr (a line every 50 trials when stderr is not a terminal)."""
+    """A one-line progress bar on stderr (a line every 50 trials when stderr is not a terminal):
+    trials done, the behaviour running (* a random-action trial), each behaviour's own return over
+    its last 20 trials, trials per second and time left."""
     tty = sys.stderr.isatty()
     returns: dict[str, list[float]] = {}
 
@@ -93,14 +95,12 @@ def _progress_printer():
         del history[:-20]
         if not tty and count % 50 and count != total:
             return
-        width = 24
+        width = 20
         filled = int(width * count / total)
         eta = (total - count) / rate if rate > 0 else 0.0
-        running = " ".join(f"{name[0].upper()}{'*' if 'random' in name else ''} {sum(v) / len(v):+.1f}" for name, v in sorted(returns.items()))
-        line = (
-            f"[{'#' * filled}{'.' * (width - filled)}] trial {count}/{total} {episode.behaviour:<6}"
-            f"{' random' if episode.random else '       '} | own return (last 20) {running} | {rate:.1f} trials/s, {eta:.0f} s left"
-        )
+        running = " ".join(f"{name[0].upper()}{'*' if 'random' in name else ''} {sum(v) / len(v):+.0f}" for name, v in sorted(returns.items()))
+        name = episode.behaviour + ("*" if episode.random else "")
+        line = f"[{'#' * filled}{'.' * (width - filled)}] {count}/{total} {name:<7} | return {running} | {rate:.0f}/s, {eta:.0f} s left"
         print(("\r" + line) if tty else line, end="" if tty and count < total else "\n", file=sys.stderr, flush=True)
 
     return show

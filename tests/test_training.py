@@ -106,7 +106,7 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     run = tmp_path / "run"
     proc = run_cli("train", "worlds/paper.yaml", "--config", "train/paper.yaml", "--trials", "3", "--seed", "2", "--out", str(run))
     assert proc.returncode == 0, proc.stderr
-    assert "trial 3/3" in proc.stderr
+    assert "] 3/3 safe " in proc.stderr, proc.stderr  # the progress bar's last line
     proc = run_cli("evaluate", str(run), "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)

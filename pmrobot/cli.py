@@ -135,7 +135,7 @@ def _cmd_train(args) -> int:
     try:
         train(world_path, cfg, run_dir, resume=bool(args.resume), progress=None if args.quiet else _progress_printer())
     except KeyboardInterrupt:
-        print(f"\ninterrupted: the last checkpoint in {run_dir} is kept; continue with: pmrobot train --resume {run_dir}", file=sys.stderr)
+        print(f"\ninterrupted: every finished trial is checkpointed in {run_dir}; continue with: pmrobot train --resume {run_dir}", file=sys.stderr)
         return 130
     print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
     return 0
@@ -236,7 +236,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="train the vector Q-net on a world",
         description="Train the vector Q-net with cross-criticism (the dynamics cross-check runs first; "
         "training refuses to start if it fails). Writes a run folder: config.yaml, world.yaml, "
-        "metrics.csv, evals.csv, checkpoint.pt, model.pt. Ctrl-C keeps the last checkpoint.",
+        "metrics.csv, evals.csv, checkpoint.pt, model.pt. Ctrl-C stops at the end of the running trial, "
+        "checkpointed; --resume continues it.",
     )
     p.add_argument("world", nargs="?", metavar="WORLD", help="world YAML file (not with --resume)")
     p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: the built-in defaults, which are train/paper.yaml)")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import signal
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -170,6 +171,33 @@ def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, trials: list[d
     atomic_write(run_dir / "checkpoint.pt", lambda tmp: torch.save(state, tmp))
 
 
+class _StopAtTrialEnd:
+    """Ctrl-C during training asks to stop at the end of the running trial.
+
+    A KeyboardInterrupt raised where it falls could land inside pymunk's position or velocity
+    callback, where cffi swallows it after the step is half done. So SIGINT only sets a flag, and the
+    loop stops at a trial boundary, where the state is whole and can be checkpointed.
+    """
+
+    def __init__(self):
+        self.asked = False
+        self._previous = None
+
+    def __enter__(self):
+        try:
+            self._previous = signal.signal(signal.SIGINT, self._ask)
+        except ValueError:  # not the main thread: no signal handling, Ctrl-C is the caller's
+            self._previous = None
+        return self
+
+    def _ask(self, signum, frame) -> None:
+        self.asked = True
+
+    def __exit__(self, *exc) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 def save_model(path: Path, learner: Learner) -> None:
     atomic_write(path, lambda tmp: torch.save({"net": learner.net.parameters()}, tmp))
 
@@ -216,7 +244,7 @@ def train(
 ) -> Path:
     """Train into `run_dir` (new) or continue the run there (`resume`). Returns the run folder.
 
-    `stop_after` ends the session after that many trials (as an interruption would), for tests.
+    `stop_after` ends the session after that many trials, as Ctrl-C would (for tests).
     """
     run_dir = Path(run_dir)
     if resume:
@@ -251,19 +279,24 @@ def train(
             evals += [ep.row(0, with_random=False) for ep in evaluate_greedy(env, learner)[:-1]]
 
     began, done_here = time.perf_counter(), 0
-    for trial in range(start, cfg.trials):
-        if stop_after is not None and done_here >= stop_after:
-            return run_dir
-        behaviour, random = schedule(trial)
-        episode = run_episode(env, learner, behaviour, "learn", random=random)
-        trials.append(episode.row(trial + 1))
-        done_here += 1
-        count = trial + 1
-        if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
-            evals += [ep.row(count, with_random=False) for ep in evaluate_greedy(env, learner)[:-1]]
-        if count % cfg.checkpoint_every == 0 or count == cfg.trials:
-            _save_checkpoint(run_dir, count, learner, trials, evals)
-        if progress is not None:
-            progress(count, cfg.trials, episode, done_here / max(time.perf_counter() - began, 1e-9))
+    with _StopAtTrialEnd() as interrupt:
+        for trial in range(start, cfg.trials):
+            stopping = stop_after is not None and done_here >= stop_after
+            if interrupt.asked or stopping:  # Ctrl-C: keep every finished trial, then stop
+                _save_checkpoint(run_dir, trial, learner, trials, evals)
+                if stopping:
+                    return run_dir
+                raise KeyboardInterrupt
+            behaviour, random = schedule(trial)
+            episode = run_episode(env, learner, behaviour, "learn", random=random)
+            trials.append(episode.row(trial + 1))
+            done_here += 1
+            count = trial + 1
+            if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
+                evals += [ep.row(count, with_random=False) for ep in evaluate_greedy(env, learner)[:-1]]
+            if count % cfg.checkpoint_every == 0 or count == cfg.trials:
+                _save_checkpoint(run_dir, count, learner, trials, evals)
+            if progress is not None:
+                progress(count, cfg.trials, episode, done_here / max(time.perf_counter() - began, 1e-9))
     save_model(run_dir / "model.pt", learner)
     return run_dir

@@ -46,8 +46,8 @@ def test_run_folder_contents(tmp_path):
 
 def test_resume_equals_uninterrupted(tmp_path):
     whole = train(PAPER, TINY, tmp_path / "whole")
-    part = train(PAPER, TINY, tmp_path / "part", stop_after=5)  # stopped after trial 5: last checkpoint at 4
-    assert torch.load(part / "checkpoint.pt", weights_only=False)["trial"] == 4
+    part = train(PAPER, TINY, tmp_path / "part", stop_after=5)  # stopped after trial 5, between checkpoints
+    assert torch.load(part / "checkpoint.pt", weights_only=False)["trial"] == 5
     assert not (part / "model.pt").exists()
     train(None, None, part, resume=True)
     assert (whole / "metrics.csv").read_text() == (part / "metrics.csv").read_text()
@@ -165,3 +165,31 @@ def test_random_configs_never_crash_the_loader(doc):
         parse_config(yaml.safe_dump(doc))
     except ConfigError as exc:
         assert exc.problems and all(str(p) for p in exc.problems)
+
+
+def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
+    import signal
+    import time
+
+    config = tmp_path / "c.yaml"
+    config.write_text("trials: 400\ncheckpoint_every: 3\neval_every: 0\n")
+    run = tmp_path / "run"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pmrobot.cli", "train", "worlds/paper.yaml", "--config", str(config), "--out", str(run), "--quiet"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    deadline = time.time() + 60
+    while not (run / "checkpoint.pt").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "pmrobot train --resume" in err and "Traceback" not in err and "Exception ignored" not in err
+    state = torch.load(run / "checkpoint.pt", weights_only=False)
+    assert 0 < state["trial"] < 400, "stopped at the end of the running trial, which is kept"
+    assert len(read_csv(run / "metrics.csv")) == state["trial"], "the CSV matches the checkpoint"
+    assert not (run / "model.pt").exists()
+    proc = run_cli("train", "--resume", str(run), "--trials", str(state["trial"] + 3), "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert len(read_csv(run / "metrics.csv")) == state["trial"] + 3 and (run / "model.pt").exists()

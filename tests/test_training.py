@@ -193,3 +193,36 @@ def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
     proc = run_cli("train", "--resume", str(run), "--trials", str(state["trial"] + 3), "--quiet")
     assert proc.returncode == 0, proc.stderr
     assert len(read_csv(run / "metrics.csv")) == state["trial"] + 3 and (run / "model.pt").exists()
+
+
+REFERENCE_RUNS = {
+    # (steps, return_energy, return_hasty, return_safe, energy) of trials 1-6, seed 0, recorded with the
+    # code that made the README's tables. A change that moves them changes what training computes: it
+    # needs a reason, and the tables rerun (bash train/reproduce.sh).
+    "paper": [
+        (221, 387.234515, 719.809946, -7569.453399, 0.350675),
+        (200, 288.561205, 670.840189, -7271.777145, 0.412653),
+        (137, 182.031904, 609.740826, -4187.587429, 0.350252),
+        (160, 241.819561, 643.920322, -4890.351233, 0.342093),
+        (159, 236.830272, 640.047306, -5223.425456, 0.350305),
+        (164, 252.695379, 651.526786, -5094.543685, 0.341624),
+    ],
+    "aligned": [
+        (200, 54.112975, -1.467851, 128.509382, 0.346606),
+        (130, 56.263643, 68.863964, 124.911652, 0.342241),
+        (207, 55.279736, -8.735829, 127.240101, 0.343163),
+        (161, 50.240473, 37.087165, 125.029086, 0.354832),
+        (158, 55.844768, 40.730955, 125.836738, 0.342927),
+        (159, 56.480553, 39.19988, 124.908548, 0.340126),
+    ],
+}
+
+
+@pytest.mark.parametrize("recipe", sorted(REFERENCE_RUNS))
+def test_reference_run_is_unchanged(recipe, tmp_path):
+    cfg = dataclasses.replace(load_config(ROOT / "train" / f"{recipe}.yaml"), trials=6, eval_every=3)
+    rows = read_csv(train(PAPER, cfg, tmp_path / "run") / "metrics.csv")
+    got = [(int(r["steps"]), float(r["return_energy"]), float(r["return_hasty"]), float(r["return_safe"]), float(r["energy"])) for r in rows]
+    for trial, (g, want) in enumerate(zip(got, REFERENCE_RUNS[recipe]), start=1):
+        assert g[0] == want[0], f"trial {trial}: steps"
+        assert g[1:] == pytest.approx(want[1:], rel=1e-4, abs=1e-4), f"trial {trial}"

@@ -170,6 +170,17 @@ def _cmd_compare(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from .bench import bench, format_bench
+    from .config import TrainConfig, load_config
+
+    world = load_world(args.world)
+    cfg = load_config(args.config) if args.config else TrainConfig()
+    result = bench(world, cfg, repeats=args.repeats)
+    print(json.dumps(result, indent=2) if args.json else format_bench(result))
+    return 0
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -272,6 +283,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE.png", help="also draw the mean learning curves of each group")
     p.add_argument("--force", action="store_true", help="overwrite the --plot file if it exists")
     p.set_defaults(run=_cmd_compare)
+
+    p = sub.add_parser(
+        "bench",
+        help="measure step rates, pymunk to training",
+        description="Measure, in one run on one core, the bare pymunk step rate of the world's space, environment "
+        "steps/s under the potential field, training steps/s, the time of a trial and the projected time of a "
+        "full run, with the ratios between them (medians of repeats).",
+    )
+    p.add_argument("--world", default="worlds/paper.yaml", metavar="WORLD", help="world file (default: worlds/paper.yaml)")
+    p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: train/paper.yaml's)")
+    p.add_argument("--repeats", type=_positive_int, default=5, help="repeats of each measurement (default 5)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=_cmd_bench)
     return parser
 
 

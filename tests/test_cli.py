@@ -88,3 +88,12 @@ def test_bad_options_exit_1_with_one_line(args, fragment):
 def test_console_script_is_installed():
     proc = subprocess.run(["pmrobot", "--help"], capture_output=True, text=True)
     assert proc.returncode == 0 and "validate-dynamics" in proc.stdout
+
+
+def test_bench_json_reports_every_rate():
+    proc = run("bench", "--repeats", "1", "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "trial_s", "paper_recipe_projected_s"):
+        assert out[key] > 0, key
+    assert out["ratios"]["env_cost_over_bare_pymunk"] > 1, "an environment step costs more than its bare pymunk steps"

@@ -1,0 +1,113 @@
+"""`pmrobot bench`: what one step costs, from bare pymunk up to a training step, measured in one run.
+
+Each figure is the median of several repeats, and the ratios between them are reported too: on a
+noisy machine a ratio measured in one run holds better than any absolute rate.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+import pymunk
+import torch
+
+from .config import TrainConfig
+from .env import WorldEnv
+from .training import evaluate_greedy, make_learner, run_episode, schedule
+from .world import World
+
+
+def _median_rate(measure, repeats: int) -> float:
+    """Median over repeats of (count / seconds) from `measure() -> (count, seconds)`."""
+    return statistics.median(count / seconds for count, seconds in (measure() for _ in range(repeats)))
+
+
+def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6) -> dict:
+    """Measure pymunk, environment and training step rates and the time of a full run, single core."""
+    torch.set_num_threads(1)
+    env = WorldEnv(world, cfg.env)
+    sim = env.sim
+    h = cfg.env.dt / cfg.env.substeps
+
+    def bare_pymunk():
+        # The same space with pymunk's own integrators in place of the robot's wheel model.
+        body = sim.body
+        body.velocity_func, body.position_func = pymunk.Body.update_velocity, pymunk.Body.update_position
+        try:
+            sim.reset()
+            start = time.perf_counter()
+            for _ in range(steps * cfg.env.substeps):
+                sim.space.step(h)
+            return steps * cfg.env.substeps, time.perf_counter() - start
+        finally:
+            body.velocity_func, body.position_func = sim._update_velocity, sim._update_position
+            sim.reset()
+
+    def env_steps():
+        env.reset()
+        zero = np.zeros(2)
+        start = time.perf_counter()
+        for _ in range(steps):
+            _, _, terminated, truncated, _ = env.step(zero)
+            if terminated or truncated:
+                env.reset()
+        return steps, time.perf_counter() - start
+
+    learner = make_learner(cfg, env)
+    trial_times: list[float] = []
+
+    def train_steps():
+        count, start = 0, time.perf_counter()
+        for trial in range(trials):
+            behaviour, random = schedule(trial)
+            began = time.perf_counter()
+            count += run_episode(env, learner, behaviour, "learn", random=random).steps
+            trial_times.append(time.perf_counter() - began)
+        return count, time.perf_counter() - start
+
+    def evaluation():
+        start = time.perf_counter()
+        evaluate_greedy(env, learner)
+        return 1, time.perf_counter() - start  # evaluations per second
+
+    pymunk_rate = _median_rate(bare_pymunk, repeats)
+    env_rate = _median_rate(env_steps, repeats)
+    train_rate = _median_rate(train_steps, repeats)
+    eval_seconds = 1.0 / _median_rate(evaluation, repeats)
+    trial_seconds = statistics.median(trial_times)
+    evaluations = cfg.trials // cfg.eval_every + 1 if cfg.eval_every else 0
+    projected = trial_seconds * cfg.trials + eval_seconds * evaluations
+    control_step_pymunk_rate = pymunk_rate / cfg.env.substeps  # bare pymunk per control step
+    return {
+        "world": world.name,
+        "recipe": cfg.recipe,
+        "substeps": cfg.env.substeps,
+        "pymunk_steps_per_s": pymunk_rate,
+        "env_steps_per_s": env_rate,
+        "train_steps_per_s": train_rate,
+        "trial_s": trial_seconds,
+        "evaluation_s": eval_seconds,
+        "paper_recipe_projected_s": projected,
+        "ratios": {
+            "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
+            "train_cost_over_env": env_rate / train_rate,
+        },
+    }
+
+
+def format_bench(result: dict) -> str:
+    r = result["ratios"]
+    return "\n".join(
+        [
+            f"world {result['world']}, recipe {result['recipe']}, one core (medians of repeats)",
+            f"  bare pymunk space.step   {result['pymunk_steps_per_s']:>12,.0f} /s",
+            f"  environment step         {result['env_steps_per_s']:>12,.0f} /s   "
+            f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a control step)",
+            f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",
+            f"  one trial                {result['trial_s']:>12.3f} s",
+            f"  one greedy evaluation    {result['evaluation_s']:>12.3f} s",
+            f"  projected 1000-trial run {result['paper_recipe_projected_s']:>12.1f} s",
+        ]
+    )

@@ -1,7 +1,8 @@
-"""Plane geometry on plain tuples: what the world loader needs to validate polygons and circles.
+"""Plane geometry: what the world loader needs to validate polygons and circles, and the segment
+and distance queries the sensors use.
 
-Pure Python (no numpy, no pymunk) so that world loading stays light; the simulation hands the
-same shapes to pymunk for collisions and terrain queries.
+Plain tuples and pure Python, except `distances_to_polygon` (many points at once, numpy); no pymunk.
+The simulation hands the same shapes to pymunk for collisions and terrain queries.
 """
 
 from __future__ import annotations

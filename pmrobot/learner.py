@@ -64,6 +64,8 @@ class Learner:
         self._grid_inputs = self.action_inputs(self.grid)  # (candidates, 2)
         self.sigma_max = cfg.sigma_max_factor * bound
         self._gammas = torch.tensor(cfg.gammas()[:objectives], dtype=torch.float32)
+        # Which components learn in behaviour p's trials: all of them, or only p (the ablation).
+        self._masks = torch.ones(objectives, objectives) if cfg.cross_criticism else torch.eye(objectives)
 
     def state_inputs(self, observation: np.ndarray) -> torch.Tensor:
         """Q-net inputs 1-14: the observation normalised to O(1)."""
@@ -96,12 +98,7 @@ class Learner:
         target = torch.as_tensor(reward, dtype=torch.float32)
         if not terminal:
             target = target + self._gammas * next_max
-        if self.cfg.cross_criticism:
-            mask = torch.ones(self.objectives)
-        else:
-            mask = torch.zeros(self.objectives)
-            mask[behaviour] = 1.0
-        return self.net.td_update(state, self.action_inputs(u_q), target, self.cfg.lr, mask)
+        return self.net.td_update(state, self.action_inputs(u_q), target, self.cfg.lr, self._masks[behaviour])
 
     # -- checkpoints ------------------------------------------------------------------------
 

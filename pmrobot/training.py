@@ -242,7 +242,8 @@ def train(
     progress: ProgressFn | None = None,
     stop_after: int | None = None,
 ) -> Path:
-    """Train into `run_dir` (new) or continue the run there (`resume`). Returns the run folder.
+    """Train into `run_dir` (new; `cfg` None: the defaults) or continue the run there (`resume`;
+    `cfg` None: the run's own config). Returns the run folder.
 
     `stop_after` ends the session after that many trials, as Ctrl-C would (for tests).
     """
@@ -254,6 +255,7 @@ def train(
         cfg = saved if cfg is None else cfg
         world = load_world(run_dir / "world.yaml")
     else:
+        cfg = cfg or TrainConfig()
         if run_dir.exists() and any(run_dir.iterdir()):
             raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
         world = load_world(world_path)

@@ -65,7 +65,7 @@ def _cmd_validate_dynamics(args) -> int:
     world = load_world(args.world) if args.world else None
     if args.plot:
         check_writable(args.plot, args.force)
-    results = validate_dynamics(world, dt=args.dt, substeps=args.substeps)
+    results = validate_dynamics(world, dt=args.dt, substeps=args.substeps, adaptive=not args.fixed_substeps)
     summary = report(results)
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -239,7 +239,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE.png", help="also draw both trajectories of every scenario")
     p.add_argument("--force", action="store_true", help="overwrite the --plot file if it exists")
     p.add_argument("--dt", type=_positive_float, default=0.1, help="control step [s] (default 0.1, the trainer's)")
-    p.add_argument("--substeps", type=_positive_int, default=4, help="pymunk steps per control step (default 4)")
+    p.add_argument("--substeps", type=_positive_int, default=4, help="pymunk steps per control step near solids (default 4)")
+    p.add_argument("--fixed-substeps", action="store_true", help="always --substeps pymunk steps, also far from solids")
     p.set_defaults(run=_cmd_validate_dynamics)
 
     p = sub.add_parser(

@@ -95,8 +95,8 @@ def torque_profiles(steps: int, dt: float) -> dict[str, np.ndarray]:
     }
 
 
-def run_scenario(name: str, world: World, torques: np.ndarray, dt: float, substeps: int) -> ScenarioResult:
-    sim = Simulation(world, dt=dt, substeps=substeps)
+def run_scenario(name: str, world: World, torques: np.ndarray, dt: float, substeps: int, adaptive: bool = True) -> ScenarioResult:
+    sim = Simulation(world, dt=dt, substeps=substeps, adaptive=adaptive)
     ref = ReferenceModel(world.robot, dt)
     simulated = np.empty((len(torques) + 1, 5))
     reference = np.empty_like(simulated)
@@ -114,7 +114,7 @@ def run_scenario(name: str, world: World, torques: np.ndarray, dt: float, subste
     return ScenarioResult(name, max_errors, dict(TOLERANCES), passed, simulated, reference, terrain_steps, split_steps)
 
 
-def validate_dynamics(world: World | None = None, dt: float = 0.1, substeps: int = 4) -> list[ScenarioResult]:
+def validate_dynamics(world: World | None = None, dt: float = 0.1, substeps: int = 4, adaptive: bool = True) -> list[ScenarioResult]:
     """Run every scenario; with a world, its robot parameters and its terrain are the ones checked."""
     robot = world.robot if world is not None else RobotParams()
     steps = int(round(DURATION_S / dt))
@@ -123,15 +123,15 @@ def validate_dynamics(world: World | None = None, dt: float = 0.1, substeps: int
     for scale in (1.0, 0.8, 0.2):
         ground = _open_world(robot, scale)
         for profile, torques in profiles.items():
-            results.append(run_scenario(f"{profile}@{scale:g}", ground, torques, dt, substeps))
+            results.append(run_scenario(f"{profile}@{scale:g}", ground, torques, dt, substeps, adaptive))
     # A weave: the wheels cross each boundary at different moments.
     t = np.arange(steps) * dt
     weave = np.stack([0.008 + 0.001 * np.sin(0.4 * t), 0.008 - 0.001 * np.sin(0.4 * t)], axis=1)
-    results.append(run_scenario("boundaries", _stripes_world(robot), weave, dt, substeps))
+    results.append(run_scenario("boundaries", _stripes_world(robot), weave, dt, substeps, adaptive))
     if world is not None:
         # Along the start heading (towards the target in most worlds), swaying a little.
         sway = np.stack([0.008 + 2e-4 * np.sin(0.6 * t), 0.008 - 2e-4 * np.sin(0.6 * t)], axis=1)
-        results.append(run_scenario(f"terrain:{world.name}", _terrain_only(world), sway, dt, substeps))
+        results.append(run_scenario(f"terrain:{world.name}", _terrain_only(world), sway, dt, substeps, adaptive))
     return results
 
 

@@ -24,7 +24,10 @@ class EnvConfig:
     dt: float = 0.1
     """control step [s]: the torques are held this long"""
     substeps: int = 4
-    """pymunk steps per control step"""
+    """pymunk steps per control step when a contact is possible"""
+    adaptive_substeps: bool = True
+    """one pymunk step per control step when no solid is within reach (the wheel model is exact for
+    any step; substeps only matter for contacts); false: always `substeps`"""
     time_limit_s: float = 40.0
     """an episode is truncated after this much simulated time"""
     qnet_torque_bound: float = 0.004
@@ -104,7 +107,7 @@ class WorldEnv(gym.Env):
         config = config or EnvConfig()
         config = dataclasses.replace(config, **overrides) if overrides else config
         self.config = cfg = dataclasses.replace(config, rewards=resolve_reward_units(config, self.world))
-        self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps)
+        self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
         b = cfg.qnet_torque_bound
         self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
         low, high = observation_bounds(self.world)

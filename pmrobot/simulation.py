@@ -9,9 +9,13 @@ Accuracy: explicit force integration is first order and drifts from the state-sp
 centimetres over seconds. So the body's `velocity_func` applies the wheel forces averaged exactly
 over each substep (the mean of the exponential approach of `v` and `phidot` to their steady state),
 and its `position_func` corrects pymunk's Euler step of the pose by the exact displacement along the
-heading inside the substep (3-point Gauss-Legendre). Both keep pymunk's own position update, so the
+heading inside the substep (Gauss-Legendre). Both keep pymunk's own position update, so the
 contact solver's penetration correction (`v_bias`) still acts. The terrain under each wheel is
 sampled once per control step, at its start.
+
+Substeps: the wheel model is exact whatever the step length, so substeps only matter for contacts.
+With `adaptive` (the default) a control step is one pymunk step when no solid shape lies within
+the distance the robot can travel in it (plus `CONTACT_MARGIN`), and `substeps` steps otherwise.
 """
 
 from __future__ import annotations
@@ -32,8 +36,15 @@ WALL_THICKNESS = 1.0
 ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY = 1, 2, 4, 8
 ROBOT_TYPE, SOLID_TYPE = 1, 2
 
-_GL_NODES = (0.5 - math.sqrt(15) / 10, 0.5, 0.5 + math.sqrt(15) / 10)
-_GL_WEIGHTS = (5 / 18, 8 / 18, 5 / 18)
+CONTACT_MARGIN = 0.01
+"""[m] added to the distance the robot can travel in a control step when deciding whether a contact
+is possible (see `Simulation.step`)"""
+
+
+def _gauss_legendre(n: int) -> tuple[tuple[float, float], ...]:
+    """(node, weight) pairs of n-point Gauss-Legendre on [0, 1]."""
+    nodes, weights = np.polynomial.legendre.leggauss(n)
+    return tuple((float(x + 1) / 2, float(w) / 2) for x, w in zip(nodes, weights))
 
 
 def convex_pieces(polygon: tuple[tuple[float, float], ...]) -> list[list[tuple[float, float]]]:
@@ -61,33 +72,37 @@ class Simulation:
     simulation; see `state`, `position`, `heading`, `speed`, `yaw_rate`, `wheel_scales`.
     """
 
-    def __init__(self, world: World, dt: float = 0.1, substeps: int = 4):
+    def __init__(self, world: World, dt: float = 0.1, substeps: int = 4, adaptive: bool = True):
         if dt <= 0 or substeps < 1:
             raise ValueError("dt must be positive and substeps at least 1")
         self.world = world
         self.dt = dt
         self.substeps = substeps
+        self.adaptive = adaptive
         p = world.robot
         self.mass = p.mass + 2 * p.wheel_inertia / p.wheel_radius**2
         self.moment = p.inertia + 2 * p.wheel_inertia * p.half_track**2 / p.wheel_radius**2
         self._half_track = p.half_track
         self._force_per_torque = p.drive_gain / p.wheel_radius  # N per unit torque input
         self._damping = p.wheel_friction / p.wheel_radius**2  # N per m/s of wheel ground speed
-        h = dt / substeps
-        self._h = h
-        a = 2 * self._damping / self.mass  # 1/s, speed's rate of approach to steady state
-        b = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
-        self._ea, self._eb = math.exp(-a * h), math.exp(-b * h)
-        self._mean_a = (1 - self._ea) / (a * h)  # mean over a substep of exp(-a t), / 1
-        self._mean_b = (1 - self._eb) / (b * h)
-        self._phi_b = (1 - self._eb) / b  # integral over a substep of exp(-b t)
-        self._nodes = tuple(
-            (weight * h, t * h, math.exp(-a * t * h), (1 - math.exp(-b * t * h)) / b) for t, weight in zip(_GL_NODES, _GL_WEIGHTS)
-        )
+        self._a = 2 * self._damping / self.mass  # 1/s, speed's rate of approach to steady state
+        self._b = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
+        self._substep = self._step_constants(dt / substeps, 3)
+        self._whole_step = self._step_constants(dt, 5)  # one pymunk step per control step
         self._build_space()
         self.reset()
 
     # -- construction -------------------------------------------------------------------------
+
+    def _step_constants(self, h: float, nodes: int) -> tuple:
+        """What the wheel callbacks need for a pymunk step of h seconds."""
+        a, b = self._a, self._b
+        ea, eb = math.exp(-a * h), math.exp(-b * h)
+        quadrature = tuple(
+            (weight * h, t * h, math.exp(-a * t * h), (1 - math.exp(-b * t * h)) / b) for t, weight in _gauss_legendre(nodes)
+        )
+        # step, mean over it of exp(-a t) and exp(-b t), integral of exp(-b t), quadrature
+        return h, (1 - ea) / (a * h), (1 - eb) / (b * h), (1 - eb) / b, quadrature
 
     def _build_space(self) -> None:
         space = pymunk.Space()
@@ -97,6 +112,7 @@ class Simulation:
         solid = pymunk.ShapeFilter(categories=SOLID_CATEGORY)
         terrain = pymunk.ShapeFilter(categories=TERRAIN_CATEGORY, mask=QUERY_CATEGORY)
         self._terrain_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=TERRAIN_CATEGORY)
+        self._solid_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=SOLID_CATEGORY)
 
         (x0, y0), (x1, y1) = self.world.bounds
         t = WALL_THICKNESS
@@ -160,21 +176,23 @@ class Simulation:
         pymunk.Body.update_position(body, h)  # Euler, with the contact solver's bias velocity
         # Exact displacement along the heading within the substep, minus what Euler already moved.
         v_ss, w_ss = self._v_ss, self._w_ss
+        _, _, _, phi_b, quadrature = self._constants
         dx = dy = 0.0
-        for weight, t, ea, eb in self._nodes:
+        for weight, t, ea, eb in quadrature:
             speed = v_ss + (v - v_ss) * ea
             angle = phi + w_ss * t + (w - w_ss) * eb
             dx += weight * speed * math.cos(angle)
             dy += weight * speed * math.sin(angle)
         x, y = body.position
         body.position = (x + dx - v * c * h, y + dy - v * s * h)
-        body.angle = body.angle + w_ss * h + (w - w_ss) * self._phi_b - w * h
+        body.angle = body.angle + w_ss * h + (w - w_ss) * phi_b - w * h
 
     def _update_velocity(self, body: pymunk.Body, gravity, damping: float, h: float) -> None:
         v, w = self._v0, self._w0
+        _, mean_a, mean_b, _, _ = self._constants
         # Wheel ground speeds averaged over the substep make the averaged wheel forces exact.
-        v_mean = self._v_ss + (v - self._v_ss) * self._mean_a
-        w_mean = self._w_ss + (w - self._w_ss) * self._mean_b
+        v_mean = self._v_ss + (v - self._v_ss) * mean_a
+        w_mean = self._w_ss + (w - self._w_ss) * mean_b
         l = self._half_track
         f_right = self._drive_right - self._damping * (v_mean + l * w_mean)
         f_left = self._drive_left - self._damping * (v_mean - l * w_mean)
@@ -216,10 +234,26 @@ class Simulation:
         turn = self._half_track * (self._drive_right - self._drive_left)
         self._v_ss = drive / (2 * self._damping)
         self._w_ss = turn / (2 * self._damping * self._half_track**2)
-        for _ in range(self.substeps):
-            self.space.step(self._h)
+        if self.adaptive and not self._contact_possible():
+            self._constants = self._whole_step
+            self.space.step(self.dt)
+        else:
+            self._constants = self._substep
+            for _ in range(self.substeps):
+                self.space.step(self._substep[0])
         self.time += self.dt
         return s_r, s_l
+
+    def _contact_possible(self) -> bool:
+        """Whether a solid shape lies within reach of the robot's footprint during this step.
+
+        The speed moves monotonically from its present value towards its steady state, so the
+        robot travels at most dt x the larger of the two; the footprint is a circle, so turning
+        does not matter.
+        """
+        vx, vy = self.body.velocity
+        reach = self.dt * max(math.hypot(vx, vy), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
+        return self.space.point_query_nearest(self.body.position, reach, self._solid_query) is not None
 
     @property
     def position(self) -> tuple[float, float]:

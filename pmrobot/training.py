@@ -227,7 +227,7 @@ def check_dynamics(world: World, cfg: TrainConfig) -> None:
     """Refuse to train if pymunk and the paper's model disagree on this world's robot and terrain."""
     from .crosscheck import format_table, validate_dynamics
 
-    results = validate_dynamics(world, dt=cfg.env.dt, substeps=cfg.env.substeps)
+    results = validate_dynamics(world, dt=cfg.env.dt, substeps=cfg.env.substeps, adaptive=cfg.env.adaptive_substeps)
     if not all(r.passed for r in results):
         raise TrainingRefused(
             "the dynamics cross-check failed, so training would not learn the paper's robot:\n" + format_table(results)

@@ -149,3 +149,24 @@ def test_same_inputs_same_trajectory():
         return sim.state()
 
     np.testing.assert_array_equal(run(), run())
+
+
+@pytest.mark.parametrize("speed", [1.0, 4.0])
+def test_adaptive_substeps_equal_fixed_substeps(speed):
+    """One pymunk step far from solids, `substeps` near them: the same trajectory as always
+    substepping, through free driving, terrain and a contact with the plank."""
+    u = speed / steady_speed(RobotParams(), 1.0, 1.0)[0]
+    rng = np.random.default_rng(5)
+    torques = u * (1 + rng.uniform(-0.3, 0.3, size=(80, 2)))
+    states, steps = [], []
+    for adaptive in (True, False):
+        sim = Simulation(load_world_text(WALL), adaptive=adaptive)
+        sim.reset(position=(14.0, 2.0), heading=0.05, speed=speed)
+        counted = []
+        original = sim.space.step
+        sim.space.step = lambda h, original=original, counted=counted: (counted.append(h), original(h))
+        states.append(np.array([(sim.step(*tq), sim.state())[1] for tq in torques]))
+        steps.append(len(counted))
+        assert sim.collisions >= 1
+    np.testing.assert_allclose(states[0], states[1], rtol=0, atol=1e-9)
+    assert steps[0] < steps[1] == 4 * len(torques), "far from the plank a control step is one pymunk step"

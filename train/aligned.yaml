@@ -9,7 +9,8 @@ eval_every: 30          # greedy rollouts of all behaviours every 30 trials (lea
 checkpoint_every: 50
 env:
   dt: 0.1               # control step [s]
-  substeps: 4           # pymunk steps per control step
+  substeps: 4           # pymunk steps per control step when a contact is possible
+  adaptive_substeps: true  # one pymunk step when no solid is within reach
   time_limit_s: 40.0    # a trial is truncated after this much simulated time
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
 controller:             # the potential field u_c (pmrobot/controller.py)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from .qnet import VectorQNet
+from .qnet import INPUTS, STATE_INPUTS, VectorQNet
 
 
 @dataclass(frozen=True)
@@ -48,63 +48,87 @@ class LearnerConfig:
 
 
 class Learner:
-    """The vector Q-net, its action grid, and the update and exploration rules."""
+    """The vector Q-nets of one or more seeds (a leading seed axis), their action grid, and the
+    update and exploration rules. Each seed has its own weights and random stream: a seed's
+    results do not depend on which other seeds share the learner."""
 
-    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seed: int):
+    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,)):
         self.cfg = cfg
         self.bound = bound
         self.objectives = objectives
-        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, seed)
-        self.rng = np.random.default_rng(seed)
-        self._offset = torch.as_tensor(input_offset, dtype=torch.float32)
-        self._scale = torch.as_tensor(input_scale, dtype=torch.float32)
+        self.seeds = tuple(seeds)
+        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds)
+        self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
+        self._offset = np.asarray(input_offset, dtype=np.float32)
+        self._scale = np.asarray(input_scale, dtype=np.float32)
         levels = np.linspace(-bound, bound, cfg.grid_size)
         u_r, u_l = np.meshgrid(levels, levels, indexing="ij")
         self.grid = np.stack([u_r.ravel(), u_l.ravel()], axis=1)  # (candidates, 2) as [u_qr, u_ql]
-        self._grid_inputs = self.action_inputs(self.grid)  # (candidates, 2)
+        # Input columns of the batched forward pass: 0 is a transition's (s, a); 1..C are s' with each
+        # candidate of the grid (rows 14-15 hold the grid for good); the rest pad (see VectorQNet.columns).
+        candidates = len(self.grid)
+        self._inputs = np.zeros((len(self.seeds), INPUTS, self.net.columns(1 + candidates)), dtype=np.float32)
+        self._inputs[:, STATE_INPUTS:, 1 : 1 + candidates] = self.action_inputs(self.grid).T
+        self._candidates = slice(1, 1 + candidates)
         self.sigma_max = cfg.sigma_max_factor * bound
-        self._gammas = torch.tensor(cfg.gammas()[:objectives], dtype=torch.float32)
+        self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
         # Which components learn in behaviour p's trials: all of them, or only p (the ablation).
-        self._masks = torch.ones(objectives, objectives) if cfg.cross_criticism else torch.eye(objectives)
+        self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
 
-    def state_inputs(self, observation: np.ndarray) -> torch.Tensor:
-        """Q-net inputs 1-14: the observation normalised to O(1)."""
-        return (torch.as_tensor(observation, dtype=torch.float32) - self._offset) / self._scale
+    def state_inputs(self, observations: np.ndarray) -> np.ndarray:
+        """Q-net inputs 1-14 per seed: the observations (seeds, 14) normalised to O(1), float32."""
+        return (np.asarray(observations, dtype=np.float32) - self._offset) / self._scale
 
-    def action_inputs(self, u_q: np.ndarray) -> torch.Tensor:
-        """Q-net inputs 15-16 in the paper's order (left, right), over the bound: [-1, 1]."""
+    def action_inputs(self, u_q: np.ndarray) -> np.ndarray:
+        """Q-net inputs 15-16 in the paper's order (left, right), over the bound: [-1, 1], float32."""
         u_q = np.asarray(u_q, dtype=np.float32)
-        return torch.as_tensor(u_q[..., ::-1].copy() / self.bound)
+        return u_q[..., ::-1] / self.bound
 
-    def q_grid(self, state: torch.Tensor) -> torch.Tensor:
-        """(objectives, candidates) Q values over the action grid."""
-        return self.net.q_grid(self.net.state_part(state), self._grid_inputs)
+    def q_grid(self, states: np.ndarray) -> np.ndarray:
+        """(seeds, objectives, candidates) Q values over the action grid at states (seeds, 14)."""
+        self._inputs[:, :STATE_INPUTS, self._candidates] = states[:, :, None]
+        _, q = self.net.forward(torch.from_numpy(self._inputs))
+        return q.numpy()[:, :, self._candidates]
 
-    def greedy(self, q_grid: torch.Tensor, behaviour: int) -> np.ndarray:
-        """Behaviour's argmax torque pair on the grid (first of ties)."""
-        return self.grid[int(torch.argmax(q_grid[behaviour]))]
+    def greedy(self, q_grid: np.ndarray, behaviour: int) -> np.ndarray:
+        """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
+        return self.grid[int(np.argmax(q_grid[behaviour]))]
 
-    def explore(self, u_opt: np.ndarray, reward: float) -> np.ndarray:
-        """Step 8: u_opt + N(0, sigma_max / (1 + e^r)), clipped to the box."""
+    def explore(self, u_opt: np.ndarray, reward: float, seed: int = 0) -> np.ndarray:
+        """Step 8: u_opt + N(0, sigma_max / (1 + e^r)), clipped to the box (`seed`: index into the seeds)."""
         sigma = self.sigma_max / (1.0 + math.exp(min(reward, 50.0)))
-        return np.clip(u_opt + self.rng.normal(0.0, sigma, size=2), -self.bound, self.bound)
+        return np.clip(u_opt + self.rngs[seed].normal(0.0, sigma, size=2), -self.bound, self.bound)
 
-    def random_action(self) -> np.ndarray:
+    def random_action(self, seed: int = 0) -> np.ndarray:
         """A random-behaviour trial's torque: uniform over the box."""
-        return self.rng.uniform(-self.bound, self.bound, size=2)
+        return self.rngs[seed].uniform(-self.bound, self.bound, size=2)
 
-    def update(self, state: torch.Tensor, u_q: np.ndarray, reward: np.ndarray, next_max: torch.Tensor, terminal: bool, behaviour: int) -> torch.Tensor:
-        """Steps 6-7 for every learning component; returns the TD errors."""
-        target = torch.as_tensor(reward, dtype=torch.float32)
-        if not terminal:
-            target = target + self._gammas * next_max
-        return self.net.td_update(state, self.action_inputs(u_q), target, self.cfg.lr, self._masks[behaviour])
+    def step(self, states: np.ndarray, u_q: np.ndarray, rewards: np.ndarray, next_states: np.ndarray, terminal: np.ndarray, mask: np.ndarray) -> np.ndarray:
+        """Steps 6-7 for every seed's last transition (s, u_q, r, s') and every component where `mask`
+        (seeds, objectives) is 1; the target bootstraps from max_a Q_k(s', a) unless `terminal`.
+
+        One forward pass gives Q(s, u_q) and the grid at s'; returns the grid Q at s' (seeds,
+        objectives, candidates), as it was before the update.
+        """
+        transition = np.concatenate([states, self.action_inputs(u_q)], axis=1)  # (seeds, 16)
+        self._inputs[:, :, 0] = transition
+        self._inputs[:, :STATE_INPUTS, self._candidates] = next_states[:, :, None]
+        hidden, q = self.net.forward(torch.from_numpy(self._inputs))
+        q = q.numpy()
+        q_next = q[:, :, self._candidates]
+        if mask.any():
+            bootstrapped = rewards + self._gammas * q_next.max(axis=2)
+            targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
+            step = (self.cfg.lr * (targets - q[:, :, 0]) * mask).astype(np.float32)
+            self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
+        return q_next
 
     # -- checkpoints ------------------------------------------------------------------------
 
-    def state_dict(self) -> dict:
-        return {"net": {k: v.clone() for k, v in self.net.parameters().items()}, "rng": self.rng.bit_generator.state}
+    def state_dict(self, seed: int = 0) -> dict:
+        """One seed's weights and random stream (`seed`: index into the seeds)."""
+        return {"net": self.net.parameters(seed), "rng": self.rngs[seed].bit_generator.state}
 
-    def load_state_dict(self, state: dict) -> None:
-        self.net.load_parameters(state["net"])
-        self.rng.bit_generator.state = state["rng"]
+    def load_state_dict(self, state: dict, seed: int = 0) -> None:
+        self.net.load_parameters(state["net"], seed)
+        self.rngs[seed].bit_generator.state = state["rng"]

@@ -9,6 +9,7 @@ and atomic checkpoints along the way.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import math
 import signal
@@ -71,64 +72,141 @@ class Episode:
         return out
 
 
-def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:
-    """One trial. mode 'learn': Steps 1-8 with exploration; 'greedy': the behaviour's argmax, no
-    noise, no learning; 'controller': the potential field alone (u_q = 0)."""
-    name = OBJECTIVES[behaviour] if behaviour is not None else "potential_field"
-    ep = Episode(name, random)
-    obs, info = env.reset()
-    ep.min_danger_distance_m = info["danger_distance"]
-    track = {"t": [0.0], "x": [float(obs[8])], "y": [float(obs[9])], "u_r": [], "u_l": [], "u_cr": [], "u_cl": []} if record else None
-    position = (float(obs[8]), float(obs[9]))
-    dt = env.config.dt
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """What to run: behaviour index (None: the potential field alone) and mode — 'learn': Steps 1-8
+    with exploration (`random`: uniform random torques instead); 'greedy': the behaviour's argmax,
+    no noise, no learning; 'controller': the potential field alone (u_q = 0)."""
 
-    def choose(q_grid, reward: float) -> np.ndarray:
-        if mode == "controller":
-            return np.zeros(2)
-        if random:
-            return learner.random_action()
-        u_opt = learner.greedy(q_grid, behaviour)
-        return learner.explore(u_opt, reward) if mode == "learn" else u_opt
+    behaviour: int | None
+    mode: str
+    random: bool = False
+    record: bool = False
 
-    state = learner.state_inputs(obs) if learner is not None else None
-    q = learner.q_grid(state) if learner is not None and not random else None
-    u_q = choose(q, 0.0)
-    while True:
-        obs, reward, terminated, truncated, info = env.step(u_q)
+
+class _Rollout:
+    """One seed's running episode: its spec, the Episode being filled, and the last observation."""
+
+    def __init__(self, env: WorldEnv, spec: EpisodeSpec):
+        self.env, self.spec = env, spec
+        self.episode = Episode(OBJECTIVES[spec.behaviour] if spec.behaviour is not None else "potential_field", spec.random)
+        self.obs, info = env.reset()
+        self.episode.min_danger_distance_m = info["danger_distance"]
+        self.position = (float(self.obs[8]), float(self.obs[9]))
+        self.track = {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "u_r": [], "u_l": [], "u_cr": [], "u_cl": []} if spec.record else None
+
+    def add(self, obs: np.ndarray, reward: np.ndarray, info: dict) -> None:
+        ep = self.episode
         ep.steps += 1
         ep.returns += reward
         ep.energy += info["energy"]
-        ep.danger_time_s += dt if info["danger_distance"] == 0.0 else 0.0
+        ep.danger_time_s += self.env.config.dt if info["danger_distance"] == 0.0 else 0.0
         ep.min_danger_distance_m = min(ep.min_danger_distance_m, info["danger_distance"])
-        new_position = (float(obs[8]), float(obs[9]))
-        ep.path_length_m += math.dist(position, new_position)
-        position = new_position
-        if record:
+        position = (float(obs[8]), float(obs[9]))
+        ep.path_length_m += math.dist(self.position, position)
+        self.position, self.obs = position, obs
+        if self.track is not None:
+            track = self.track
             track["t"].append(info["time_s"])
-            track["x"].append(new_position[0])
-            track["y"].append(new_position[1])
+            track["x"].append(position[0])
+            track["y"].append(position[1])
             for key, value in zip(("u_r", "u_l", "u_cr", "u_cl"), (*info["u"], *info["u_c"])):
                 track[key].append(value)
-        next_state = next_q = None
-        if learner is not None:
-            next_state = learner.state_inputs(obs)
-            next_q = learner.q_grid(next_state)
-            if mode == "learn":
-                learner.update(state, u_q, reward, next_q.max(dim=1).values, terminated, behaviour)
-        if terminated or truncated:
-            break
-        u_q = choose(next_q, float(reward[behaviour]) if behaviour is not None else 0.0)
-        state = next_state
-    ep.reached = bool(terminated)
-    ep.time_s = info["time_s"]
-    ep.collisions = info["collisions"]
-    ep.trajectory = {k: np.asarray(v) for k, v in track.items()} if record else None
-    return ep
+
+    def finish(self, terminated: bool, info: dict) -> Episode:
+        ep = self.episode
+        ep.reached = bool(terminated)
+        ep.time_s = info["time_s"]
+        ep.collisions = info["collisions"]
+        ep.trajectory = {k: np.asarray(v) for k, v in self.track.items()} if self.track is not None else None
+        return ep
 
 
-def make_learner(cfg: TrainConfig, env: WorldEnv) -> Learner:
+def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) -> None:
+    """Run seeds side by side: seed i steps `envs[i]` and learns in the learner's seed i.
+
+    `programs[i]` is a generator that yields the EpisodeSpec to run next and is sent each finished
+    Episode; a seed stops when its program ends. All seeds' Q-nets are evaluated and updated in one
+    batched step; each seed's computation is the one it would do alone.
+    """
+    seeds = len(envs)
+    rollouts: list[_Rollout | None] = [None] * seeds
+    u_q = np.zeros((seeds, 2))
+    obs = np.zeros((seeds, envs[0].observation_space.shape[0]), dtype=np.float32)
+
+    def choose(i: int, q: np.ndarray | None, reward: float) -> np.ndarray:
+        spec = rollouts[i].spec
+        if spec.mode == "controller":
+            return np.zeros(2)
+        if spec.random:
+            return learner.random_action(i)
+        u_opt = learner.greedy(q[i], spec.behaviour)
+        return learner.explore(u_opt, reward, i) if spec.mode == "learn" else u_opt
+
+    def start(i: int, result: Episode | None) -> bool:
+        """Begin seed i's next episode; False when its program has ended."""
+        try:
+            spec = next(programs[i]) if result is None else programs[i].send(result)
+        except StopIteration:
+            rollouts[i] = None
+            return False
+        rollouts[i] = _Rollout(envs[i], spec)
+        obs[i] = rollouts[i].obs
+        return True
+
+    def first_actions(started: list[int]) -> None:
+        q = learner.q_grid(learner.state_inputs(obs)) if learner is not None else None
+        for i in started:
+            u_q[i] = choose(i, q, 0.0)
+
+    first_actions([i for i in range(seeds) if start(i, None)])
+    mask = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
+    rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
+    while any(r is not None for r in rollouts):
+        states = learner.state_inputs(obs) if learner is not None else None
+        terminal = np.zeros(seeds, dtype=bool)
+        ended: dict[int, dict] = {}
+        mask[:] = 0.0
+        for i, rollout in enumerate(rollouts):
+            if rollout is None:
+                continue
+            o, reward, terminated, truncated, info = rollout.env.step(u_q[i])
+            rollout.add(o, reward, info)
+            obs[i], rewards[i], terminal[i] = o, reward, terminated
+            if rollout.spec.mode == "learn":
+                mask[i] = learner.masks[rollout.spec.behaviour]
+            if terminated or truncated:
+                ended[i] = info
+        q_next = learner.step(states, u_q, rewards, learner.state_inputs(obs), terminal, mask) if learner is not None else None
+        started = []
+        for i, rollout in enumerate(rollouts):
+            if rollout is None:
+                continue
+            if i in ended:
+                if start(i, rollout.finish(bool(terminal[i]), ended[i])):
+                    started.append(i)
+            else:
+                behaviour = rollout.spec.behaviour
+                u_q[i] = choose(i, q_next, float(rewards[i, behaviour]) if behaviour is not None else 0.0)
+        if started:
+            first_actions(started)  # with the weights after this step's update
+
+
+def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:
+    """One trial of one seed (see EpisodeSpec for the modes)."""
+    done: list[Episode] = []
+
+    def program():
+        done.append((yield EpisodeSpec(behaviour, mode, random, record)))
+
+    run_programs([env], learner, [program()])
+    return done[0]
+
+
+def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> Learner:
+    """The learner of `cfg` (its seed, or each of `seeds` side by side)."""
     offset, scale = input_scale(env.world)
-    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), cfg.seed)
+    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,))
 
 
 def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> list[Episode]:
@@ -164,10 +242,10 @@ def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -
     return candidate
 
 
-def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, trials: list[dict], evals: list[dict]) -> None:
+def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, index: int, trials: list[dict], evals: list[dict]) -> None:
     atomic_write_text(run_dir / "metrics.csv", _csv_text(trials, TRIAL_FIELDS))
     atomic_write_text(run_dir / "evals.csv", _csv_text(evals, EVAL_FIELDS))
-    state = {"trial": trial, "learner": learner.state_dict(), "trials": trials, "evals": evals}
+    state = {"trial": trial, "learner": learner.state_dict(index), "trials": trials, "evals": evals}
     atomic_write(run_dir / "checkpoint.pt", lambda tmp: torch.save(state, tmp))
 
 
@@ -198,8 +276,8 @@ class _StopAtTrialEnd:
             signal.signal(signal.SIGINT, self._previous)
 
 
-def save_model(path: Path, learner: Learner) -> None:
-    atomic_write(path, lambda tmp: torch.save({"net": learner.net.parameters()}, tmp))
+def save_model(path: Path, learner: Learner, index: int = 0) -> None:
+    atomic_write(path, lambda tmp: torch.save({"net": learner.net.parameters(index)}, tmp))
 
 
 def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
@@ -221,6 +299,7 @@ def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
 # -- the loop ---------------------------------------------------------------------------------
 
 ProgressFn = Callable[[int, int, Episode, float], None]
+"""progress(trials finished, trials in all, the finished trial, trials per second)"""
 
 
 def check_dynamics(world: World, cfg: TrainConfig) -> None:
@@ -232,6 +311,116 @@ def check_dynamics(world: World, cfg: TrainConfig) -> None:
         raise TrainingRefused(
             "the dynamics cross-check failed, so training would not learn the paper's robot:\n" + format_table(results)
         )
+
+
+@dataclass
+class _SeedRun:
+    """One seed's run folder and what it has written so far."""
+
+    cfg: TrainConfig
+    run_dir: Path
+    world_path: Path | None
+    resume: bool
+    saved: TrainConfig | None = None
+    trials: list[dict] = field(default_factory=list)
+    evals: list[dict] = field(default_factory=list)
+    start: int = 0
+    interrupted: bool = False
+
+
+def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) -> tuple[_SeedRun, World]:
+    run_dir = Path(run_dir)
+    if resume:
+        if not (run_dir / "checkpoint.pt").exists():
+            raise TrainingRefused(f"{run_dir} has no checkpoint.pt to resume from")
+        saved = load_config(run_dir / "config.yaml")
+        return _SeedRun(saved if cfg is None else cfg, run_dir, None, True, saved), load_world(run_dir / "world.yaml")
+    if run_dir.exists() and any(run_dir.iterdir()):
+        raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
+    return _SeedRun(cfg or TrainConfig(), run_dir, Path(world_path), False), load_world(world_path)
+
+
+def _program(run: _SeedRun, learner: Learner, index: int, interrupt: "_StopAtTrialEnd", stop_after: int | None, progress):
+    """One seed's training as a sequence of episodes (see `run_programs`): the initial greedy
+    evaluation of a new run, then trials in the paper's schedule, with greedy evaluations and
+    checkpoints along the way."""
+    cfg = run.cfg
+    greedy = [EpisodeSpec(b, "greedy") for b in range(len(OBJECTIVES))]
+    if not run.resume and cfg.eval_every:
+        for spec in greedy:
+            run.evals.append((yield spec).row(0, with_random=False))
+    done_here = 0
+    for trial in range(run.start, cfg.trials):
+        stopping = stop_after is not None and done_here >= stop_after
+        if interrupt.asked or stopping:  # Ctrl-C: keep every finished trial, then stop
+            _save_checkpoint(run.run_dir, trial, learner, index, run.trials, run.evals)
+            run.interrupted = not stopping
+            return
+        behaviour, random = schedule(trial)
+        episode = yield EpisodeSpec(behaviour, "learn", random)
+        run.trials.append(episode.row(trial + 1))
+        done_here += 1
+        count = trial + 1
+        if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
+            for spec in greedy:
+                run.evals.append((yield spec).row(count, with_random=False))
+        if count % cfg.checkpoint_every == 0 or count == cfg.trials:
+            _save_checkpoint(run.run_dir, count, learner, index, run.trials, run.evals)
+        if progress is not None:
+            progress(episode)
+    save_model(run.run_dir / "model.pt", learner, index)
+
+
+def train_seeds(
+    world_path: str | Path | None,
+    cfgs: list[TrainConfig | None],
+    run_dirs: list[str | Path],
+    resume: bool = False,
+    progress: ProgressFn | None = None,
+    stop_after: int | None = None,
+) -> list[Path]:
+    """Train several seeds side by side in one process, each into its own run folder (as `train`
+    would alone: the same files, the same figures). The configs may differ only in their seed.
+
+    Ctrl-C stops every seed at the end of its running trial, checkpointed.
+    """
+    opened = [_open_run(world_path, cfg, run_dir, resume) for cfg, run_dir in zip(cfgs, run_dirs)]
+    runs = [run for run, _ in opened]
+    world = opened[0][1]
+    first = runs[0].cfg
+    for run, run_world in opened[1:]:
+        if dataclasses.replace(run.cfg, seed=first.seed) != first or run_world != world:
+            raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world and every setting but the seed")
+    check_dynamics(world, first)
+    torch.set_num_threads(1)
+    envs = [WorldEnv(world, run.cfg.env) for run in runs]
+    learner = make_learner(first, envs[0], tuple(run.cfg.seed for run in runs))
+    for index, run in enumerate(runs):
+        if run.resume:
+            state = torch.load(run.run_dir / "checkpoint.pt", weights_only=False)
+            learner.load_state_dict(state["learner"], index)
+            run.start, run.trials, run.evals = state["trial"], state["trials"], state["evals"]
+            if run.cfg.trials != run.saved.trials:
+                atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
+        else:
+            run.run_dir.mkdir(parents=True, exist_ok=True)
+            atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
+            atomic_write_text(run.run_dir / "world.yaml", run.world_path.read_text(encoding="utf-8"))
+
+    total = sum(run.cfg.trials - run.start for run in runs)
+    began, finished = time.perf_counter(), 0
+
+    def tick(episode: Episode) -> None:
+        nonlocal finished
+        finished += 1
+        progress(finished, total, episode, finished / max(time.perf_counter() - began, 1e-9))
+
+    with _StopAtTrialEnd() as interrupt:
+        programs = [_program(run, learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
+        run_programs(envs, learner, programs)
+    if any(run.interrupted for run in runs):
+        raise KeyboardInterrupt
+    return [run.run_dir for run in runs]
 
 
 def train(
@@ -247,58 +436,4 @@ def train(
 
     `stop_after` ends the session after that many trials, as Ctrl-C would (for tests).
     """
-    run_dir = Path(run_dir)
-    if resume:
-        if not (run_dir / "checkpoint.pt").exists():
-            raise TrainingRefused(f"{run_dir} has no checkpoint.pt to resume from")
-        saved = load_config(run_dir / "config.yaml")
-        cfg = saved if cfg is None else cfg
-        world = load_world(run_dir / "world.yaml")
-    else:
-        cfg = cfg or TrainConfig()
-        if run_dir.exists() and any(run_dir.iterdir()):
-            raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
-        world = load_world(world_path)
-    check_dynamics(world, cfg)
-    torch.set_num_threads(1)
-    env = WorldEnv(world, cfg.env)
-    learner = make_learner(cfg, env)
-    trials: list[dict] = []
-    evals: list[dict] = []
-    start = 0
-    if resume:
-        state = torch.load(run_dir / "checkpoint.pt", weights_only=False)
-        learner.load_state_dict(state["learner"])
-        start, trials, evals = state["trial"], state["trials"], state["evals"]
-        if cfg.trials != saved.trials:
-            atomic_write_text(run_dir / "config.yaml", config_to_yaml(cfg))
-    else:
-        run_dir.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(run_dir / "config.yaml", config_to_yaml(cfg))
-        if world_path is not None:
-            atomic_write_text(run_dir / "world.yaml", Path(world_path).read_text(encoding="utf-8"))
-        if cfg.eval_every:
-            evals += [ep.row(0, with_random=False) for ep in evaluate_greedy(env, learner)[:-1]]
-
-    began, done_here = time.perf_counter(), 0
-    with _StopAtTrialEnd() as interrupt:
-        for trial in range(start, cfg.trials):
-            stopping = stop_after is not None and done_here >= stop_after
-            if interrupt.asked or stopping:  # Ctrl-C: keep every finished trial, then stop
-                _save_checkpoint(run_dir, trial, learner, trials, evals)
-                if stopping:
-                    return run_dir
-                raise KeyboardInterrupt
-            behaviour, random = schedule(trial)
-            episode = run_episode(env, learner, behaviour, "learn", random=random)
-            trials.append(episode.row(trial + 1))
-            done_here += 1
-            count = trial + 1
-            if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
-                evals += [ep.row(count, with_random=False) for ep in evaluate_greedy(env, learner)[:-1]]
-            if count % cfg.checkpoint_every == 0 or count == cfg.trials:
-                _save_checkpoint(run_dir, count, learner, trials, evals)
-            if progress is not None:
-                progress(count, cfg.trials, episode, done_here / max(time.perf_counter() - began, 1e-9))
-    save_model(run_dir / "model.pt", learner)
-    return run_dir
+    return train_seeds(world_path, [cfg], [run_dir], resume, progress, stop_after)[0]

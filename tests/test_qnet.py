@@ -1,76 +1,84 @@
-"""The vector Q-net: batched grid max equals brute force, hand gradients equal autograd, TD moves each component."""
+"""The vector Q-net: the batched grid equals a plain per-objective loop, the hand-written TD step
+equals an autograd SGD step, seeds side by side equal seeds alone, and the learner's rules."""
 
 import numpy as np
+import pytest
 import torch
 
 from pmrobot.learner import Learner, LearnerConfig
 from pmrobot.qnet import VectorQNet
 
 
-def reference_q(net: VectorQNet, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+def reference_q(params: dict, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
     """The paper's eqs. 2-4 written plainly: 16 inputs, one network per objective."""
     x = torch.cat([state, action])
     out = []
-    for k in range(net.objectives):
-        w1 = torch.cat([net.w1s[k], net.w1a[k]], dim=1)  # (hidden, 16)
-        y = torch.sigmoid(net.b1[k] + w1 @ x)
-        out.append((net.w2[k] * y).sum())
+    for k in range(params["w2"].shape[0]):
+        w1 = torch.cat([params["w1s"][k], params["w1a"][k]], dim=1)  # (hidden, 16)
+        y = torch.sigmoid(params["b1"][k] + w1 @ x)
+        out.append((params["w2"][k] * y).sum())
     return torch.stack(out)
 
 
-def test_grid_max_equals_brute_force_loop():
-    net = VectorQNet(3, 50, init_scale=0.5, seed=1)
+def grid_inputs(n: int = 7) -> torch.Tensor:
+    return torch.tensor([[a, b] for a in np.linspace(-1, 1, n) for b in np.linspace(-1, 1, n)], dtype=torch.float32)
+
+
+def columns(net: VectorQNet, pairs: list[tuple[torch.Tensor, torch.Tensor]]) -> torch.Tensor:
+    """Input columns (seeds=1, 16, k) for (state, action) pairs, padded as the net wants."""
+    out = torch.zeros(1, 16, net.columns(len(pairs)))
+    for j, (state, action) in enumerate(pairs):
+        out[0, :, j] = torch.cat([state, action])
+    return out
+
+
+def test_forward_equals_a_plain_loop():
+    net = VectorQNet(3, 50, init_scale=0.5, seeds=(1,))
     state = torch.randn(14, generator=torch.Generator().manual_seed(2))
-    grid = torch.tensor([[a, b] for a in np.linspace(-1, 1, 7) for b in np.linspace(-1, 1, 7)], dtype=torch.float32)
-    batched = net.q_grid(net.state_part(state), grid)  # (3, 49)
-    brute = torch.stack([reference_q(net, state, a) for a in grid], dim=1)
-    torch.testing.assert_close(batched, brute, rtol=1e-5, atol=1e-6)
-    assert torch.equal(batched.argmax(1), brute.argmax(1))
-    torch.testing.assert_close(batched.max(1).values, brute.max(1).values)
+    grid = grid_inputs()
+    _, batched = net.forward(columns(net, [(state, a) for a in grid]))
+    brute = torch.stack([reference_q(net.parameters(0), state, a) for a in grid], dim=1)
+    torch.testing.assert_close(batched[0, :, : len(grid)], brute, rtol=1e-5, atol=1e-6)
+    assert torch.equal(batched[0, :, : len(grid)].argmax(1), brute.argmax(1))
 
 
-def test_hand_gradients_equal_autograd():
-    net = VectorQNet(3, 50, init_scale=0.5, seed=3)
+def test_initial_weights_of_a_seed_do_not_depend_on_its_neighbours():
+    alone = VectorQNet(3, 50, 0.5, seeds=(7,))
+    together = VectorQNet(3, 50, 0.5, seeds=(3, 7))
+    for name, value in alone.parameters(0).items():
+        assert torch.equal(value, together.parameters(1)[name])
+
+
+def test_sgd_step_equals_an_autograd_sgd_step():
+    net = VectorQNet(3, 50, init_scale=0.5, seeds=(3,))
     state, action = torch.randn(14), torch.tensor([0.3, -0.7])
-    q, grads = net.gradients(state, action)
-    params = {k: v.clone().requires_grad_(True) for k, v in net.parameters().items()}
-    probe = VectorQNet(3, 50, seed=0)
-    probe.load_parameters(params)
-    for name, value in params.items():
-        setattr(probe, name, value)
-    q_auto = reference_q(probe, state, action)
-    torch.testing.assert_close(q, q_auto.detach())
-    for k in range(3):
-        auto = torch.autograd.grad(q_auto[k], list(params.values()), retain_graph=True)
-        for (name, _), g in zip(params.items(), auto):
-            torch.testing.assert_close(grads[name][k], g[k], msg=f"d Q_{k} / d {name}")
-            others = [j for j in range(3) if j != k]
-            assert torch.all(g[others] == 0), "components share no weights"
+    mask, target, lr = torch.tensor([1.0, 0.0, 1.0]), torch.tensor([1.0, -1.0, 0.5]), 0.01
+    before = net.parameters(0)
+    hidden, q = net.forward(columns(net, [(state, action)]))
+    net.sgd_step(hidden[..., 0], torch.cat([state, action]).unsqueeze(0), (lr * (target - q[0, :, 0]) * mask).unsqueeze(0))
+    params = {k: v.clone().requires_grad_(True) for k, v in before.items()}
+    q_ref = reference_q(params, state, action)
+    torch.testing.assert_close(q[0, :, 0], q_ref.detach())
+    loss = 0.5 * (mask * (target - q_ref) ** 2).sum()
+    grads = dict(zip(params, torch.autograd.grad(loss, list(params.values()))))
+    for name, value in net.parameters(0).items():
+        torch.testing.assert_close(value, before[name] - lr * grads[name], rtol=1e-5, atol=1e-7, msg=name)
+        assert torch.equal(value[1], before[name][1]), "a masked component does not move"
 
 
-def test_td_update_moves_every_component_toward_its_own_target():
-    net = VectorQNet(3, 50, init_scale=0.3, seed=4)
+def test_sgd_step_moves_every_component_toward_its_own_target():
+    net = VectorQNet(3, 50, init_scale=0.3, seeds=(4,))
     state, action = torch.randn(14), torch.tensor([0.5, 0.5])
-    before = net.q(state, action)
+    hidden, q = net.forward(columns(net, [(state, action)]))
+    before = q[0, :, 0].clone()
     target = before + torch.tensor([1.0, -1.0, 0.5])
-    delta = net.td_update(state, action, target, lr=0.01, mask=torch.ones(3))
-    after = net.q(state, action)
-    torch.testing.assert_close(delta, target - before)
+    net.sgd_step(hidden[..., 0], torch.cat([state, action]).unsqueeze(0), (0.01 * (target - before)).unsqueeze(0))
+    after = net.q(state.unsqueeze(0), action.unsqueeze(0))[0]
     assert torch.all((target - after).abs() < (target - before).abs())
-    assert after[0] > before[0] and after[1] < before[1] and after[2] > before[2]
-
-
-def test_masked_components_do_not_learn():
-    net = VectorQNet(3, 50, init_scale=0.3, seed=5)
-    saved = {k: v.clone() for k, v in net.parameters().items()}
-    net.td_update(torch.randn(14), torch.tensor([0.1, 0.2]), torch.tensor([5.0, 5.0, 5.0]), lr=0.01, mask=torch.tensor([0.0, 1.0, 0.0]))
-    for name, value in net.parameters().items():
-        assert torch.equal(value[0], saved[name][0]) and torch.equal(value[2], saved[name][2])
-        assert not torch.equal(value[1], saved[name][1])
 
 
 def _learner(**kw) -> Learner:
-    return Learner(LearnerConfig(**kw), 0.004, np.zeros(14), np.ones(14), 3, seed=0)
+    return Learner(LearnerConfig(**kw), 0.004, np.zeros(14), np.ones(14), 3, seeds=(0,))
 
 
 def test_action_grid_and_inputs():
@@ -78,7 +86,7 @@ def test_action_grid_and_inputs():
     assert learner.grid.shape == (25, 2)
     assert learner.grid.min() == -0.004 and learner.grid.max() == 0.004
     # inputs 15-16 are (left, right) in the paper's order, normalised to [-1, 1]
-    np.testing.assert_allclose(learner.action_inputs(np.array([0.004, -0.002])).numpy(), [-0.5, 1.0])
+    np.testing.assert_allclose(learner.action_inputs(np.array([0.004, -0.002])), [-0.5, 1.0])
 
 
 def test_exploration_noise_follows_step_8():
@@ -90,27 +98,54 @@ def test_exploration_noise_follows_step_8():
     assert all(abs(learner.explore(u, -50.0)).max() <= 0.004 for _ in range(100)), "clipped to U_q"
 
 
+def test_seeds_side_by_side_equal_seeds_alone_bit_for_bit():
+    """The learner of seeds (0, 1, 2) takes the same steps as three learners of one seed each."""
+    seeds = (0, 1, 2)
+    cfg = LearnerConfig()
+    together = Learner(cfg, 0.004, np.zeros(14), np.ones(14), 3, seeds)
+    alone = [Learner(cfg, 0.004, np.zeros(14), np.ones(14), 3, (s,)) for s in seeds]
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        states, next_states = rng.normal(size=(2, 3, 14)).astype(np.float32)
+        u, rewards = rng.uniform(-0.004, 0.004, size=(3, 2)), rng.normal(size=(3, 3)).astype(np.float32)
+        terminal, mask = rng.random(3) < 0.1, (rng.random((3, 3)) < 0.7).astype(np.float32)
+        q_together = together.step(states, u, rewards, next_states, terminal, mask)
+        for i, learner in enumerate(alone):
+            q_alone = learner.step(states[i : i + 1], u[i : i + 1], rewards[i : i + 1], next_states[i : i + 1], terminal[i : i + 1], mask[i : i + 1])
+            assert np.array_equal(q_together[i], q_alone[0])
+    for i, learner in enumerate(alone):
+        for name, value in learner.net.parameters(0).items():
+            assert torch.equal(value, together.net.parameters(i)[name]), name
+
+
+def _step_args(seed: int = 0):
+    rng = np.random.default_rng(seed)
+    return rng.normal(size=(1, 14)).astype(np.float32), np.array([[0.001, 0.002]]), rng.normal(size=(1, 14)).astype(np.float32)
+
+
 def test_without_cross_criticism_only_the_running_behaviour_learns():
     learner = _learner(cross_criticism=False)
-    saved = {k: v.clone() for k, v in learner.net.parameters().items()}
-    learner.update(torch.randn(14), np.array([0.001, 0.0]), np.array([1.0, 1.0, 1.0]), torch.zeros(3), False, behaviour=2)
-    w2 = learner.net.w2
+    saved = learner.net.parameters(0)
+    states, u, next_states = _step_args()
+    learner.step(states, u, np.ones((1, 3)), next_states, np.array([False]), learner.masks[[2]])
+    w2 = learner.net.w2[0]
     assert torch.equal(w2[0], saved["w2"][0]) and torch.equal(w2[1], saved["w2"][1]) and not torch.equal(w2[2], saved["w2"][2])
 
 
-def test_terminal_steps_do_not_bootstrap():
-    a, b = _learner(), _learner()
-    state, u = torch.randn(14), np.array([0.001, 0.002])
-    big = torch.full((3,), 100.0)
-    da = a.update(state, u, np.zeros(3), big, True, 0)
-    db = b.update(state, u, np.zeros(3), torch.zeros(3), False, 0)
-    torch.testing.assert_close(da, db)
-
-
-def test_each_objective_bootstraps_with_its_own_discount():
-    a = _learner(gamma=0.8, gamma_energy=0.95)
-    assert LearnerConfig(gamma=0.8, gamma_energy=0.95).gammas() == (0.95, 0.8, 0.8)
-    state, u = torch.randn(14), np.array([0.0, 0.0])
-    q = a.net.q(state, a.action_inputs(u))
-    delta = a.update(state, u, np.zeros(3), torch.ones(3), False, 0)
-    torch.testing.assert_close(delta, torch.tensor([0.95, 0.8, 0.8]) - q)
+@pytest.mark.parametrize("terminal", [True, False])
+def test_targets_bootstrap_with_each_objectives_discount_unless_terminal(terminal):
+    cfg = dict(gamma=0.8, gamma_energy=0.95)
+    assert LearnerConfig(**cfg).gammas() == (0.95, 0.8, 0.8)
+    learner = _learner(**cfg)
+    states, u, next_states = _step_args(1)
+    reward = np.array([[0.5, -1.0, 2.0]], dtype=np.float32)
+    net = VectorQNet(3, 50, LearnerConfig().init_scale, seeds=(0,))
+    state, action = torch.from_numpy(states[0]), torch.from_numpy(learner.action_inputs(u)[0].copy())
+    grid = torch.from_numpy(learner.action_inputs(learner.grid).copy())
+    q_next = torch.stack([reference_q(net.parameters(0), torch.from_numpy(next_states[0]), a) for a in grid], dim=1)
+    target = torch.from_numpy(reward[0]) + (0.0 if terminal else 1.0) * torch.tensor([0.95, 0.8, 0.8]) * q_next.max(1).values
+    hidden, q = net.forward(columns(net, [(state, action)]))
+    net.sgd_step(hidden[..., 0], torch.cat([state, action]).unsqueeze(0), (learner.cfg.lr * (target - q[0, :, 0])).unsqueeze(0))
+    learner.step(states, u, reward, next_states, np.array([terminal]), np.ones((1, 3), np.float32))
+    for name, value in learner.net.parameters(0).items():
+        torch.testing.assert_close(value, net.parameters(0)[name], rtol=0, atol=1e-7)

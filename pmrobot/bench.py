@@ -15,7 +15,7 @@ import torch
 
 from .config import TrainConfig
 from .env import WorldEnv
-from .training import evaluate_greedy, make_learner, run_episode, schedule
+from .training import EpisodeSpec, evaluate_greedy, make_learner, run_programs, schedule
 from .world import World
 
 
@@ -24,7 +24,28 @@ def _median_rate(measure, repeats: int) -> float:
     return statistics.median(count / seconds for count, seconds in (measure() for _ in range(repeats)))
 
 
-def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6) -> dict:
+def _trials_side_by_side(world: World, cfg: TrainConfig, seeds: int, trials: int, trial_times: list[float] | None = None) -> tuple[int, float]:
+    """(robot steps, seconds) of `trials` learning trials of each of `seeds` seeds in one process."""
+    envs = [WorldEnv(world, cfg.env) for _ in range(seeds)]
+    learner = make_learner(cfg, envs[0], tuple(range(cfg.seed, cfg.seed + seeds)))
+    count = 0
+
+    def program():
+        nonlocal count
+        for trial in range(trials):
+            behaviour, random = schedule(trial)
+            began = time.perf_counter()
+            episode = yield EpisodeSpec(behaviour, "learn", random)
+            count += episode.steps
+            if trial_times is not None:
+                trial_times.append(time.perf_counter() - began)
+
+    start = time.perf_counter()
+    run_programs(envs, learner, [program() for _ in range(seeds)])
+    return count, time.perf_counter() - start
+
+
+def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6, seeds: int = 8) -> dict:
     """Measure pymunk, environment and training step rates and the time of a full run, single core."""
     torch.set_num_threads(1)
     env = WorldEnv(world, cfg.env)
@@ -55,17 +76,15 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
                 env.reset()
         return steps, time.perf_counter() - start
 
-    learner = make_learner(cfg, env)
     trial_times: list[float] = []
 
     def train_steps():
-        count, start = 0, time.perf_counter()
-        for trial in range(trials):
-            behaviour, random = schedule(trial)
-            began = time.perf_counter()
-            count += run_episode(env, learner, behaviour, "learn", random=random).steps
-            trial_times.append(time.perf_counter() - began)
-        return count, time.perf_counter() - start
+        return _trials_side_by_side(world, cfg, 1, trials, trial_times)
+
+    def seeds_steps():
+        return _trials_side_by_side(world, cfg, seeds, trials)
+
+    learner = make_learner(cfg, env)
 
     def evaluation():
         start = time.perf_counter()
@@ -75,6 +94,7 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
     pymunk_rate = _median_rate(bare_pymunk, repeats)
     env_rate = _median_rate(env_steps, repeats)
     train_rate = _median_rate(train_steps, repeats)
+    seeds_rate = _median_rate(seeds_steps, max(1, repeats // 2))
     eval_seconds = 1.0 / _median_rate(evaluation, repeats)
     trial_seconds = statistics.median(trial_times)
     evaluations = cfg.trials // cfg.eval_every + 1 if cfg.eval_every else 0
@@ -87,18 +107,21 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         "pymunk_steps_per_s": pymunk_rate,
         "env_steps_per_s": env_rate,
         "train_steps_per_s": train_rate,
+        "seeds": seeds,
+        f"seeds{seeds}_robot_steps_per_s": seeds_rate,
         "trial_s": trial_seconds,
         "evaluation_s": eval_seconds,
         "paper_recipe_projected_s": projected,
         "ratios": {
             "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
             "train_cost_over_env": env_rate / train_rate,
+            f"seeds{seeds}_over_one_seed": seeds_rate / train_rate,
         },
     }
 
 
 def format_bench(result: dict) -> str:
-    r = result["ratios"]
+    r, n = result["ratios"], result["seeds"]
     return "\n".join(
         [
             f"world {result['world']}, recipe {result['recipe']}, one core (medians of repeats)",
@@ -106,6 +129,8 @@ def format_bench(result: dict) -> str:
             f"  environment step         {result['env_steps_per_s']:>12,.0f} /s   "
             f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a control step)",
             f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",
+            f"  {result['seeds']} seeds side by side   {result[f'seeds{n}_robot_steps_per_s']:>12,.0f} robot steps/s   "
+            f"({r[f'seeds{n}_over_one_seed']:.1f}x one seed)",
             f"  one trial                {result['trial_s']:>12.3f} s",
             f"  one greedy evaluation    {result['evaluation_s']:>12.3f} s",
             f"  projected 1000-trial run {result['paper_recipe_projected_s']:>12.1f} s",

@@ -106,38 +106,67 @@ def _progress_printer():
     return show
 
 
+def _parse_seeds(text: str) -> tuple[int, ...]:
+    """'0-7', '0,3,5' or '2-4,9': distinct non-negative seeds, in the order given."""
+    seeds: list[int] = []
+    try:
+        for part in text.split(","):
+            lo, _, hi = part.strip().partition("-")
+            first, last = int(lo), int(hi) if hi else int(lo)
+            if first < 0 or last < first:
+                raise ValueError
+            seeds += range(first, last + 1)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5") from None
+    if len(set(seeds)) != len(seeds):
+        raise argparse.ArgumentTypeError(f"{text!r} names a seed twice")
+    return tuple(seeds)
+
+
 def _cmd_train(args) -> int:
     from pathlib import Path
 
     from .config import TrainConfig, load_config
-    from .training import default_run_dir, train
+    from .training import default_run_dir, train_seeds
 
     if args.resume:
-        if args.world or args.config or args.seed is not None or args.out or args.no_cross_criticism:
+        if args.world or args.config or args.seed is not None or args.seeds or args.out or args.no_cross_criticism:
             raise UsageError("pmrobot train: --resume DIR continues a run as it was configured; give only --trials with it")
-        cfg = load_config(Path(args.resume) / "config.yaml")
+        run_dirs = [Path(d) for d in args.resume]
+        cfgs = [load_config(d / "config.yaml") for d in run_dirs]
         if args.trials is not None:
-            cfg = dataclasses.replace(cfg, trials=args.trials)
-        run_dir = Path(args.resume)
+            cfgs = [dataclasses.replace(cfg, trials=args.trials) for cfg in cfgs]
         world_path = None
     else:
         if args.world is None:
             raise UsageError("pmrobot train: give a WORLD file (or --resume DIR)")
+        if args.seed is not None and args.seeds:
+            raise UsageError("pmrobot train: give --seed or --seeds, not both")
         world = load_world(args.world)
         cfg = load_config(args.config) if args.config else TrainConfig()
-        overrides = {k: v for k, v in (("trials", args.trials), ("seed", args.seed)) if v is not None}
-        cfg = dataclasses.replace(cfg, **overrides)
+        if args.trials is not None:
+            cfg = dataclasses.replace(cfg, trials=args.trials)
         if args.no_cross_criticism:
             cfg = dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, cross_criticism=False))
-        run_dir = Path(args.out) if args.out else default_run_dir(world, cfg)
+        seeds = args.seeds or (cfg.seed if args.seed is None else args.seed,)
+        cfgs = [dataclasses.replace(cfg, seed=seed) for seed in seeds]
+        if args.seeds:  # one run folder per seed, under --out if given
+            run_dirs = [Path(args.out) / f"seed{c.seed}" if args.out else default_run_dir(world, c) for c in cfgs]
+        else:
+            run_dirs = [Path(args.out) if args.out else default_run_dir(world, cfgs[0])]
         world_path = args.world
-    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed {cfg.seed}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {run_dir}", file=sys.stderr)
+    cfg = cfgs[0]
+    seeds_text = ", ".join(str(c.seed) for c in cfgs)
+    where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
+    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {where}", file=sys.stderr)
     try:
-        train(world_path, cfg, run_dir, resume=bool(args.resume), progress=None if args.quiet else _progress_printer())
+        train_seeds(world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else _progress_printer())
     except KeyboardInterrupt:
-        print(f"\ninterrupted: every finished trial is checkpointed in {run_dir}; continue with: pmrobot train --resume {run_dir}", file=sys.stderr)
+        again = " ".join(str(d) for d in run_dirs)
+        print(f"\ninterrupted: every finished trial is checkpointed; continue with: pmrobot train --resume {again}", file=sys.stderr)
         return 130
-    print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
+    for run_dir in run_dirs:
+        print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
     return 0
 
 
@@ -176,7 +205,7 @@ def _cmd_bench(args) -> int:
 
     world = load_world(args.world)
     cfg = load_config(args.config) if args.config else TrainConfig()
-    result = bench(world, cfg, repeats=args.repeats)
+    result = bench(world, cfg, repeats=args.repeats, seeds=args.seeds)
     print(json.dumps(result, indent=2) if args.json else format_bench(result))
     return 0
 
@@ -255,8 +284,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: the built-in defaults, which are train/paper.yaml)")
     p.add_argument("--trials", type=_positive_int, help="number of trials (default: the config's, 1000)")
     p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
+    p.add_argument(
+        "--seeds", type=_parse_seeds, metavar="0-7",
+        help="train these seeds side by side in one process, each into its own run folder (under --out DIR as DIR/seed<S>), as if trained alone",
+    )
     p.add_argument("--out", metavar="DIR", help="run folder to create (default: runs/<world>-<recipe>-seed<S>, never an existing one)")
-    p.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its last checkpoint (--trials extends it)")
+    p.add_argument("--resume", metavar="DIR", nargs="+", help="continue the run(s) in DIR from the last checkpoint (--trials extends them); several DIRs of one world and config train side by side")
     p.add_argument("--no-cross-criticism", action="store_true", help="ablation: component k learns only in behaviour k's trials")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_cmd_train)
@@ -289,12 +322,13 @@ def build_parser() -> argparse.ArgumentParser:
         "bench",
         help="measure step rates, pymunk to training",
         description="Measure, in one run on one core, the bare pymunk step rate of the world's space, environment "
-        "steps/s under the potential field, training steps/s, the time of a trial and the projected time of a "
-        "full run, with the ratios between them (medians of repeats).",
+        "steps/s under the potential field, training steps/s of one seed and of --seeds seeds side by side, the "
+        "time of a trial and the projected time of a full run, with the ratios between them (medians of repeats).",
     )
     p.add_argument("--world", default="worlds/paper.yaml", metavar="WORLD", help="world file (default: worlds/paper.yaml)")
     p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: train/paper.yaml's)")
     p.add_argument("--repeats", type=_positive_int, default=5, help="repeats of each measurement (default 5)")
+    p.add_argument("--seeds", type=_positive_int, default=8, help="seeds trained side by side for the many-seeds rate (default 8)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_cmd_bench)
     return parser

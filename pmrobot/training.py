@@ -389,7 +389,7 @@ def train_seeds(
     world = opened[0][1]
     first = runs[0].cfg
     for run, run_world in opened[1:]:
-        if dataclasses.replace(run.cfg, seed=first.seed) != first or run_world != world:
+        if dataclasses.replace(run.cfg, seed=first.seed) != first or dataclasses.replace(run_world, source=world.source) != world:
             raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world and every setting but the seed")
     check_dynamics(world, first)
     torch.set_num_threads(1)

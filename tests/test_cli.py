@@ -76,6 +76,9 @@ def test_validate_dynamics_table():
         (["frobnicate"], "invalid choice"),
         (["show-world", "worlds/paper.yaml"], "required: -o/--output"),
         (["check-world", "no/such/world.yaml"], "cannot read the file"),
+        (["train", "worlds/paper.yaml", "--seeds", "3-1"], "is not a list of seeds"),
+        (["train", "worlds/paper.yaml", "--seeds", "0-2,1"], "names a seed twice"),
+        (["train", "worlds/paper.yaml", "--seeds", "0-1", "--seed", "3"], "give --seed or --seeds, not both"),
     ],
 )
 def test_bad_options_exit_1_with_one_line(args, fragment):
@@ -94,6 +97,6 @@ def test_bench_json_reports_every_rate():
     proc = run("bench", "--repeats", "1", "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
-    for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "trial_s", "paper_recipe_projected_s"):
+    for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "seeds8_robot_steps_per_s", "trial_s", "paper_recipe_projected_s"):
         assert out[key] > 0, key
     assert out["ratios"]["env_cost_over_bare_pymunk"] > 1, "an environment step costs more than its bare pymunk steps"

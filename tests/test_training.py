@@ -9,7 +9,7 @@ import pytest
 import torch
 
 from pmrobot.config import ConfigError, TrainConfig, load_config, parse_config
-from pmrobot.training import TrainingRefused, read_csv, schedule, train
+from pmrobot.training import TrainingRefused, read_csv, schedule, train, train_seeds
 
 from .conftest import ROOT
 
@@ -54,6 +54,37 @@ def test_resume_equals_uninterrupted(tmp_path):
     assert (whole / "evals.csv").read_text() == (part / "evals.csv").read_text()
     a, b = torch.load(whole / "model.pt")["net"], torch.load(part / "model.pt")["net"]
     assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def _same_run(a, b) -> None:
+    for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv"):
+        assert (a / name).read_text() == (b / name).read_text(), name
+    x, y = torch.load(a / "model.pt")["net"], torch.load(b / "model.pt")["net"]
+    assert all(torch.equal(x[k], y[k]) for k in x)
+
+
+@pytest.mark.parametrize("recipe", ["paper", "aligned"])
+def test_seeds_side_by_side_equal_seeds_trained_alone(tmp_path, recipe):
+    base = load_config(ROOT / "train" / f"{recipe}.yaml")
+    cfgs = [dataclasses.replace(base, trials=6, eval_every=3, checkpoint_every=2, seed=s) for s in (0, 1, 2)]
+    together = train_seeds(PAPER, cfgs, [tmp_path / f"together{c.seed}" for c in cfgs])
+    for cfg, run in zip(cfgs, together):
+        _same_run(run, train(PAPER, cfg, tmp_path / f"alone{cfg.seed}"))
+
+
+def test_seeds_side_by_side_resume(tmp_path):
+    cfgs = [dataclasses.replace(TINY, seed=s) for s in (4, 5)]
+    whole = train_seeds(PAPER, cfgs, [tmp_path / f"whole{c.seed}" for c in cfgs])
+    part = train_seeds(PAPER, cfgs, [tmp_path / f"part{c.seed}" for c in cfgs], stop_after=3)
+    assert all(not (p / "model.pt").exists() for p in part)
+    train_seeds(None, [None, None], part, resume=True)
+    for a, b in zip(whole, part):
+        _same_run(a, b)
+
+
+def test_seeds_side_by_side_must_share_every_setting_but_the_seed(tmp_path):
+    with pytest.raises(TrainingRefused, match="share the world and every setting but the seed"):
+        train_seeds(PAPER, [TINY, dataclasses.replace(TINY, seed=1, trials=7)], [tmp_path / "a", tmp_path / "b"])
 
 
 def test_never_overwrites_a_run(tmp_path):

@@ -107,20 +107,12 @@ def _progress_printer():
 
 
 def _parse_seeds(text: str) -> tuple[int, ...]:
-    """'0-7', '0,3,5' or '2-4,9': distinct non-negative seeds, in the order given."""
-    seeds: list[int] = []
+    from .config import parse_seeds
+
     try:
-        for part in text.split(","):
-            lo, _, hi = part.strip().partition("-")
-            first, last = int(lo), int(hi) if hi else int(lo)
-            if first < 0 or last < first:
-                raise ValueError
-            seeds += range(first, last + 1)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5") from None
-    if len(set(seeds)) != len(seeds):
-        raise argparse.ArgumentTypeError(f"{text!r} names a seed twice")
-    return tuple(seeds)
+        return parse_seeds(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _cmd_train(args) -> int:
@@ -196,6 +188,23 @@ def _cmd_compare(args) -> int:
 
         check_writable(args.plot, args.force)
         plot_group_curves(mean_curves(groups), args.plot)
+    return 0
+
+
+def _cmd_sweep(args) -> int:
+    from .sweep import main_sweep
+
+    return main_sweep(args)
+
+
+def _cmd_report(args) -> int:
+    from .report import ReportError, report
+
+    try:
+        out = report(args.sweep_dir)
+    except ReportError as exc:
+        raise UsageError(f"pmrobot report: {exc}") from None
+    print(out)
     return 0
 
 
@@ -317,6 +326,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE.png", help="also draw the mean learning curves of each group")
     p.add_argument("--force", action="store_true", help="overwrite the --plot file if it exists")
     p.set_defaults(run=_cmd_compare)
+
+    p = sub.add_parser(
+        "sweep",
+        help="run a sweep of training runs (worlds x configs x overrides x seeds)",
+        description="Run every cell of a sweep file (see README, 'Sweeps') into its own run folder under the sweep "
+        "folder, then evaluate it. Complete cells are skipped and interrupted ones resume, so running the same "
+        "command again finishes a stopped sweep; a failed cell is reported and the others go on (exit 1).",
+    )
+    p.add_argument("sweep", metavar="SWEEP.yaml", help="sweep file")
+    p.add_argument("--backend", choices=("local", "ray"), default="local", help="local: a process pool on this machine (default); ray: Ray tasks")
+    p.add_argument("--address", metavar="ADDR", help="Ray cluster to join (e.g. 10.0.0.1:6379, or 'auto'); default: a local Ray instance")
+    p.add_argument("--workers", type=_positive_int, help="local processes (default: the number of cores)")
+    p.add_argument("--out", metavar="DIR", help="sweep folder (default: runs/<name>)")
+    p.set_defaults(run=_cmd_sweep)
+
+    p = sub.add_parser(
+        "report",
+        help="aggregate a sweep: learning curves with 95%% bands, orderings per seed, the ablation table",
+        description="Aggregate a sweep folder's complete cells per arm: report.md (ablation table, metrics, "
+        "orderings per seed, trials to threshold), curves-<family>.png and thresholds-<family>.png, written "
+        "into the sweep folder (regenerated each time).",
+    )
+    p.add_argument("sweep_dir", metavar="SWEEP_DIR", help="a folder made by pmrobot sweep")
+    p.set_defaults(run=_cmd_report)
 
     p = sub.add_parser(
         "bench",

@@ -183,3 +183,20 @@ def config_to_dict(cfg: TrainConfig) -> dict:
 
 def config_to_yaml(cfg: TrainConfig) -> str:
     return yaml.safe_dump(config_to_dict(cfg), sort_keys=False)
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """'0-7', '0,3,5' or '2-4,9': distinct non-negative seeds in the order given (ValueError if not)."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        lo, _, hi = part.strip().partition("-")
+        try:
+            first, last = int(lo), int(hi) if hi else int(lo)
+        except ValueError:
+            raise ValueError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5") from None
+        if first < 0 or last < first:
+            raise ValueError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5")
+        seeds += range(first, last + 1)
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"{text!r} names a seed twice")
+    return tuple(seeds)

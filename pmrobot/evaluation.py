@@ -112,13 +112,19 @@ def _mean_std(values: list[float]) -> str:
     return f"{a.mean():.3g} ± {a.std(ddof=1) if len(a) > 1 else 0.0:.2g}"
 
 
-def compare_runs(run_dirs: list[str | Path]) -> dict:
+def _recipe_group(result: dict) -> str:
+    return f"{result['recipe']}{'' if result['cross_criticism'] else ' (no cross-criticism)'}"
+
+
+def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
     """Evaluations of several runs (evaluated now where evaluation.json is missing), grouped by
-    recipe and cross-criticism: metrics, orderings held per seed, and trials to threshold."""
+    `group_of(result)` (default: recipe and cross-criticism): metrics, orderings held per seed, and
+    trials to threshold (the thresholds shared by all the runs given)."""
     loaded = []
     for run_dir in map(Path, run_dirs):
         path = run_dir / "evaluation.json"
         result = json.loads(path.read_text()) if path.exists() else evaluate_run(run_dir, figures=False)
+        result["run"] = str(run_dir)  # where it is now, for the curves
         evals = read_csv(run_dir / "evals.csv") if (run_dir / "evals.csv").exists() else []
         loaded.append((result, evals))
     thresholds = {}
@@ -132,8 +138,7 @@ def compare_runs(run_dirs: list[str | Path]) -> dict:
         result["trials_to_threshold"] = {
             o: None if thresholds[o] is None else trials_to_threshold(evals, o, thresholds[o]) for o in OBJECTIVES
         }
-        key = f"{result['recipe']}{'' if result['cross_criticism'] else ' (no cross-criticism)'}"
-        groups.setdefault(key, []).append(result)
+        groups.setdefault(group_of(result), []).append(result)
     return groups
 
 
@@ -173,8 +178,23 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
     return "\n".join(lines)
 
 
-def mean_curves(groups: dict[str, list[dict]]) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]]:
-    """Per group and objective: (trials, mean, std) of the greedy behaviour's own return across runs."""
+T_975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+         2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
+"""Student's t 97.5 % quantiles for 1-30 degrees of freedom (the normal 1.96 beyond)"""
+
+
+def ci95(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Half-width of the 95 % confidence interval of the mean (Student's t); 0 for one value."""
+    n = values.shape[axis]
+    if n < 2:
+        return np.zeros_like(values.mean(axis))
+    t = T_975[n - 2] if n - 1 <= len(T_975) else 1.96
+    return t * values.std(axis, ddof=1) / np.sqrt(n)
+
+
+def mean_curves(groups: dict[str, list[dict]], interval: str = "std") -> dict[str, dict[str, tuple[np.ndarray, ...]]]:
+    """Per group and objective: (trials, mean, low, high) of the greedy behaviour's own return across
+    runs; the band is mean ± std (`interval` 'std') or the 95 % confidence interval of the mean ('ci95')."""
     out = {}
     for key, results in groups.items():
         out[key] = {}
@@ -185,6 +205,7 @@ def mean_curves(groups: dict[str, list[dict]]) -> dict[str, dict[str, tuple[np.n
                 series.append((np.array([int(row["trial"]) for row in rows]), np.array([float(row[f"return_{o}"]) for row in rows])))
             length = min(len(t) for t, _ in series)
             values = np.stack([v[:length] for _, v in series])
-            out[key][o] = (series[0][0][:length], values.mean(0), values.std(0))
+            mean = values.mean(0)
+            half = ci95(values) if interval == "ci95" else values.std(0)
+            out[key][o] = (series[0][0][:length], mean, mean - half, mean + half)
     return out
-

@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from .qnet import INPUTS, STATE_INPUTS, VectorQNet
+from .wrappers import torque_grid
 
 
 @dataclass(frozen=True)
@@ -61,9 +62,7 @@ class Learner:
         self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
         self._offset = np.asarray(input_offset, dtype=np.float32)
         self._scale = np.asarray(input_scale, dtype=np.float32)
-        levels = np.linspace(-bound, bound, cfg.grid_size)
-        u_r, u_l = np.meshgrid(levels, levels, indexing="ij")
-        self.grid = np.stack([u_r.ravel(), u_l.ravel()], axis=1)  # (candidates, 2) as [u_qr, u_ql]
+        self.grid = torque_grid(bound, cfg.grid_size)  # (candidates, 2) as [u_qr, u_ql]
         # Input columns of the batched forward pass: 0 is a transition's (s, a); 1..C are s' with each
         # candidate of the grid (rows 14-15 hold the grid for good); the rest pad (see VectorQNet.columns).
         candidates = len(self.grid)

@@ -185,18 +185,38 @@ def plot_learning_curves(evals: list[dict], trials: list[dict], controller_retur
     save_figure(fig, path)
 
 
-def plot_group_curves(curves: dict, path: str | Path) -> None:
-    """Mean ± std across runs of each group's greedy own-objective return (the ablation figure)."""
+def plot_group_curves(curves: dict, path: str | Path, band: str = "mean ± std over seeds") -> None:
+    """Each group's greedy own-objective return across runs: {group: {objective: (trials, centre, low, high)}}."""
     from .rewards import OBJECTIVES
 
     fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
     for ax, objective in zip(axes, OBJECTIVES):
         for i, (group, by_objective) in enumerate(curves.items()):
-            t, mean, std = by_objective[objective]
-            ax.plot(t, mean, color=f"C{i}", label=group)
-            ax.fill_between(t, mean - std, mean + std, color=f"C{i}", alpha=0.2)
-        ax.set_title(f"{objective}: greedy return (mean ± std over seeds)", fontsize=9)
+            t, centre, low, high = by_objective[objective]
+            ax.plot(t, centre, color=f"C{i}", label=group)
+            ax.fill_between(t, low, high, color=f"C{i}", alpha=0.2)
+        ax.set_title(f"{objective}: greedy return ({band})", fontsize=9)
         ax.set_xlabel("trial")
     axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_thresholds(rows: list[tuple[str, str, list]], path: str | Path) -> None:
+    """Trials to threshold per seed (dots; never-reached drawn at the right edge), per objective and arm."""
+    from .rewards import OBJECTIVES
+
+    arms = list(dict.fromkeys(arm for arm, _, _ in rows))
+    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 0.6 * len(arms) + 1.6), sharey=True)
+    edge = max([v for _, _, vs in rows for v in vs if v is not None] + [1]) * 1.1
+    for ax, objective in zip(axes, OBJECTIVES):
+        for i, arm in enumerate(arms):
+            values = next(vs for a, o, vs in rows if a == arm and o == objective)
+            reached = [v for v in values if v is not None]
+            ax.plot(reached, [i] * len(reached), "o", color=f"C{i}", alpha=0.6)
+            ax.plot([edge] * (len(values) - len(reached)), [i] * (len(values) - len(reached)), "x", color="black")
+        ax.set_yticks(range(len(arms)), arms, fontsize=7)
+        ax.set_title(f"{objective}: trials to threshold (x: never)", fontsize=9)
+        ax.set_xlabel("trial")
     fig.tight_layout()
     save_figure(fig, path)

@@ -1,0 +1,306 @@
+"""`pmrobot sweep`: many training runs (worlds x configs x overrides x seeds), each a cell with its own
+run folder, on a local process pool or on Ray.
+
+A sweep file:
+
+    name: ablation                  # the sweep folder is runs/<name> unless --out says otherwise
+    worlds: [worlds/paper.yaml]     # one or more world files
+    configs: [train/aligned.yaml]   # one or more training configs (default: the built-in defaults)
+    seeds: 0-9                      # a range, or a list [0, 3, 5]
+    trials: 1000                    # optional: overrides every config's trials
+    grid:                           # optional: config keys and the values to try, crossed
+      learner.cross_criticism: [true, false]
+
+Paths are relative to the sweep file. Every combination is an arm; every arm runs every seed; a cell
+is one arm and one seed, trained as `pmrobot train` would and then evaluated (evaluation.json).
+A cell whose run folder holds model.pt and evaluation.json is complete and skipped; one with a
+checkpoint resumes from it; so a stopped sweep, started again, finishes only what is missing. A
+failed cell is reported with its error and does not stop the others.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import os
+import shutil
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
+from .files import atomic_write_text
+from .world import WorldError, load_world
+from .yamlread import Invalid, NodeReader, Problem
+
+SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
+RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
+"""what a cell that never reached its first checkpoint may hold: removed when it starts again"""
+
+
+class SweepError(Exception):
+    def __init__(self, problems: list[Problem]):
+        self.problems = problems
+        super().__init__("\n".join(map(str, problems)))
+
+
+@dataclass(frozen=True)
+class Cell:
+    name: str
+    """folder name under the sweep folder's cells/: <world>-<config>[-key=value...]-seed<S>"""
+    arm: str
+    """the cell's name without its seed: cells of one arm differ only in the seed"""
+    family: str
+    """<world>-<config>: arms of one family differ only in the grid's overrides"""
+    world: str
+    config: TrainConfig
+    overrides: tuple[tuple[str, object], ...]
+
+
+@dataclass(frozen=True)
+class Sweep:
+    name: str
+    source: Path
+    cells: tuple[Cell, ...]
+
+
+def _value_text(value) -> str:
+    return "true" if value is True else "false" if value is False else str(value)
+
+
+def _override(base: TrainConfig, key: str, value) -> TrainConfig:
+    """`base` with config key 'section.key' (or a top-level key) set to `value`, checked as a config file would be."""
+    section, _, name = key.rpartition(".")
+    doc = {section: {name: value}} if section else {name: value}
+    return parse_config(yaml.safe_dump(doc), "<override>", base)
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    path = Path(path)
+    reader = NodeReader(str(path))
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SweepError([Problem(str(path), 1, 1, "", f"cannot read the file: {getattr(exc, 'strerror', None) or exc}")]) from None
+    root = reader.compose(text, "the sweep file is empty")
+    if root is None:
+        raise SweepError(reader.problems)
+    try:
+        top = reader.keys(root, "", SWEEP_KEYS, required=("name", "worlds", "seeds"))
+    except Invalid:
+        raise SweepError(reader.sorted_problems()) from None
+    here = path.parent
+
+    def files(key: str, loader) -> list[tuple[str, object]]:
+        if key not in top:
+            return []
+        node = top[key]
+        items = node.value if isinstance(node, yaml.SequenceNode) else [node]
+        out = []
+        for i, item in enumerate(items):
+            where = f"{key}[{i}]" if isinstance(node, yaml.SequenceNode) else key
+            try:
+                name = reader.text(item, where)
+            except Invalid:
+                continue
+            file = here / name
+            try:
+                out.append((str(file), loader(file)))
+            except (WorldError, ConfigError) as exc:
+                reader.report(item, where, f"{name}: " + "; ".join(f"line {p.line}: {p.path + ': ' if p.path else ''}{p.message}" for p in exc.problems))
+        if not items:
+            reader.report(node, key, "must name at least one file")
+        return out
+
+    name = reader.optional(reader.text, top, "name", "")
+    worlds = files("worlds", load_world)
+    configs = files("configs", load_config) or [("defaults", TrainConfig())]
+    seeds: tuple[int, ...] = ()
+    if "seeds" in top:
+        node = top["seeds"]
+        try:
+            if isinstance(node, yaml.SequenceNode):
+                seeds = tuple(reader.each(reader.integer, node.value, "seeds"))
+                if len(set(seeds)) != len(seeds) or any(s < 0 for s in seeds):
+                    reader.report(node, "seeds", "seeds must be distinct and not negative")
+            else:
+                seeds = parse_seeds(str(yaml.SafeLoader("").construct_object(node)))
+        except Invalid:
+            pass
+        except ValueError as exc:
+            reader.report(node, "seeds", str(exc))
+    trials = reader.optional(reader.integer, top, "trials", "")
+    if trials is not None and trials < 1:
+        reader.report(top["trials"], "trials", "must be at least 1")
+    grid: list[tuple[str, list]] = []
+    if "grid" in top:
+        try:
+            entries = reader.keys(top["grid"], "grid", tuple(k.value for k, _ in getattr(top["grid"], "value", []) if isinstance(k, yaml.ScalarNode)))
+        except Invalid:
+            entries = {}
+        for key, node in entries.items():
+            try:
+                items = reader.sequence(node, f"grid.{key}")
+            except Invalid:
+                continue
+            values = []
+            for i, item in enumerate(items):
+                value = yaml.SafeLoader("").construct_object(item) if isinstance(item, yaml.ScalarNode) else None
+                try:
+                    _override(TrainConfig(), key, value)
+                    values.append(value)
+                except ConfigError as exc:
+                    reader.report(item, f"grid.{key}[{i}]", "; ".join(p.message for p in exc.problems))
+            if key in ("seed", "trials"):
+                reader.report(node, f"grid.{key}", f"set {key} with the sweep's own '{key}' key")
+            elif not values and not reader.problems:
+                reader.report(node, f"grid.{key}", "must list at least one value")
+            grid.append((key, values))
+    if reader.problems:
+        raise SweepError(reader.sorted_problems())
+
+    cells = []
+    for (world_file, world), (config_file, base) in itertools.product(worlds, configs):
+        if trials is not None:
+            base = dataclasses.replace(base, trials=trials)
+        for combo in itertools.product(*[[(key, v) for v in values] for key, values in grid]):
+            cfg = base
+            for key, value in combo:
+                cfg = _override(cfg, key, value)
+            family = f"{world.name}-{Path(config_file).stem}"
+            arm = "-".join([family] + [f"{key.rpartition('.')[2]}={_value_text(v)}" for key, v in combo])
+            for seed in seeds:
+                cells.append(Cell(f"{arm}-seed{seed}", arm, family, world_file, dataclasses.replace(cfg, seed=seed), tuple(combo)))
+    return Sweep(name, path, tuple(cells))
+
+
+# -- running cells ------------------------------------------------------------------------------
+
+
+def cell_complete(run_dir: Path) -> bool:
+    return (run_dir / "model.pt").exists() and (run_dir / "evaluation.json").exists()
+
+
+def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
+    """Train (or resume) and evaluate one cell; never raises: {'status': 'done'|'failed', 'error', 'seconds'}."""
+    from .evaluation import evaluate_run
+    from .training import train
+
+    began = time.perf_counter()
+    run_dir = Path(run_dir)
+    try:
+        if not (run_dir / "model.pt").exists():
+            if (run_dir / "checkpoint.pt").exists():
+                train(None, cfg, run_dir, resume=True)
+            else:
+                if run_dir.exists():
+                    stray = {p.name for p in run_dir.iterdir()} - RUN_FILES
+                    if stray:
+                        raise RuntimeError(f"{run_dir} holds files a run does not write ({', '.join(sorted(stray))}); move them away")
+                    shutil.rmtree(run_dir)
+                train(world, cfg, run_dir)
+        evaluate_run(run_dir, figures=False)
+        return {"status": "done", "error": None, "seconds": time.perf_counter() - began}
+    except KeyboardInterrupt:
+        return {"status": "interrupted", "error": "interrupted", "seconds": time.perf_counter() - began}
+    except Exception as exc:  # a failed cell is reported, not fatal
+        problems = getattr(exc, "problems", None)
+        message = "; ".join(map(str, problems)) if problems else f"{type(exc).__name__}: {exc}"
+        return {"status": "failed", "error": message, "seconds": time.perf_counter() - began}
+
+
+def _manifest(sweep: Sweep, out: Path) -> dict:
+    return {
+        "name": sweep.name,
+        "sweep_file": str(sweep.source),
+        "cells": [
+            {"name": c.name, "arm": c.arm, "family": c.family, "seed": c.config.seed, "world": c.world, "overrides": {k: v for k, v in c.overrides}}
+            for c in sweep.cells
+        ],
+    }
+
+
+def prepare(sweep: Sweep, out: Path) -> None:
+    """Create the sweep folder (or check it is this sweep's) and write its manifest."""
+    copy = out / "sweep.yaml"
+    text = sweep.source.read_text(encoding="utf-8")
+    if copy.exists() and copy.read_text(encoding="utf-8") != text:
+        raise SweepError([Problem(str(sweep.source), 1, 1, "", f"{out} holds another sweep (its sweep.yaml differs); choose another --out")])
+    (out / "cells").mkdir(parents=True, exist_ok=True)
+    atomic_write_text(copy, text)
+    atomic_write_text(out / "sweep.json", json.dumps(_manifest(sweep, out), indent=2) + "\n")
+
+
+def _ray_tasks(address: str | None):
+    try:
+        import ray
+    except ImportError:
+        raise SweepError([Problem("--backend", 1, 1, "", "ray is not installed: pip install 'pmrobot[ray]'")]) from None
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    remote = ray.remote(num_cpus=1)(run_cell)
+
+    def submit(cells_and_dirs):
+        futures = {remote.remote(c.world, c.config, str(d)): c for c, d in cells_and_dirs}
+        pending = list(futures)
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            yield futures[ready[0]], ray.get(ready[0])
+
+    return submit
+
+
+def _local_tasks(workers: int):
+    def submit(cells_and_dirs):
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = {pool.submit(run_cell, c.world, c.config, str(d)): c for c, d in cells_and_dirs}
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+
+    return submit
+
+
+def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | None = None, workers: int | None = None, log=print) -> dict:
+    """Run every incomplete cell; returns {cell name: result}. Complete cells are 'skipped'."""
+    prepare(sweep, out)
+    results: dict[str, dict] = {}
+    todo = []
+    for cell in sweep.cells:
+        run_dir = out / "cells" / cell.name
+        if cell_complete(run_dir):
+            results[cell.name] = {"status": "skipped", "error": None, "seconds": 0.0}
+        else:
+            todo.append((cell, run_dir))
+    log(f"sweep {sweep.name}: {len(sweep.cells)} cells, {len(results)} complete, {len(todo)} to run ({backend}) -> {out}")
+    submit = _ray_tasks(address) if backend == "ray" else _local_tasks(workers or os.cpu_count() or 1)
+    for done, (cell, result) in enumerate(submit(todo), 1):
+        results[cell.name] = result
+        what = f"done in {result['seconds']:.0f} s" if result["status"] == "done" else f"{result['status'].upper()}: {result['error']}"
+        log(f"[{done}/{len(todo)}] {cell.name}: {what}")
+    status = {name: results[name] for name in (c.name for c in sweep.cells)}
+    atomic_write_text(out / "status.json", json.dumps(status, indent=2) + "\n")
+    return status
+
+
+def main_sweep(args) -> int:
+    sweep = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else Path("runs") / sweep.name
+    try:
+        status = run_sweep(sweep, out, args.backend, args.address, args.workers, log=lambda m: print(m, file=sys.stderr, flush=True))
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
+        return 130
+    failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped")]
+    counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "failed", "interrupted")}
+    print(f"{out}: {counts['done']} run, {counts['skipped']} already complete, {counts['failed']} failed" + (f", {counts['interrupted']} interrupted" if counts["interrupted"] else ""))
+    for name in failed:
+        print(f"  {name}: {status[name]['error']}", file=sys.stderr)
+    return 1 if failed else 0

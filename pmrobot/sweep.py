@@ -25,6 +25,7 @@ import itertools
 import json
 import os
 import shutil
+import signal
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -112,7 +113,10 @@ def load_sweep(path: str | Path) -> Sweep:
             try:
                 out.append((str(file), loader(file)))
             except (WorldError, ConfigError) as exc:
-                reader.report(item, where, f"{name}: " + "; ".join(f"line {p.line}: {p.path + ': ' if p.path else ''}{p.message}" for p in exc.problems))
+                reader.report(item, where, f"{name}: " + "; ".join(
+                    p.message if p.message.startswith("cannot read") else f"line {p.line}: {p.path + ': ' if p.path else ''}{p.message}"
+                    for p in exc.problems
+                ))
         if not items:
             reader.report(node, key, "must name at least one file")
         return out
@@ -251,19 +255,36 @@ def _ray_tasks(address: str | None):
     def submit(cells_and_dirs):
         futures = {remote.remote(c.world, c.config, str(d)): c for c, d in cells_and_dirs}
         pending = list(futures)
-        while pending:
-            ready, pending = ray.wait(pending, num_returns=1)
-            yield futures[ready[0]], ray.get(ready[0])
+        try:
+            while pending:
+                ready, pending = ray.wait(pending, num_returns=1)
+                yield futures[ready[0]], ray.get(ready[0])
+        except KeyboardInterrupt:
+            for future in pending:  # running cells keep their last checkpoint
+                ray.cancel(future)
+            raise
 
     return submit
 
 
+def _ignore_interrupts() -> None:
+    """Pool workers ignore Ctrl-C while idle; a training cell installs its own handler (it stops at
+    the end of its trial and checkpoints)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _local_tasks(workers: int):
     def submit(cells_and_dirs):
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
+        try:
             futures = {pool.submit(run_cell, c.world, c.config, str(d)): c for c, d in cells_and_dirs}
             for future in as_completed(futures):
                 yield futures[future], future.result()
+        except KeyboardInterrupt:
+            # The workers got the Ctrl-C too: each running cell ends its trial and checkpoints.
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
 
     return submit
 

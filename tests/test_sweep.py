@@ -1,0 +1,154 @@
+"""Sweeps: the sweep file's checks, cells run once and skipped after, a stopped cell resumed, a failed
+cell reported, Ray equal to the local pool, and the report."""
+
+import json
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from pmrobot.sweep import SweepError, load_sweep, run_sweep
+from pmrobot.training import train
+
+from .conftest import ROOT
+
+SWEEP = """\
+name: tiny
+worlds: [{world}]
+configs: [tiny.yaml]
+seeds: 0-1
+grid:
+  learner.cross_criticism: [true, false]
+"""
+
+
+@pytest.fixture
+def sweep_file(tmp_path):
+    (tmp_path / "tiny.yaml").write_text("trials: 4\neval_every: 2\ncheckpoint_every: 2\n")
+    path = tmp_path / "tiny-sweep.yaml"
+    path.write_text(SWEEP.format(world=ROOT / "worlds" / "paper.yaml"))
+    return path
+
+
+def _quiet(message: str) -> None:
+    pass
+
+
+def _metrics(out):
+    return {p.name: (p / "metrics.csv").read_text() + (p / "evals.csv").read_text() for p in sorted((out / "cells").iterdir())}
+
+
+def test_cells_are_the_grid_times_the_seeds(sweep_file):
+    sweep = load_sweep(sweep_file)
+    assert [c.name for c in sweep.cells] == [
+        "paper-tiny-cross_criticism=true-seed0",
+        "paper-tiny-cross_criticism=true-seed1",
+        "paper-tiny-cross_criticism=false-seed0",
+        "paper-tiny-cross_criticism=false-seed1",
+    ]
+    assert [c.config.learner.cross_criticism for c in sweep.cells] == [True, True, False, False]
+    assert [c.config.seed for c in sweep.cells] == [0, 1, 0, 1]
+    assert all(c.config.trials == 4 for c in sweep.cells)
+
+
+def test_sweep_file_problems_have_line_and_key(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nworlds: [no/such.yaml]\nseeds: 3-1\ngrid:\n  learner.crosscriticism: [true]\n  learner.lr: [fast]\ncolour: red\n")
+    with pytest.raises(SweepError) as caught:
+        load_sweep(bad)
+    text = "\n".join(map(str, caught.value.problems))
+    assert f"{bad}:2:10: worlds[0]: no/such.yaml: cannot read the file" in text
+    assert f"{bad}:3:8: seeds: '3-1' is not a list of seeds" in text
+    assert f"{bad}:5:28: grid.learner.crosscriticism[0]: unknown key 'crosscriticism'; did you mean 'cross_criticism'?" in text
+    assert f"{bad}:6:16: grid.learner.lr[0]: expected a number, got the text 'fast'" in text
+    assert f"{bad}:7:1: colour: unknown key 'colour'" in text
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "sweep", str(bad)], capture_output=True, text=True)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr and "unknown key 'colour'" in proc.stderr
+
+
+def test_a_sweep_runs_each_cell_once_and_resumes_a_stopped_one(sweep_file, tmp_path):
+    out = tmp_path / "out"
+    status = run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
+    assert [r["status"] for r in status.values()] == ["done"] * 4
+    first = _metrics(out)
+    again = run_sweep(load_sweep(sweep_file), out, log=_quiet)
+    assert [r["status"] for r in again.values()] == ["skipped"] * 4
+    # A cell stopped after 2 of its 4 trials (as Ctrl-C leaves it) and one never started.
+    sweep = load_sweep(sweep_file)
+    stopped, missing = sweep.cells[1], sweep.cells[2]
+    shutil.rmtree(out / "cells" / stopped.name)
+    shutil.rmtree(out / "cells" / missing.name)
+    train(stopped.world, stopped.config, out / "cells" / stopped.name, stop_after=2)
+    third = run_sweep(sweep, out, log=_quiet)
+    assert [r["status"] for r in third.values()] == ["skipped", "done", "done", "skipped"]
+    assert _metrics(out) == first
+
+
+def test_a_failed_cell_is_reported_and_the_others_finish(sweep_file, tmp_path):
+    out = tmp_path / "out"
+    sweep = load_sweep(sweep_file)
+    blocked = out / "cells" / sweep.cells[0].name
+    blocked.mkdir(parents=True)
+    (blocked / "notes.txt").write_text("mine")
+    proc = subprocess.run(
+        [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out)], capture_output=True, text=True, cwd=ROOT
+    )
+    assert proc.returncode == 1, proc.stderr
+    assert "3 run, 0 already complete, 1 failed" in proc.stdout
+    assert f"{sweep.cells[0].name}: FAILED: " in proc.stderr and "notes.txt" in proc.stderr
+    assert (blocked / "notes.txt").read_text() == "mine", "a file the user put there is left alone"
+    status = json.loads((out / "status.json").read_text())
+    assert status[sweep.cells[0].name]["status"] == "failed"
+
+
+def test_report_writes_the_ablation_table_and_figures(sweep_file, tmp_path):
+    out = tmp_path / "out"
+    run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "report", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    text = (out / "report.md").read_text()
+    assert "| paper-tiny-cross_criticism=true | 2 |" in text and "| paper-tiny-cross_criticism=false | 2 |" in text
+    assert "trials to threshold" in text and "seeds where it holds" in text
+    for name in ("curves-paper-tiny.png", "thresholds-paper-tiny.png"):
+        assert (out / name).read_bytes()[:4] == b"\x89PNG"
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "report", str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 1 and "not a sweep folder" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_ray_backend_gives_the_local_pools_metrics(sweep_file, tmp_path):
+    pytest.importorskip("ray", reason="ray is not installed (pip install -e '.[ray]')")
+    local, remote = tmp_path / "local", tmp_path / "ray"
+    run_sweep(load_sweep(sweep_file), local, workers=2, log=_quiet)
+    status = run_sweep(load_sweep(sweep_file), remote, backend="ray", log=_quiet)
+    assert [r["status"] for r in status.values()] == ["done"] * 4
+    assert _metrics(local) == _metrics(remote)
+
+
+def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
+    """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) while cells are training:
+    exit 130, the running cells checkpoint; running the command again finishes only what is missing,
+    with the figures of an uninterrupted sweep."""
+    import os
+    import signal
+    import time
+
+    (tmp_path / "cfg.yaml").write_text("trials: 60\neval_every: 10\ncheckpoint_every: 5\n")
+    sweep_file = tmp_path / "s.yaml"
+    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / 'paper.yaml'}]\nconfigs: [cfg.yaml]\nseeds: [0, 1]\n")
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "2"]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+    deadline = time.time() + 120
+    while not list(out.glob("cells/*/checkpoint.pt")) and time.time() < deadline:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and "run the same command again" in stderr
+    assert not all((p / "model.pt").exists() for p in (out / "cells").iterdir()), "stopped before the end"
+    again = subprocess.run(command, capture_output=True, text=True, cwd=ROOT)
+    assert again.returncode == 0, again.stderr
+    whole = tmp_path / "whole"
+    run_sweep(load_sweep(sweep_file), whole, log=_quiet)
+    assert _metrics(out) == _metrics(whole)

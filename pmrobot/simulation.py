@@ -25,6 +25,8 @@ import math
 import numpy as np
 import pymunk
 import pymunk.autogeometry
+from pymunk._chipmunk import ffi as _ffi
+from pymunk._chipmunk import lib as _lib
 
 from .world import Region, World
 
@@ -45,6 +47,24 @@ def _gauss_legendre(n: int) -> tuple[tuple[float, float], ...]:
     """(node, weight) pairs of n-point Gauss-Legendre on [0, 1]."""
     nodes, weights = np.polynomial.legendre.leggauss(n)
     return tuple((float(x + 1) / 2, float(w) / 2) for x, w in zip(nodes, weights))
+
+
+def _first(item: tuple) -> float:
+    return item[0]
+
+
+class ShapeQuery:
+    """`Shape.point_query` through the same C call without pymunk's Python wrapper, which costs 8x
+    the query itself; returns (signed distance, nearest point x, y). Uses pymunk's private `_shape`
+    handle (pymunk is pinned below 8); a test holds it equal to the public `point_query`."""
+
+    def __init__(self):
+        self._info = _ffi.new("cpPointQueryInfo *")
+
+    def __call__(self, shape: pymunk.Shape, point: tuple[float, float]) -> tuple[float, float, float]:
+        distance = _lib.cpShapePointQuery(shape._shape, point, self._info)
+        nearest = self._info.point
+        return distance, nearest.x, nearest.y
 
 
 def convex_pieces(polygon: tuple[tuple[float, float], ...]) -> list[list[tuple[float, float]]]:
@@ -89,6 +109,7 @@ class Simulation:
         self._b = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
         self._substep = self._step_constants(dt / substeps, 3)
         self._whole_step = self._step_constants(dt, 5)  # one pymunk step per control step
+        self._query = ShapeQuery()
         self._build_space()
         self.reset()
 
@@ -167,13 +188,14 @@ class Simulation:
     # -- the wheel model, called by pymunk every substep ---------------------------------------
 
     def _update_position(self, body: pymunk.Body, h: float) -> None:
-        phi = body.angle
+        b = body._body  # pymunk's C handle: the getters and setters without their Python wrappers
+        phi = _lib.cpBodyGetAngle(b)
         c, s = math.cos(phi), math.sin(phi)
-        vx, vy = body.velocity
-        v = vx * c + vy * s
-        w = body.angular_velocity
+        velocity = _lib.cpBodyGetVelocity(b)
+        v = velocity.x * c + velocity.y * s
+        w = _lib.cpBodyGetAngularVelocity(b)
         self._v0, self._w0 = v, w
-        pymunk.Body.update_position(body, h)  # Euler, with the contact solver's bias velocity
+        _lib.cpBodyUpdatePosition(b, h)  # pymunk's Euler step, with the contact solver's bias velocity
         # Exact displacement along the heading within the substep, minus what Euler already moved.
         v_ss, w_ss = self._v_ss, self._w_ss
         _, _, _, phi_b, quadrature = self._constants
@@ -183,9 +205,9 @@ class Simulation:
             angle = phi + w_ss * t + (w - w_ss) * eb
             dx += weight * speed * math.cos(angle)
             dy += weight * speed * math.sin(angle)
-        x, y = body.position
-        body.position = (x + dx - v * c * h, y + dy - v * s * h)
-        body.angle = body.angle + w_ss * h + (w - w_ss) * phi_b - w * h
+        position = _lib.cpBodyGetPosition(b)
+        _lib.cpBodySetPosition(b, (position.x + dx - v * c * h, position.y + dy - v * s * h))
+        _lib.cpBodySetAngle(b, _lib.cpBodyGetAngle(b) + w_ss * h + (w - w_ss) * phi_b - w * h)
 
     def _update_velocity(self, body: pymunk.Body, gravity, damping: float, h: float) -> None:
         v, w = self._v0, self._w0
@@ -198,9 +220,10 @@ class Simulation:
         f_left = self._drive_left - self._damping * (v_mean - l * w_mean)
         v += h * (f_right + f_left) / self.mass
         w += h * l * (f_right - f_left) / self.moment
-        phi = body.angle
-        body.velocity = (v * math.cos(phi), v * math.sin(phi))  # no lateral slip
-        body.angular_velocity = w
+        b = body._body
+        phi = _lib.cpBodyGetAngle(b)
+        _lib.cpBodySetVelocity(b, (v * math.cos(phi), v * math.sin(phi)))  # no lateral slip
+        _lib.cpBodySetAngularVelocity(b, w)
 
     # -- public API -----------------------------------------------------------------------------
 
@@ -303,10 +326,10 @@ class Simulation:
 
         The distance is to the region's boundary, 0 inside; the nearest point is on the boundary.
         """
-        out = []
+        query, out = self._query, []
         for pieces in self._shapes_of_region:
-            best = min((shape.point_query(point) for shape in pieces), key=lambda info: info.distance)
-            out.append((max(0.0, best.distance), (best.point.x, best.point.y)))
+            d, x, y = min((query(shape, point) for shape in pieces), key=_first) if len(pieces) > 1 else query(pieces[0], point)
+            out.append((d if d > 0.0 else 0.0, (x, y)))
         return out
 
     def wheel_terrain(self) -> tuple[Region | None, Region | None]:

@@ -170,3 +170,17 @@ def test_adaptive_substeps_equal_fixed_substeps(speed):
         assert sim.collisions >= 1
     np.testing.assert_allclose(states[0], states[1], rtol=0, atol=1e-9)
     assert steps[0] < steps[1] == 4 * len(torques), "far from the plank a control step is one pymunk step"
+
+
+@pytest.mark.parametrize("name", ["paper", "concave", "overlap"])
+def test_region_distances_equal_pymunks_public_point_query(name):
+    """The raw C query `region_distances` uses returns what pymunk's `Shape.point_query` returns."""
+    sim = Simulation(load_world(f"worlds/{name}.yaml"))
+    (x0, y0), (x1, y1) = sim.world.bounds
+    rng = np.random.default_rng(0)
+    for point in rng.uniform((x0, y0), (x1, y1), size=(300, 2)):
+        point = (float(point[0]), float(point[1]))
+        for (d, nearest), pieces in zip(sim.region_distances(point), sim._shapes_of_region):
+            best = min((shape.point_query(point) for shape in pieces), key=lambda info: info.distance)
+            assert d == max(0.0, best.distance)
+            assert nearest == (best.point.x, best.point.y)

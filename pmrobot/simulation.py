@@ -59,11 +59,11 @@ class ShapeQuery:
     handle (pymunk is pinned below 8); a test holds it equal to the public `point_query`."""
 
     def __init__(self):
-        self._info = _ffi.new("cpPointQueryInfo *")
+        self.info = _ffi.new("cpPointQueryInfo *")
 
     def __call__(self, shape: pymunk.Shape, point: tuple[float, float]) -> tuple[float, float, float]:
-        distance = _lib.cpShapePointQuery(shape._shape, point, self._info)
-        nearest = self._info.point
+        distance = _lib.cpShapePointQuery(shape._shape, point, self.info)
+        nearest = self.info.point
         return distance, nearest.x, nearest.y
 
 
@@ -145,6 +145,7 @@ class Simulation:
         ]
         shapes = [pymunk.Poly(static, wall) for wall in walls]
         self._shapes_of_region = []
+        self._terrain_shapes = []  # (bounding box, sensor shape) of every slippery and danger piece
         for region in self.world.regions:
             pieces = self._region_shapes(static, region)
             self._shapes_of_region.append(pieces)
@@ -156,6 +157,8 @@ class Simulation:
                     shape.filter = terrain
                     shape.region = region
                     space.add(shape)
+                    bb = shape.cache_bb()
+                    self._terrain_shapes.append(((bb.left, bb.bottom, bb.right, bb.top), shape))
         for shape in shapes:
             shape.filter = solid
             shape.collision_type = SOLID_TYPE
@@ -173,6 +176,7 @@ class Simulation:
         shape.friction = 0.2
         space.add(body, shape)
         self.body, self.shape = body, shape
+        self._b = body._body  # pymunk's C handle of the body
         space.on_collision(ROBOT_TYPE, SOLID_TYPE, begin=self._on_contact)
 
     @staticmethod
@@ -274,36 +278,43 @@ class Simulation:
         robot travels at most dt x the larger of the two; the footprint is a circle, so turning
         does not matter.
         """
-        vx, vy = self.body.velocity
-        reach = self.dt * max(math.hypot(vx, vy), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
-        return self.space.point_query_nearest(self.body.position, reach, self._solid_query) is not None
+        b = self._b
+        velocity = _lib.cpBodyGetVelocity(b)
+        reach = self.dt * max(math.hypot(velocity.x, velocity.y), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
+        position = _lib.cpBodyGetPosition(b)
+        # Space.point_query_nearest without its wrapper: the C call, NULL when nothing is in reach.
+        return _lib.cpSpacePointQueryNearest(self.space._space, position, reach, self._solid_query, self._query.info) != _ffi.NULL
+
+    # Read-outs call pymunk's C getters directly (the values of body.position etc., without the
+    # Python wrappers' Vec2d objects).
 
     @property
     def position(self) -> tuple[float, float]:
-        x, y = self.body.position
-        return x, y
+        p = _lib.cpBodyGetPosition(self._b)
+        return p.x, p.y
 
     @property
     def heading(self) -> float:
         """phi [rad], counter-clockwise from +x, not wrapped."""
-        return self.body.angle
+        return _lib.cpBodyGetAngle(self._b)
 
     @property
     def speed(self) -> float:
         """v [m/s], the velocity along the heading."""
-        vx, vy = self.body.velocity
-        return vx * math.cos(self.body.angle) + vy * math.sin(self.body.angle)
+        vx, vy = self.velocity
+        angle = self.heading
+        return vx * math.cos(angle) + vy * math.sin(angle)
 
     @property
     def velocity(self) -> tuple[float, float]:
         """(vx, vy) [m/s] in the world frame."""
-        vx, vy = self.body.velocity
-        return vx, vy
+        v = _lib.cpBodyGetVelocity(self._b)
+        return v.x, v.y
 
     @property
     def yaw_rate(self) -> float:
         """phidot [rad/s]."""
-        return self.body.angular_velocity
+        return _lib.cpBodyGetAngularVelocity(self._b)
 
     def state(self) -> np.ndarray:
         """[x, y, phi, v, phidot], the order of `model.POSE_NAMES`."""
@@ -312,14 +323,31 @@ class Simulation:
 
     def wheel_points(self) -> tuple[tuple[float, float], tuple[float, float]]:
         """World positions of the (right, left) wheel contact points."""
-        x, y = self.body.position
-        ox, oy = -math.sin(self.body.angle) * self._half_track, math.cos(self.body.angle) * self._half_track
+        x, y = self.position
+        angle = self.heading
+        ox, oy = -math.sin(angle) * self._half_track, math.cos(angle) * self._half_track
         return (x - ox, y - oy), (x + ox, y + oy)
 
     def terrain_at(self, point: tuple[float, float]) -> Region | None:
-        """The region of lowest torque scale containing `point`, or None on plain ground."""
-        hits = self.space.point_query(point, 0.0, self._terrain_query)
-        return min((hit.shape.region for hit in hits), key=lambda r: r.torque_scale, default=None)
+        """The region of lowest torque scale containing `point`, or None on plain ground (the first
+        such region in world order where scales tie)."""
+        px, py = point
+        found = None
+        for (left, bottom, right, top), shape in self._terrain_shapes:
+            if left <= px <= right and bottom <= py <= top and self._query(shape, point)[0] < 0.0:
+                if found is None or shape.region.torque_scale < found.torque_scale:
+                    found = shape.region
+        return found
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_b"], state["_query"]  # C handles: rebuilt on unpickling
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._b = self.body._body
+        self._query = ShapeQuery()
 
     def region_distances(self, point: tuple[float, float]) -> list[tuple[float, tuple[float, float]]]:
         """For each world region, in world order: (distance from `point` to it, nearest point).

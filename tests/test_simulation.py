@@ -184,3 +184,16 @@ def test_region_distances_equal_pymunks_public_point_query(name):
             best = min((shape.point_query(point) for shape in pieces), key=lambda info: info.distance)
             assert d == max(0.0, best.distance)
             assert nearest == (best.point.x, best.point.y)
+
+
+@pytest.mark.parametrize("name", ["paper", "overlap"])
+def test_terrain_at_equals_pymunks_space_query(name):
+    sim = Simulation(load_world(f"worlds/{name}.yaml"))
+    (x0, y0), (x1, y1) = sim.world.bounds
+    rng = np.random.default_rng(1)
+    for point in rng.uniform((x0, y0), (x1, y1), size=(500, 2)):
+        point = (float(point[0]), float(point[1]))
+        hits = sim.space.point_query(point, 0.0, sim._terrain_query)
+        expected = min((hit.shape.region.torque_scale for hit in hits), default=None)
+        found = sim.terrain_at(point)
+        assert (None if found is None else found.torque_scale) == expected

@@ -114,8 +114,8 @@ class WorldEnv(gym.Env):
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
         self._max_steps = int(round(cfg.time_limit_s / cfg.dt))
-        self._danger = [i for i, r in enumerate(self.world.regions) if r.kind == "danger"]
-        self._obstacles = [i for i, r in enumerate(self.world.regions) if r.kind == "obstacle"]
+        self._danger = self.world.indices_of("danger")
+        self._obstacles = self.world.indices_of("obstacle")
         self._far = far_distance(self.world)
         self._readout: Readout | None = None
 
@@ -129,8 +129,8 @@ class WorldEnv(gym.Env):
     def _distances(self, readout: Readout) -> tuple[float, float, float]:
         """(target distance, obstacle clearance, danger distance) [m]."""
         d = readout.region_distances
-        clearance = min((d[i][0] for i in self._obstacles), default=self._far) - self.world.robot.footprint_radius
-        danger = min((d[i][0] for i in self._danger), default=self._far)
+        clearance = min([d[i][0] for i in self._obstacles], default=self._far) - self.world.robot.footprint_radius
+        danger = min([d[i][0] for i in self._danger], default=self._far)
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
     def _potentials(self, readout: Readout) -> tuple[float, float]:

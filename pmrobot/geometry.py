@@ -139,18 +139,33 @@ def length_inside_circle(a: Point, b: Point, center: Point, radius: float) -> fl
     return max(0.0, t1 - t0) * math.sqrt(qa)
 
 
+class PolygonDistances:
+    """`distance_to_polygon` for many points at once (numpy): `PolygonDistances(polygon)(points)`,
+    an (N, 2) array in, an (N,) array out. The edges are prepared once per polygon."""
+
+    def __init__(self, polygon: Sequence[Point]):
+        import numpy as np
+
+        self.a = np.asarray(polygon, dtype=float)  # (E, 2)
+        self.b = np.roll(self.a, -1, axis=0)
+        self.ab = self.b - self.a
+        self.ab2 = (self.ab * self.ab).sum(-1)
+        self.dy = np.where(self.ab[:, 1] == 0, 1.0, self.ab[:, 1])
+
+    def __call__(self, points):
+        import numpy as np
+
+        a, b, ab = self.a, self.b, self.ab
+        p = np.asarray(points, dtype=float)[:, None, :]  # (N, 1, 2)
+        t = np.clip(((p - a) * ab).sum(-1) / self.ab2, 0.0, 1.0)  # (N, E)
+        nearest = a + t[..., None] * ab
+        d = np.sqrt(((p - nearest) ** 2).sum(-1)).min(axis=1)
+        x, y = p[:, 0, 0:1], p[:, 0, 1:2]  # (N, 1)
+        crosses = ((a[:, 1] > y) != (b[:, 1] > y)) & (x < a[:, 0] + (y - a[:, 1]) * ab[:, 0] / self.dy)
+        inside = crosses.sum(axis=1) % 2 == 1
+        return np.where(inside, 0.0, d)
+
+
 def distances_to_polygon(points, polygon: Sequence[Point]):
     """`distance_to_polygon` for many points at once: (N, 2) array in, (N,) array out (numpy)."""
-    import numpy as np
-
-    p = np.asarray(points, dtype=float)[:, None, :]  # (N, 1, 2)
-    a = np.asarray(polygon, dtype=float)  # (E, 2)
-    b = np.roll(a, -1, axis=0)
-    ab = b - a
-    t = np.clip(((p - a) * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)  # (N, E)
-    nearest = a + t[..., None] * ab
-    d = np.sqrt(((p - nearest) ** 2).sum(-1)).min(axis=1)
-    x, y = p[:, 0, 0:1], p[:, 0, 1:2]  # (N, 1)
-    crosses = ((a[:, 1] > y) != (b[:, 1] > y)) & (x < a[:, 0] + (y - a[:, 1]) * ab[:, 0] / np.where(ab[:, 1] == 0, 1.0, ab[:, 1]))
-    inside = crosses.sum(axis=1) % 2 == 1
-    return np.where(inside, 0.0, d)
+    return PolygonDistances(polygon)(points)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -22,9 +23,9 @@ ENERGY_TERMS = ("printed", "exp100")
 PROGRESS_POTENTIALS = ("straight", "terrain")
 
 
-@dataclass(frozen=True)
-class StepOutcome:
-    """What one control step did: everything a reward term may look at."""
+class StepOutcome(NamedTuple):
+    """What one control step did: everything a reward term may look at (a NamedTuple: built every
+    step, and a frozen dataclass costs several times as much to build)."""
 
     u_r: float
     u_l: float

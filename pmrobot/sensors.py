@@ -9,7 +9,7 @@ regions, or no obstacle) reads as lying `far` away, straight ahead.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -43,8 +43,7 @@ def bearing(position: tuple[float, float], heading: float, point: tuple[float, f
     return wrap_angle(math.atan2(point[1] - position[1], point[0] - position[0]) - heading)
 
 
-@dataclass(frozen=True)
-class Readout:
+class Readout(NamedTuple):
     """One step's read-outs of the simulation, everything the sensors and rewards use."""
 
     position: tuple[float, float]
@@ -57,11 +56,12 @@ class Readout:
 
 def nearest_of_kind(world: World, readout: Readout, kind: str, count: int = 1) -> list[tuple[float, tuple[float, float]]]:
     """The `count` nearest regions of `kind` as (distance, nearest point), nearest first."""
-    found = sorted(
-        (d for region, d in zip(world.regions, readout.region_distances) if region.kind == kind),
-        key=lambda d: d[0],
-    )
-    return found[:count]
+    d = readout.region_distances
+    return sorted((d[i] for i in world.indices_of(kind)), key=_distance)[:count]
+
+
+def _distance(item: tuple[float, tuple[float, float]]) -> float:
+    return item[0]
 
 
 def far_distance(world: World) -> float:

@@ -9,6 +9,7 @@ nothing of pymunk or torch: it is the data the simulation is built from.
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import re
 from dataclasses import dataclass, field, fields
@@ -76,7 +77,11 @@ class Region:
         if self.circle is not None:
             (cx, cy), radius = self.circle
             return np.maximum(0.0, np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius)
-        return geometry.distances_to_polygon(points, self.polygon)
+        return self._polygon_distances(points)
+
+    @functools.cached_property
+    def _polygon_distances(self) -> geometry.PolygonDistances:
+        return geometry.PolygonDistances(self.polygon)
 
     def contains(self, p: Point) -> bool:
         return self.distance(p) == 0.0
@@ -105,6 +110,17 @@ class World:
 
     def of_kind(self, kind: str) -> tuple[Region, ...]:
         return tuple(r for r in self.regions if r.kind == kind)
+
+    def indices_of(self, kind: str) -> tuple[int, ...]:
+        """Positions in `regions` of the regions of `kind` (cached: the sensors ask every step)."""
+        return self._indices_by_kind.get(kind, ())
+
+    @functools.cached_property
+    def _indices_by_kind(self) -> dict[str, tuple[int, ...]]:
+        out: dict[str, list[int]] = {}
+        for i, region in enumerate(self.regions):
+            out.setdefault(region.kind, []).append(i)
+        return {kind: tuple(indices) for kind, indices in out.items()}
 
     @property
     def size(self) -> tuple[float, float]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -109,7 +110,21 @@ def _mean_std(values: list[float]) -> str:
     if not values:
         return "n/a"
     a = np.asarray(values, dtype=float)
-    return f"{a.mean():.3g} ± {a.std(ddof=1) if len(a) > 1 else 0.0:.2g}"
+    std = a.std(ddof=1) if len(a) > 1 else 0.0
+    return f"{a.mean():.3g} ± {0.0 if std <= 1e-9 * abs(a.mean()) else std:.2g}"  # equal values: 0, not rounding noise
+
+
+def median_trials(values: list[int | None]) -> str:
+    """The median over seeds of trials to threshold, a seed that never reaches it counting as later
+    than any that does; 'never' if the median seed never does."""
+    ordered = sorted(values, key=lambda v: math.inf if v is None else v)
+    n = len(ordered)
+    if not n:
+        return "n/a"
+    middle = ordered[(n - 1) // 2 : n // 2 + 1]
+    if any(v is None for v in middle):
+        return "never"
+    return f"{float(np.mean(middle)):g}"
 
 
 def _recipe_group(result: dict) -> str:
@@ -167,7 +182,7 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
             shown = ", ".join("never" if v is None else str(v) for v in values)
-            median = f"median {float(np.median(reached)):g}" if reached else "never"
+            median = f"median {median_trials(values)}"
             threshold = results[0]["thresholds"][o]
             lines.append(f"| {o} | {'n/a' if threshold is None else f'{threshold:.1f}'} | {shown} ({median}; {len(reached)}/{n} reach it) |")
         lines.append("")

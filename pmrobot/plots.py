@@ -207,16 +207,17 @@ def plot_thresholds(rows: list[tuple[str, str, list]], path: str | Path) -> None
     from .rewards import OBJECTIVES
 
     arms = list(dict.fromkeys(arm for arm, _, _ in rows))
-    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 0.6 * len(arms) + 1.6), sharey=True)
+    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 0.5 * len(arms) + 1.4), sharey=True)
     edge = max([v for _, _, vs in rows for v in vs if v is not None] + [1]) * 1.1
     for ax, objective in zip(axes, OBJECTIVES):
         for i, arm in enumerate(arms):
             values = next(vs for a, o, vs in rows if a == arm and o == objective)
-            reached = [v for v in values if v is not None]
-            ax.plot(reached, [i] * len(reached), "o", color=f"C{i}", alpha=0.6)
-            ax.plot([edge] * (len(values) - len(reached)), [i] * (len(values) - len(reached)), "x", color="black")
+            rows_y = [i + 0.5 * (k - (len(values) - 1) / 2) / max(len(values), 1) for k in range(len(values))]  # one row per seed
+            ax.plot([v for v in values if v is not None], [y for v, y in zip(values, rows_y) if v is not None], "o", color=f"C{i}", alpha=0.7)
+            ax.plot([edge for v in values if v is None], [y for v, y in zip(values, rows_y) if v is None], "x", color="black")
+        ax.set_xlim(-0.03 * edge, edge * 1.05)
         ax.set_yticks(range(len(arms)), arms, fontsize=7)
-        ax.set_title(f"{objective}: trials to threshold (x: never)", fontsize=9)
+        ax.set_title(f"{objective}: trials to threshold, one dot per seed (x: never)", fontsize=9)
         ax.set_xlabel("trial")
     fig.tight_layout()
     save_figure(fig, path)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluation import _final_level, ci95, compare_runs, format_comparison, mean_curves
+from .evaluation import _final_level, ci95, compare_runs, format_comparison, mean_curves, median_trials
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
 from .training import read_csv
@@ -25,8 +25,8 @@ def _final_returns(result: dict) -> dict[str, float | None]:
 
 
 def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
-    """Per arm and objective: trials to threshold (median, seeds that reach it) and the final greedy
-    return (mean ± 95 % CI of each seed's mean over the last 200 trials)."""
+    """Per arm and objective: trials to threshold (median over seeds, never counting as latest; seeds
+    that reach it) and the final greedy return (mean ± 95 % CI of each seed's mean over the last 200 trials)."""
     head = "| arm | seeds | " + " | ".join(f"{o}: trials to threshold | {o}: final return" for o in OBJECTIVES) + " |"
     lines = [head, "|" + "---|" * (2 + 2 * len(OBJECTIVES))]
     for arm, results in groups.items():
@@ -35,7 +35,7 @@ def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
         for o in OBJECTIVES:
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
-            cells.append(f"{np.median(reached):g} ({len(reached)}/{len(values)})" if reached else f"never (0/{len(values)})")
+            cells.append(f"{median_trials(values)} ({len(reached)}/{len(values)} reach it)")
             f = np.array([x[o] for x in finals if x[o] is not None])
             cells.append(f"{f.mean():.1f} ± {float(ci95(f)):.1f}" if len(f) else "n/a")
         lines.append("| " + " | ".join(cells) + " |")

@@ -154,16 +154,18 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) 
         obs[i] = rollouts[i].obs
         return True
 
-    def first_actions(started: list[int]) -> None:
-        q = learner.q_grid(learner.state_inputs(obs)) if learner is not None else None
+    def first_actions(started: list[int]) -> np.ndarray | None:
+        """Choose the started seeds' first torques; returns every seed's Q-net inputs."""
+        states = learner.state_inputs(obs) if learner is not None else None
+        q = learner.q_grid(states) if learner is not None else None
         for i in started:
             u_q[i] = choose(i, q, 0.0)
+        return states
 
-    first_actions([i for i in range(seeds) if start(i, None)])
+    states = first_actions([i for i in range(seeds) if start(i, None)])
     mask = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     while any(r is not None for r in rollouts):
-        states = learner.state_inputs(obs) if learner is not None else None
         terminal = np.zeros(seeds, dtype=bool)
         ended: dict[int, dict] = {}
         mask[:] = 0.0
@@ -177,7 +179,9 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) 
                 mask[i] = learner.masks[rollout.spec.behaviour]
             if terminated or truncated:
                 ended[i] = info
-        q_next = learner.step(states, u_q, rewards, learner.state_inputs(obs), terminal, mask) if learner is not None else None
+        next_states = learner.state_inputs(obs) if learner is not None else None
+        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask) if learner is not None else None
+        states = next_states
         started = []
         for i, rollout in enumerate(rollouts):
             if rollout is None:
@@ -189,7 +193,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) 
                 behaviour = rollout.spec.behaviour
                 u_q[i] = choose(i, q_next, float(rewards[i, behaviour]) if behaviour is not None else 0.0)
         if started:
-            first_actions(started)  # with the weights after this step's update
+            states = first_actions(started)  # with the weights after this step's update
 
 
 def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:

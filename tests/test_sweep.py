@@ -152,3 +152,16 @@ def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
     whole = tmp_path / "whole"
     run_sweep(load_sweep(sweep_file), whole, log=_quiet)
     assert _metrics(out) == _metrics(whole)
+
+
+def test_median_trials_counts_never_as_latest_and_ci95_uses_students_t():
+    import numpy as np
+
+    from pmrobot.evaluation import ci95, median_trials
+
+    assert median_trials([0, 30, None, 90]) == "60"
+    assert median_trials([0, None, None]) == "never"
+    assert median_trials([None, 10, 20]) == "20"
+    values = np.array([1.0, 2.0, 3.0, 4.0])
+    assert float(ci95(values)) == pytest.approx(3.182 * values.std(ddof=1) / 2)
+    assert float(ci95(np.array([5.0]))) == 0.0

@@ -25,9 +25,14 @@ def _median_rate(measure, repeats: int) -> float:
 
 
 def _trials_side_by_side(world: World, cfg: TrainConfig, seeds: int, trials: int, trial_times: list[float] | None = None) -> tuple[int, float]:
-    """(robot steps, seconds) of `trials` learning trials of each of `seeds` seeds in one process."""
+    """(robot steps, seconds) of `trials` learning trials of each of `seeds` seeds in one process,
+    after one untimed trial each (torch's first calls on new tensor shapes cost milliseconds)."""
     envs = [WorldEnv(world, cfg.env) for _ in range(seeds)]
     learner = make_learner(cfg, envs[0], tuple(range(cfg.seed, cfg.seed + seeds)))
+    def warm_up():
+        yield EpisodeSpec(0, "learn")
+
+    run_programs(envs, learner, [warm_up() for _ in range(seeds)])
     count = 0
 
     def program():
@@ -114,6 +119,7 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         "paper_recipe_projected_s": projected,
         "ratios": {
             "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
+            "env_cost_over_one_bare_step": pymunk_rate / env_rate,
             "train_cost_over_env": env_rate / train_rate,
             f"seeds{seeds}_over_one_seed": seeds_rate / train_rate,
         },
@@ -127,7 +133,8 @@ def format_bench(result: dict) -> str:
             f"world {result['world']}, recipe {result['recipe']}, one core (medians of repeats)",
             f"  bare pymunk space.step   {result['pymunk_steps_per_s']:>12,.0f} /s",
             f"  environment step         {result['env_steps_per_s']:>12,.0f} /s   "
-            f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a control step)",
+            f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a substepped control step, "
+            f"{r['env_cost_over_one_bare_step']:.0f}x one)",
             f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",
             f"  {result['seeds']} seeds side by side   {result[f'seeds{n}_robot_steps_per_s']:>12,.0f} robot steps/s   "
             f"({r[f'seeds{n}_over_one_seed']:.1f}x one seed)",

@@ -66,7 +66,7 @@ def report(sweep_dir: str | Path) -> Path:
         lines += [f"Not complete, left out: {', '.join(missing)}.", ""]
     for family, cells in families.items():
         arm_of = {str(c["run"]): c["arm"] for c in cells}
-        groups = compare_runs([c["run"] for c in cells], group_of=lambda r: arm_of[r["run"]])
+        groups = compare_runs([c["run"] for c in cells], group_of=lambda r, arm_of=arm_of: arm_of[r["run"]])
         lines += [f"## {family}", "", "### Ablation: trials to threshold and final greedy returns", ""]
         lines += ablation_table(groups)
         lines += ["", f"![learning curves](curves-{family}.png)", "", f"![trials to threshold](thresholds-{family}.png)", ""]

@@ -317,7 +317,7 @@ def main_sweep(args) -> int:
     try:
         status = run_sweep(sweep, out, args.backend, args.address, args.workers, log=lambda m: print(m, file=sys.stderr, flush=True))
     except KeyboardInterrupt:
-        print(f"\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
+        print("\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
         return 130
     failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped")]
     counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "failed", "interrupted")}

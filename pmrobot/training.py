@@ -344,7 +344,7 @@ def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) 
     return _SeedRun(cfg or TrainConfig(), run_dir, Path(world_path), False), load_world(world_path)
 
 
-def _program(run: _SeedRun, learner: Learner, index: int, interrupt: "_StopAtTrialEnd", stop_after: int | None, progress):
+def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
     """One seed's training as a sequence of episodes (see `run_programs`): the initial greedy
     evaluation of a new run, then trials in the paper's schedule, with greedy evaluations and
     checkpoints along the way."""

@@ -104,6 +104,7 @@ def test_discrete_torques_is_the_q_nets_grid():
     np.testing.assert_allclose(np.subtract(info["u"], info["u_c"]), [0.004, 0.004], rtol=1e-6)
 
 
+@pytest.mark.filterwarnings("ignore:.*different from the unwrapped version")
 def test_scalar_reward_is_the_weighted_sum_and_passes_check_env():
     env = ScalarReward(DiscreteTorques(WorldEnv(PAPER)), weights=[0.5, 1.0, 2.0])
     check_env(env, skip_render_check=True)
@@ -115,6 +116,7 @@ def test_scalar_reward_is_the_weighted_sum_and_passes_check_env():
         ScalarReward(WorldEnv(PAPER), weights=[1, 2])
 
 
+@pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
 def test_mo_gymnasium_checks_and_wrappers():
     """MO-Gymnasium's own per-environment checks (its tests/test_envs.py: the environment checker,
     reward bounds, pickling, a same-seed rollout through LinearReward) and its wrappers.

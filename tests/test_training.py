@@ -123,10 +123,23 @@ def test_config_errors_name_line_and_key():
         parse_config("learner: {gamma: 1.0}")
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "train").glob("*.yaml")), ids=lambda p: p.name)
+SWEEPS = ("ablation.yaml",)
+
+
+@pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)
 def test_shipped_configs_load(path):
     cfg = load_config(path)
     assert cfg.trials == 1000 and cfg.recipe in ("paper", "aligned")
+
+
+def test_the_shipped_ablation_sweep_is_ten_seeds_per_arm():
+    from pmrobot.sweep import load_sweep
+
+    sweep = load_sweep(ROOT / "train" / "ablation.yaml")
+    arms = {c.arm for c in sweep.cells}
+    assert len(arms) == 4 and len(sweep.cells) == 40
+    assert {c.config.recipe for c in sweep.cells} == {"paper", "aligned"}
+    assert {c.config.learner.cross_criticism for c in sweep.cells} == {True, False}
 
 
 def run_cli(*args, **kw):

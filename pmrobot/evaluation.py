@@ -101,7 +101,7 @@ def trials_to_threshold(evals: list[dict], objective: str, threshold: float) -> 
     return None
 
 
-def _final_level(evals: list[dict], objective: str, trials: int, window: int = 200) -> float | None:
+def final_level(evals: list[dict], objective: str, trials: int, window: int = 200) -> float | None:
     own = [float(r[f"return_{objective}"]) for r in evals if r["behaviour"] == objective and int(r["trial"]) > trials - window]
     return float(np.mean(own)) if own else None
 
@@ -144,7 +144,7 @@ def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
         loaded.append((result, evals))
     thresholds = {}
     for o in OBJECTIVES:
-        finals = [f for r, e in loaded if (f := _final_level(e, o, r["trials"])) is not None]
+        finals = [f for r, e in loaded if (f := final_level(e, o, r["trials"])) is not None]
         controller = float(np.mean([r["behaviours"]["potential_field"]["returns"][o] for r, _ in loaded]))
         thresholds[o] = controller + THRESHOLD_FRACTION * (float(np.mean(finals)) - controller) if finals else None
     groups: dict[str, list[dict]] = {}

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluation import _final_level, ci95, compare_runs, format_comparison, mean_curves, median_trials
+from .evaluation import final_level, ci95, compare_runs, format_comparison, mean_curves, median_trials
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
 from .training import read_csv
@@ -21,7 +21,7 @@ class ReportError(Exception):
 
 def _final_returns(result: dict) -> dict[str, float | None]:
     evals = read_csv(Path(result["run"]) / "evals.csv")
-    return {o: _final_level(evals, o, result["trials"]) for o in OBJECTIVES}
+    return {o: final_level(evals, o, result["trials"]) for o in OBJECTIVES}
 
 
 def ablation_table(groups: dict[str, list[dict]]) -> list[str]:

@@ -190,6 +190,13 @@ def cell_complete(run_dir: Path) -> bool:
     return (run_dir / "model.pt").exists() and (run_dir / "evaluation.json").exists()
 
 
+def _saved_config(run_dir: Path) -> TrainConfig | None:
+    try:
+        return load_config(run_dir / "config.yaml")
+    except ConfigError:
+        return None
+
+
 def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
     """Train (or resume) and evaluate one cell; never raises: {'status': 'done'|'failed', 'error', 'seconds'}."""
     from .evaluation import evaluate_run
@@ -230,13 +237,10 @@ def _manifest(sweep: Sweep, out: Path) -> dict:
 
 
 def prepare(sweep: Sweep, out: Path) -> None:
-    """Create the sweep folder (or check it is this sweep's) and write its manifest."""
-    copy = out / "sweep.yaml"
-    text = sweep.source.read_text(encoding="utf-8")
-    if copy.exists() and copy.read_text(encoding="utf-8") != text:
-        raise SweepError([Problem(str(sweep.source), 1, 1, "", f"{out} holds another sweep (its sweep.yaml differs); choose another --out")])
+    """Create the sweep folder and write the sweep file's copy and the manifest (a sweep file may
+    grow — more seeds, more values — and run again into the same folder)."""
     (out / "cells").mkdir(parents=True, exist_ok=True)
-    atomic_write_text(copy, text)
+    atomic_write_text(out / "sweep.yaml", sweep.source.read_text(encoding="utf-8"))
     atomic_write_text(out / "sweep.json", json.dumps(_manifest(sweep, out), indent=2) + "\n")
 
 
@@ -296,7 +300,10 @@ def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | No
     todo = []
     for cell in sweep.cells:
         run_dir = out / "cells" / cell.name
-        if cell_complete(run_dir):
+        if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
+            error = f"{run_dir} holds a run of another configuration (the sweep file changed?); remove it or choose another --out"
+            results[cell.name] = {"status": "failed", "error": error, "seconds": 0.0}
+        elif cell_complete(run_dir):
             results[cell.name] = {"status": "skipped", "error": None, "seconds": 0.0}
         else:
             todo.append((cell, run_dir))

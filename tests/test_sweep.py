@@ -165,3 +165,11 @@ def test_median_trials_counts_never_as_latest_and_ci95_uses_students_t():
     values = np.array([1.0, 2.0, 3.0, 4.0])
     assert float(ci95(values)) == pytest.approx(3.182 * values.std(ddof=1) / 2)
     assert float(ci95(np.array([5.0]))) == 0.0
+
+
+def test_a_cell_of_another_configuration_is_not_reused(sweep_file, tmp_path):
+    out = tmp_path / "out"
+    run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
+    (tmp_path / "tiny.yaml").write_text("trials: 5\neval_every: 2\ncheckpoint_every: 2\n")  # the sweep changed
+    status = run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
+    assert all(r["status"] == "failed" and "another configuration" in r["error"] for r in status.values())

@@ -1,9 +1,11 @@
 """The training loop: the paper's trial schedule, run folders, checkpoints and resume.
 
-Reads top to bottom in the order it runs: cross-check the dynamics, build the environment and the
-learner, then trials in the paper's schedule (Fig. 3: energy, hasty, safe in turn; every other
-trial of each behaviour is a random-action trial), with greedy evaluations for the learning curves
-and atomic checkpoints along the way.
+Reads top to bottom: episodes (`run_programs` steps one or more seeds side by side, each in its own
+environment, through one batched learner; `run_episode` is one seed's one episode), then run
+folders and checkpoints, then training (`train_seeds`; `train` for one seed): cross-check the
+dynamics, build the environments and the learner, then each seed's trials in the paper's schedule
+(Fig. 3: energy, hasty, safe in turn; every other trial of each behaviour is a random-action trial),
+with greedy evaluations for the learning curves and atomic checkpoints along the way.
 """
 
 from __future__ import annotations

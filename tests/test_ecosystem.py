@@ -178,3 +178,14 @@ def test_readme_stable_baselines3_snippet_runs_as_printed(monkeypatch):
     namespace: dict = {}
     exec(compile(_readme_snippet("from stable_baselines3 import DQN"), "README.md", "exec"), namespace)
     assert namespace["env"].action_space.n == 25
+
+
+@pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
+def test_readme_mo_gymnasium_snippet_runs_as_printed(monkeypatch):
+    pytest.importorskip("mo_gymnasium", reason="mo-gymnasium is not installed (pip install -e '.[ecosystem]')")
+    monkeypatch.chdir(ROOT)
+    namespace: dict = {}
+    exec(compile(_readme_snippet("import mo_gymnasium as mo_gym"), "README.md", "exec"), namespace)
+    namespace["env"].reset(seed=0)
+    _, reward, _, _, info = namespace["env"].step(np.zeros(2, dtype=np.float32))
+    assert reward == pytest.approx(float(info["vector_reward"].sum()))

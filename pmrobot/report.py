@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluation import final_level, ci95, compare_runs, format_comparison, mean_curves, median_trials
+from .evaluation import ci95, compare_runs, final_level, format_comparison, mean_curves, median_trials
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
 from .training import read_csv

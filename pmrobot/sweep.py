@@ -143,8 +143,10 @@ def load_sweep(path: str | Path) -> Sweep:
         reader.report(top["trials"], "trials", "must be at least 1")
     grid: list[tuple[str, list]] = []
     if "grid" in top:
+        node = top["grid"]
+        named = tuple(k.value for k, _ in node.value if isinstance(k, yaml.ScalarNode)) if isinstance(node, yaml.MappingNode) else ()
         try:
-            entries = reader.keys(top["grid"], "grid", tuple(k.value for k, _ in getattr(top["grid"], "value", []) if isinstance(k, yaml.ScalarNode)))
+            entries = reader.keys(node, "grid", named)  # any config key; checked value by value below
         except Invalid:
             entries = {}
         for key, node in entries.items():
@@ -161,7 +163,8 @@ def load_sweep(path: str | Path) -> Sweep:
                 except ConfigError as exc:
                     reader.report(item, f"grid.{key}[{i}]", "; ".join(p.message for p in exc.problems))
             if key in ("seed", "trials"):
-                reader.report(node, f"grid.{key}", f"set {key} with the sweep's own '{key}' key")
+                own = "seeds" if key == "seed" else "trials"
+                reader.report(node, f"grid.{key}", f"give {own} with the sweep file's own '{own}' key, not in the grid")
             elif not values and not reader.problems:
                 reader.report(node, f"grid.{key}", "must list at least one value")
             grid.append((key, values))

@@ -67,6 +67,25 @@ def test_sweep_file_problems_have_line_and_key(tmp_path):
     assert proc.returncode == 1 and "Traceback" not in proc.stderr and "unknown key 'colour'" in proc.stderr
 
 
+@pytest.mark.parametrize(
+    "text,fragment",
+    [
+        ("name: x\nworlds: [W]\nseeds: [0]\ngrid: 5\n", "4:7: grid: expected a mapping, got the number 5"),
+        ("name: x\nworlds: [W]\nseeds: [0]\ngrid:\n  learner.lr: 0.1\n", "5:15: grid.learner.lr: expected a list"),
+        ("name: x\nworlds: []\nseeds: [0, 0]\n", "seeds must be distinct"),
+        ("worlds: [W]\nseeds: [0]\ngrid:\n  seed: [1]\n", "give seeds with the sweep file's own 'seeds' key"),
+        ("- a\n- b\n", "expected a mapping"),
+        ("name: x\nworlds: [W]\nseeds: [0]\ntrials: 1.5\n", "expected a whole number"),
+    ],
+)
+def test_bad_sweep_files_get_one_message_per_problem(tmp_path, text, fragment):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("W", str(ROOT / "worlds" / "paper.yaml")))
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "sweep", str(bad)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+    assert fragment in proc.stderr, proc.stderr
+
+
 def test_a_sweep_runs_each_cell_once_and_resumes_a_stopped_one(sweep_file, tmp_path):
     out = tmp_path / "out"
     status = run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
@@ -173,3 +192,34 @@ def test_a_cell_of_another_configuration_is_not_reused(sweep_file, tmp_path):
     (tmp_path / "tiny.yaml").write_text("trials: 5\neval_every: 2\ncheckpoint_every: 2\n")  # the sweep changed
     status = run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
     assert all(r["status"] == "failed" and "another configuration" in r["error"] for r in status.values())
+
+
+def test_any_sweep_document_loads_or_raises_sweep_error(tmp_path_factory):
+    """Random documents built from the sweep file's keys and odd values: never a traceback."""
+    import yaml
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    world = str(ROOT / "worlds" / "paper.yaml")
+    values = st.one_of(
+        st.none(), st.booleans(), st.integers(-3, 12), st.floats(allow_nan=True), st.text(max_size=6),
+        st.just(world), st.just("0-3"), st.just("3-1"), st.lists(st.one_of(st.integers(-1, 3), st.just(world), st.text(max_size=3)), max_size=3),
+        st.dictionaries(st.sampled_from(["learner.lr", "learner.cross_criticism", "env.dt", "rewards.recipe", "bogus", "seed"]),
+                        st.lists(st.one_of(st.booleans(), st.floats(-1, 1), st.text(max_size=4)), max_size=3), max_size=3),
+    )
+    documents = st.dictionaries(st.sampled_from(["name", "worlds", "configs", "seeds", "trials", "grid", "extra"]), values, max_size=6)
+    folder = tmp_path_factory.mktemp("fuzz")
+
+    @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @given(documents)
+    def check(document):
+        path = folder / "s.yaml"
+        path.write_text(yaml.safe_dump(document))
+        try:
+            sweep = load_sweep(path)
+        except SweepError as exc:
+            assert exc.problems and all(p.line >= 1 for p in exc.problems)
+        else:
+            assert all(c.config.seed >= 0 for c in sweep.cells)
+
+    check()

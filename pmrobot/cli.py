@@ -339,6 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--address", metavar="ADDR", help="Ray cluster to join (e.g. 10.0.0.1:6379, or 'auto'); default: a local Ray instance")
     p.add_argument("--workers", type=_positive_int, help="local processes (default: the number of cores)")
     p.add_argument("--out", metavar="DIR", help="sweep folder (default: runs/<name>)")
+    p.add_argument("--list", action="store_true", help="list the cells and how far each has got; run nothing")
     p.set_defaults(run=_cmd_sweep)
 
     p = sub.add_parser(

@@ -321,9 +321,28 @@ def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | No
     return status
 
 
+def cell_state(cell: Cell, out: Path) -> str:
+    """'complete', 'stopped at trial N of M', 'not started', or 'another configuration'."""
+    run_dir = out / "cells" / cell.name
+    if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
+        return "another configuration (will fail)"
+    if cell_complete(run_dir):
+        return "complete"
+    if (run_dir / "checkpoint.pt").exists():
+        import torch
+
+        trial = torch.load(run_dir / "checkpoint.pt", weights_only=False)["trial"]
+        return f"stopped at trial {trial} of {cell.config.trials}"
+    return "not started"
+
+
 def main_sweep(args) -> int:
     sweep = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / sweep.name
+    if args.list:
+        for cell in sweep.cells:
+            print(f"{cell.name}: {cell_state(cell, out)}")
+        return 0
     try:
         status = run_sweep(sweep, out, args.backend, args.address, args.workers, log=lambda m: print(m, file=sys.stderr, flush=True))
     except KeyboardInterrupt:

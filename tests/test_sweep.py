@@ -99,6 +99,16 @@ def test_a_sweep_runs_each_cell_once_and_resumes_a_stopped_one(sweep_file, tmp_p
     shutil.rmtree(out / "cells" / stopped.name)
     shutil.rmtree(out / "cells" / missing.name)
     train(stopped.world, stopped.config, out / "cells" / stopped.name, stop_after=2)
+    listed = subprocess.run(
+        [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--list"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert listed.returncode == 0, listed.stderr
+    assert listed.stdout.splitlines() == [
+        f"{sweep.cells[0].name}: complete",
+        f"{stopped.name}: stopped at trial 2 of 4",
+        f"{missing.name}: not started",
+        f"{sweep.cells[3].name}: complete",
+    ]
     third = run_sweep(sweep, out, log=_quiet)
     assert [r["status"] for r in third.values()] == ["skipped", "done", "done", "skipped"]
     assert _metrics(out) == first

@@ -100,3 +100,8 @@ def test_bench_json_reports_every_rate():
     for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "seeds8_robot_steps_per_s", "trial_s", "paper_recipe_projected_s"):
         assert out[key] > 0, key
     assert out["ratios"]["env_cost_over_bare_pymunk"] > 1, "an environment step costs more than its bare pymunk steps"
+
+
+def test_a_closed_pipe_ends_quietly():
+    proc = subprocess.run(f"{sys.executable} -m pmrobot.cli sweep train/ablation.yaml --list --out /nonexistent-sweep | head -1", shell=True, capture_output=True, text=True, cwd=ROOT)
+    assert proc.stdout.count("\n") == 1 and "Traceback" not in proc.stderr

@@ -153,6 +153,7 @@ class WorldEnv(gym.Env):
         self._readout = self._read()
         self._potential = self._potentials(self._readout)
         target, clearance, danger = self._distances(self._readout)
+        self._target_distance = target
         info = {"target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0}
         return observe(self.world, self._readout), info
 
@@ -169,14 +170,14 @@ class WorldEnv(gym.Env):
         u_ql = min(max(float(action[1]), -b), b)
         u_cr, u_cl = self.controller_torques()
         u_r, u_l = u_cr + u_qr, u_cl + u_ql
-        position_before = self._readout.position
-        target_before = math.dist(position_before, self.world.target_position)
+        position_before, target_before = self._readout.position, self._target_distance
         potential_before = self._potential
         collisions_before = self.sim.collisions
         scales = self.sim.step(u_r, u_l)
         self._steps += 1
         self._readout = self._read()
         target, clearance, danger = self._distances(self._readout)
+        self._target_distance = target
         reached = target <= self.world.target_radius
         self._potential = self._potentials(self._readout)
         outcome = StepOutcome(

@@ -133,18 +133,19 @@ def _recipe_group(result: dict) -> str:
 
 def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
     """Evaluations of several runs (evaluated now where evaluation.json is missing), grouped by
-    `group_of(result)` (default: recipe and cross-criticism): metrics, orderings held per seed, and
-    trials to threshold (the thresholds shared by all the runs given)."""
+    `group_of(result)` (default: recipe and cross-criticism): metrics, orderings held per seed, each
+    run's final level per objective, and trials to threshold (the thresholds shared by all the runs given)."""
     loaded = []
     for run_dir in map(Path, run_dirs):
         path = run_dir / "evaluation.json"
         result = json.loads(path.read_text()) if path.exists() else evaluate_run(run_dir, figures=False)
         result["run"] = str(run_dir)  # where it is now, for the curves
         evals = read_csv(run_dir / "evals.csv") if (run_dir / "evals.csv").exists() else []
+        result["final_levels"] = {o: final_level(evals, o, result["trials"]) for o in OBJECTIVES}
         loaded.append((result, evals))
     thresholds = {}
     for o in OBJECTIVES:
-        finals = [f for r, e in loaded if (f := final_level(e, o, r["trials"])) is not None]
+        finals = [f for r, _ in loaded if (f := r["final_levels"][o]) is not None]
         controller = float(np.mean([r["behaviours"]["potential_field"]["returns"][o] for r, _ in loaded]))
         thresholds[o] = controller + THRESHOLD_FRACTION * (float(np.mean(finals)) - controller) if finals else None
     groups: dict[str, list[dict]] = {}

@@ -1,7 +1,7 @@
 """Plane geometry: what the world loader needs to validate polygons and circles, and the segment
 and distance queries the sensors use.
 
-Plain tuples and pure Python, except `distances_to_polygon` (many points at once, numpy); no pymunk.
+Plain tuples and pure Python, except `PolygonDistances` (many points at once, numpy); no pymunk.
 The simulation hands the same shapes to pymunk for collisions and terrain queries.
 """
 
@@ -164,8 +164,3 @@ class PolygonDistances:
         crosses = ((a[:, 1] > y) != (b[:, 1] > y)) & (x < a[:, 0] + (y - a[:, 1]) * ab[:, 0] / self.dy)
         inside = crosses.sum(axis=1) % 2 == 1
         return np.where(inside, 0.0, d)
-
-
-def distances_to_polygon(points, polygon: Sequence[Point]):
-    """`distance_to_polygon` for many points at once: (N, 2) array in, (N,) array out (numpy)."""
-    return PolygonDistances(polygon)(points)

@@ -83,11 +83,15 @@ class Learner:
         u_q = np.asarray(u_q, dtype=np.float32)
         return u_q[..., ::-1] / self.bound
 
+    def _forward(self, states: np.ndarray) -> tuple[torch.Tensor, np.ndarray]:
+        """The forward pass over the input columns, with `states` (seeds, 14) beside every grid torque."""
+        self._inputs[:, :STATE_INPUTS, self._candidates] = states[:, :, None]
+        hidden, q = self.net.forward(torch.from_numpy(self._inputs))
+        return hidden, q.numpy()
+
     def q_grid(self, states: np.ndarray) -> np.ndarray:
         """(seeds, objectives, candidates) Q values over the action grid at states (seeds, 14)."""
-        self._inputs[:, :STATE_INPUTS, self._candidates] = states[:, :, None]
-        _, q = self.net.forward(torch.from_numpy(self._inputs))
-        return q.numpy()[:, :, self._candidates]
+        return self._forward(states)[1][:, :, self._candidates]
 
     def greedy(self, q_grid: np.ndarray, behaviour: int) -> np.ndarray:
         """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
@@ -111,9 +115,7 @@ class Learner:
         """
         transition = np.concatenate([states, self.action_inputs(u_q)], axis=1)  # (seeds, 16)
         self._inputs[:, :, 0] = transition
-        self._inputs[:, :STATE_INPUTS, self._candidates] = next_states[:, :, None]
-        hidden, q = self.net.forward(torch.from_numpy(self._inputs))
-        q = q.numpy()
+        hidden, q = self._forward(next_states)
         q_next = q[:, :, self._candidates]
         if mask.any():
             bootstrapped = rewards + self._gammas * q_next.max(axis=2)

@@ -9,19 +9,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluation import ci95, compare_runs, final_level, format_comparison, mean_curves, median_trials
+from .evaluation import ci95, compare_runs, format_comparison, mean_curves, median_trials
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
-from .training import read_csv
 
 
 class ReportError(Exception):
     pass
-
-
-def _final_returns(result: dict) -> dict[str, float | None]:
-    evals = read_csv(Path(result["run"]) / "evals.csv")
-    return {o: final_level(evals, o, result["trials"]) for o in OBJECTIVES}
 
 
 def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
@@ -31,12 +25,11 @@ def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
     lines = [head, "|" + "---|" * (2 + 2 * len(OBJECTIVES))]
     for arm, results in groups.items():
         cells = [arm, str(len(results))]
-        finals = [_final_returns(r) for r in results]
         for o in OBJECTIVES:
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
             cells.append(f"{median_trials(values)} ({len(reached)}/{len(values)} reach it)")
-            f = np.array([x[o] for x in finals if x[o] is not None])
+            f = np.array([r["final_levels"][o] for r in results if r["final_levels"][o] is not None])
             cells.append(f"{f.mean():.1f} ± {float(ci95(f)):.1f}" if len(f) else "n/a")
         lines.append("| " + " | ".join(cells) + " |")
     return lines

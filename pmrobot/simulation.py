@@ -54,8 +54,8 @@ def _first(item: tuple) -> float:
 
 
 class ShapeQuery:
-    """`Shape.point_query` through the same C call without pymunk's Python wrapper, which costs 8x
-    the query itself; returns (signed distance, nearest point x, y). Uses pymunk's private `_shape`
+    """`Shape.point_query` through the same C call without pymunk's Python wrapper, which costs several
+    times the query itself; returns (signed distance, nearest point x, y). Uses pymunk's private `_shape`
     handle (pymunk is pinned below 8); a test holds it equal to the public `point_query`."""
 
     def __init__(self):
@@ -192,7 +192,7 @@ class Simulation:
     # -- the wheel model, called by pymunk every substep ---------------------------------------
 
     def _update_position(self, body: pymunk.Body, h: float) -> None:
-        b = body._body  # pymunk's C handle: the getters and setters without their Python wrappers
+        b = self._b  # the getters and setters without their Python wrappers
         phi = _lib.cpBodyGetAngle(b)
         c, s = math.cos(phi), math.sin(phi)
         velocity = _lib.cpBodyGetVelocity(b)
@@ -224,7 +224,7 @@ class Simulation:
         f_left = self._drive_left - self._damping * (v_mean - l * w_mean)
         v += h * (f_right + f_left) / self.mass
         w += h * l * (f_right - f_left) / self.moment
-        b = body._body
+        b = self._b
         phi = _lib.cpBodyGetAngle(b)
         _lib.cpBodySetVelocity(b, (v * math.cos(phi), v * math.sin(phi)))  # no lateral slip
         _lib.cpBodySetAngularVelocity(b, w)

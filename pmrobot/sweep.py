@@ -200,6 +200,24 @@ def _saved_config(run_dir: Path) -> TrainConfig | None:
         return None
 
 
+ANOTHER_CONFIGURATION = "another configuration (will fail)"
+
+
+def cell_state(cell: Cell, out: Path) -> str:
+    """'complete', 'stopped at trial N of M', 'not started', or ANOTHER_CONFIGURATION."""
+    run_dir = out / "cells" / cell.name
+    if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
+        return ANOTHER_CONFIGURATION
+    if cell_complete(run_dir):
+        return "complete"
+    if (run_dir / "checkpoint.pt").exists():
+        import torch
+
+        trial = torch.load(run_dir / "checkpoint.pt", weights_only=False)["trial"]
+        return f"stopped at trial {trial} of {cell.config.trials}"
+    return "not started"
+
+
 def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
     """Train (or resume) and evaluate one cell; never raises: {'status': 'done'|'failed', 'error', 'seconds'}."""
     from .evaluation import evaluate_run
@@ -303,10 +321,11 @@ def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | No
     todo = []
     for cell in sweep.cells:
         run_dir = out / "cells" / cell.name
-        if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
+        state = cell_state(cell, out)
+        if state == ANOTHER_CONFIGURATION:
             error = f"{run_dir} holds a run of another configuration (the sweep file changed?); remove it or choose another --out"
             results[cell.name] = {"status": "failed", "error": error, "seconds": 0.0}
-        elif cell_complete(run_dir):
+        elif state == "complete":
             results[cell.name] = {"status": "skipped", "error": None, "seconds": 0.0}
         else:
             todo.append((cell, run_dir))
@@ -319,21 +338,6 @@ def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | No
     status = {name: results[name] for name in (c.name for c in sweep.cells)}
     atomic_write_text(out / "status.json", json.dumps(status, indent=2) + "\n")
     return status
-
-
-def cell_state(cell: Cell, out: Path) -> str:
-    """'complete', 'stopped at trial N of M', 'not started', or 'another configuration'."""
-    run_dir = out / "cells" / cell.name
-    if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
-        return "another configuration (will fail)"
-    if cell_complete(run_dir):
-        return "complete"
-    if (run_dir / "checkpoint.pt").exists():
-        import torch
-
-        trial = torch.load(run_dir / "checkpoint.pt", weights_only=False)["trial"]
-        return f"stopped at trial {trial} of {cell.config.trials}"
-    return "not started"
 
 
 def main_sweep(args) -> int:

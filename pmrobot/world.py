@@ -109,7 +109,7 @@ class World:
     """where the world was read from, for messages"""
 
     def of_kind(self, kind: str) -> tuple[Region, ...]:
-        return tuple(r for r in self.regions if r.kind == kind)
+        return tuple(self.regions[i] for i in self.indices_of(kind))
 
     def indices_of(self, kind: str) -> tuple[int, ...]:
         """Positions in `regions` of the regions of `kind` (cached: the sensors ask every step)."""

@@ -103,5 +103,12 @@ def test_bench_json_reports_every_rate():
 
 
 def test_a_closed_pipe_ends_quietly():
-    proc = subprocess.run(f"{sys.executable} -m pmrobot.cli sweep train/ablation.yaml --list --out /nonexistent-sweep | head -1", shell=True, capture_output=True, text=True, cwd=ROOT)
-    assert proc.stdout.count("\n") == 1 and "Traceback" not in proc.stderr
+    """The reader is gone before pmrobot writes (as with `| head` on long output): exit 1, no traceback."""
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # buffered, as in a user's shell
+    proc = subprocess.Popen([sys.executable, "-m", "pmrobot.cli", "schema"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT, env=env)
+    proc.stdout.close()
+    stderr = proc.stderr.read().decode()
+    assert proc.wait() == 1, stderr
+    assert "Traceback" not in stderr and "Exception ignored" not in stderr, stderr

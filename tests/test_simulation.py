@@ -172,14 +172,17 @@ def test_adaptive_substeps_equal_fixed_substeps(speed):
     assert steps[0] < steps[1] == 4 * len(torques), "far from the plank a control step is one pymunk step"
 
 
+def random_points(sim: Simulation, count: int, seed: int) -> list[tuple[float, float]]:
+    """Uniform points within the world's bounds, as plain float pairs."""
+    (x0, y0), (x1, y1) = sim.world.bounds
+    return [(float(x), float(y)) for x, y in np.random.default_rng(seed).uniform((x0, y0), (x1, y1), size=(count, 2))]
+
+
 @pytest.mark.parametrize("name", ["paper", "concave", "overlap"])
 def test_region_distances_equal_pymunks_public_point_query(name):
     """The raw C query `region_distances` uses returns what pymunk's `Shape.point_query` returns."""
     sim = Simulation(load_world(f"worlds/{name}.yaml"))
-    (x0, y0), (x1, y1) = sim.world.bounds
-    rng = np.random.default_rng(0)
-    for point in rng.uniform((x0, y0), (x1, y1), size=(300, 2)):
-        point = (float(point[0]), float(point[1]))
+    for point in random_points(sim, 300, seed=0):
         for (d, nearest), pieces in zip(sim.region_distances(point), sim._shapes_of_region):
             best = min((shape.point_query(point) for shape in pieces), key=lambda info: info.distance)
             assert d == max(0.0, best.distance)
@@ -189,10 +192,7 @@ def test_region_distances_equal_pymunks_public_point_query(name):
 @pytest.mark.parametrize("name", ["paper", "overlap"])
 def test_terrain_at_equals_pymunks_space_query(name):
     sim = Simulation(load_world(f"worlds/{name}.yaml"))
-    (x0, y0), (x1, y1) = sim.world.bounds
-    rng = np.random.default_rng(1)
-    for point in rng.uniform((x0, y0), (x1, y1), size=(500, 2)):
-        point = (float(point[0]), float(point[1]))
+    for point in random_points(sim, 500, seed=1):
         hits = sim.space.point_query(point, 0.0, sim._terrain_query)
         expected = min((hit.shape.region.torque_scale for hit in hits), default=None)
         found = sim.terrain_at(point)

@@ -1,7 +1,14 @@
 """`pmrobot bench`: what one step costs, from bare pymunk up to a training step, measured in one run.
 
 Each figure is the median of several repeats, and the ratios between them are reported too: on a
-noisy machine a ratio measured in one run holds better than any absolute rate.
+noisy machine a ratio measured in one run holds better than any absolute rate. One seed and many
+seeds side by side are measured in alternation and their ratio is the median of the pairs' ratios.
+
+The ceiling of seeds side by side: a training step is a learner step (batched over seeds) plus each
+robot's environment step and bookkeeping. Of a robot's step, its pymunk step with the wheel model,
+its terrain, contact and region queries (the "floor") remain however sensors, controller and rewards
+are written; so N seeds can reach at most N (l1 + floor) / (lN + N floor) times one seed's rate,
+l1 and lN the learner step of one and of N seeds.
 """
 
 from __future__ import annotations
@@ -48,6 +55,38 @@ def _trials_side_by_side(world: World, cfg: TrainConfig, seeds: int, trials: int
     start = time.perf_counter()
     run_programs(envs, learner, [program() for _ in range(seeds)])
     return count, time.perf_counter() - start
+
+
+def _learner_step_us(world: World, cfg: TrainConfig, seeds: int, calls: int = 1000) -> float:
+    """Microseconds of one `Learner.step` (Steps 6-7 and the grid at s') for `seeds` seeds, on a real
+    observation, every component learning."""
+    env = WorldEnv(world, cfg.env)
+    learner = make_learner(cfg, env, tuple(range(cfg.seed, cfg.seed + seeds)))
+    obs, _ = env.reset()
+    states = np.repeat(learner.state_inputs(obs[None]), seeds, axis=0)
+    u_q, rewards = np.zeros((seeds, 2)), np.zeros((seeds, learner.objectives), dtype=np.float32)
+    terminal, mask = np.zeros(seeds, dtype=bool), np.ones((seeds, learner.objectives), dtype=np.float32)
+    for _ in range(50):  # torch's first calls on new shapes
+        learner.step(states, u_q, rewards, states, terminal, mask)
+    start = time.perf_counter()
+    for _ in range(calls):
+        learner.step(states, u_q, rewards, states, terminal, mask)
+    return (time.perf_counter() - start) / calls * 1e6
+
+
+def _robot_floor_us(world: World, cfg: TrainConfig, calls: int = 5000) -> float:
+    """Microseconds a robot's control step costs however sensors, controller and rewards are written:
+    `Simulation.step` in free space (wheel terrain, the contact check, one pymunk step with the wheel
+    model's callbacks) and the region distances that sensors and controller read."""
+    env = WorldEnv(world, cfg.env)
+    env.reset()
+    sim = env.sim
+    position = sim.position
+    start = time.perf_counter()
+    for _ in range(calls):  # at rest with no torque: the robot stays where it is, away from solids
+        sim.step(0.0, 0.0)
+        sim.region_distances(position)
+    return (time.perf_counter() - start) / calls * 1e6
 
 
 def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6, seeds: int = 8) -> dict:
@@ -98,8 +137,14 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
 
     pymunk_rate = _median_rate(bare_pymunk, repeats)
     env_rate = _median_rate(env_steps, repeats)
-    train_rate = _median_rate(train_steps, repeats)
-    seeds_rate = _median_rate(seeds_steps, max(1, repeats // 2))
+    # One seed and many seeds in alternation, so that each ratio compares two runs of the same moment.
+    pairs = [(train_steps(), seeds_steps()) for _ in range(repeats)]
+    train_rate = statistics.median(c / t for (c, t), _ in pairs)
+    seeds_rate = statistics.median(c / t for _, (c, t) in pairs)
+    seeds_ratio = statistics.median((c8 / t8) / (c1 / t1) for (c1, t1), (c8, t8) in pairs)
+    learner_one = statistics.median(_learner_step_us(world, cfg, 1) for _ in range(repeats))
+    learner_many = statistics.median(_learner_step_us(world, cfg, seeds) for _ in range(repeats))
+    floor = statistics.median(_robot_floor_us(world, cfg) for _ in range(repeats))
     eval_seconds = 1.0 / _median_rate(evaluation, repeats)
     trial_seconds = statistics.median(trial_times)
     evaluations = cfg.trials // cfg.eval_every + 1 if cfg.eval_every else 0
@@ -117,11 +162,16 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         "trial_s": trial_seconds,
         "evaluation_s": eval_seconds,
         "paper_recipe_projected_s": projected,
+        "learner_step_us": {"1": learner_one, str(seeds): learner_many},
+        "robot_floor_us": floor,
         "ratios": {
             "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
             "env_cost_over_one_bare_step": pymunk_rate / env_rate,
             "train_cost_over_env": env_rate / train_rate,
-            f"seeds{seeds}_over_one_seed": seeds_rate / train_rate,
+            f"seeds{seeds}_over_one_seed": seeds_ratio,
+            # What seeds side by side could reach over one seed if everything else a step does
+            # (sensors, controller, rewards, bookkeeping) cost nothing, for one seed and for many.
+            f"seeds{seeds}_ceiling": seeds * (learner_one + floor) / (learner_many + seeds * floor),
         },
     }
 
@@ -137,7 +187,13 @@ def format_bench(result: dict) -> str:
             f"{r['env_cost_over_one_bare_step']:.0f}x one)",
             f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",
             f"  {result['seeds']} seeds side by side   {result[f'seeds{n}_robot_steps_per_s']:>12,.0f} robot steps/s   "
-            f"({r[f'seeds{n}_over_one_seed']:.1f}x one seed)",
+            f"({r[f'seeds{n}_over_one_seed']:.1f}x one seed, in alternating runs)",
+            f"  learner step             {result['learner_step_us']['1']:>12.0f} us for one seed, "
+            f"{result['learner_step_us'][str(n)]:.0f} us for {n}",
+            f"  a robot's floor          {result['robot_floor_us']:>12.1f} us   (pymunk step with the wheel model, terrain, "
+            f"contact check, region distances)",
+            f"  ceiling for {n} seeds     {r[f'seeds{n}_ceiling']:>12.1f}x  one seed, if sensors, controller, rewards and "
+            f"bookkeeping cost nothing",
             f"  one trial                {result['trial_s']:>12.3f} s",
             f"  one greedy evaluation    {result['evaluation_s']:>12.3f} s",
             f"  projected 1000-trial run {result['paper_recipe_projected_s']:>12.1f} s",

@@ -100,6 +100,10 @@ def test_bench_json_reports_every_rate():
     for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "seeds8_robot_steps_per_s", "trial_s", "paper_recipe_projected_s"):
         assert out[key] > 0, key
     assert out["ratios"]["env_cost_over_bare_pymunk"] > 1, "an environment step costs more than its bare pymunk steps"
+    assert out["learner_step_us"]["1"] > 0 and out["learner_step_us"]["8"] > 0 and out["robot_floor_us"] > 0
+    r = out["ratios"]
+    floor, one, many = out["robot_floor_us"], out["learner_step_us"]["1"], out["learner_step_us"]["8"]
+    assert r["seeds8_ceiling"] == pytest.approx(8 * (one + floor) / (many + 8 * floor))
 
 
 def test_a_closed_pipe_ends_quietly():

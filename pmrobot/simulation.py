@@ -105,8 +105,8 @@ class Simulation:
         self._half_track = p.half_track
         self._force_per_torque = p.drive_gain / p.wheel_radius  # N per unit torque input
         self._damping = p.wheel_friction / p.wheel_radius**2  # N per m/s of wheel ground speed
-        self._a = 2 * self._damping / self.mass  # 1/s, speed's rate of approach to steady state
-        self._b = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
+        self._speed_rate = 2 * self._damping / self.mass  # 1/s, speed's rate of approach to steady state
+        self._yaw_rate_rate = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
         self._substep = self._step_constants(dt / substeps, 3)
         self._whole_step = self._step_constants(dt, 5)  # one pymunk step per control step
         self._query = ShapeQuery()
@@ -117,7 +117,7 @@ class Simulation:
 
     def _step_constants(self, h: float, nodes: int) -> tuple:
         """What the wheel callbacks need for a pymunk step of h seconds."""
-        a, b = self._a, self._b
+        a, b = self._speed_rate, self._yaw_rate_rate
         ea, eb = math.exp(-a * h), math.exp(-b * h)
         quadrature = tuple(
             (weight * h, t * h, math.exp(-a * t * h), (1 - math.exp(-b * t * h)) / b) for t, weight in _gauss_legendre(nodes)
@@ -176,7 +176,7 @@ class Simulation:
         shape.friction = 0.2
         space.add(body, shape)
         self.body, self.shape = body, shape
-        self._b = body._body  # pymunk's C handle of the body
+        self._b = body._body  # pymunk's C handle of the body (the wheel callbacks and read-outs use it)
         space.on_collision(ROBOT_TYPE, SOLID_TYPE, begin=self._on_contact)
 
     @staticmethod

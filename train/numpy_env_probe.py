@@ -179,6 +179,16 @@ def main(robots: int = 8, steps: int = 2000, repeats: int = 5) -> None:
     print(f"numpy step over {robots} robots (a lower bound): {vectorised:.1f} us per robot")
     print(f"WorldEnv.step, one robot:                 {scalar:.1f} us")
     print(f"ratio (scalar / vectorised, per robot):   {statistics.median(e / p for p, e in pairs):.2f}")
+    # Would a numpy step compute what the scalar one does, bit for bit? Not where it calls exp or arctan2.
+    rng = np.random.default_rng(0)
+    x, y = rng.uniform(-20, 20, 100_000), rng.uniform(-20, 20, 100_000)
+    for name, vectorised_fn, scalar_fn, args in (
+        ("exp", np.exp, math.exp, (x,)),
+        ("arctan2", np.arctan2, math.atan2, (y, x)),
+        ("sin", np.sin, math.sin, (x,)),
+    ):
+        differ = np.count_nonzero(vectorised_fn(*args) != np.array([scalar_fn(*a) for a in zip(*args)]))
+        print(f"numpy {name} != math.{scalar_fn.__name__} on {differ / len(x):.1%} of 100,000 random inputs")
 
 
 if __name__ == "__main__":

@@ -116,3 +116,15 @@ def test_a_closed_pipe_ends_quietly():
     stderr = proc.stderr.read().decode()
     assert proc.wait() == 1, stderr
     assert "Traceback" not in stderr and "Exception ignored" not in stderr, stderr
+
+
+def test_numpy_env_probe_runs(capsys):
+    """The README's probe of a numpy step over robots: it runs and prints its figures."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("numpy_env_probe", ROOT / "train" / "numpy_env_probe.py")
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    probe.main(robots=3, steps=20, repeats=1)
+    out = capsys.readouterr().out
+    assert "us per robot" in out and "numpy arctan2 != math.atan2" in out

@@ -242,7 +242,7 @@ def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
 REFERENCE_RUNS = {
     # (steps, return_energy, return_hasty, return_safe, energy) of trials 1-6, seed 0, recorded with the
     # code that made the README's tables. A change that moves them changes what training computes: it
-    # needs a reason, and the tables rerun (bash train/reproduce.sh).
+    # needs a reason, and the tables rerun (pmrobot sweep train/ablation.yaml && pmrobot report runs/ablation).
     "paper": [
         (221, 387.234515, 719.809946, -7569.453399, 0.350675),
         (200, 288.561205, 670.840189, -7271.777145, 0.412653),

@@ -76,14 +76,15 @@ def _learner_step_us(world: World, cfg: TrainConfig, seeds: int, calls: int = 10
 
 def _robot_floor_us(world: World, cfg: TrainConfig, calls: int = 5000) -> float:
     """Microseconds a robot's control step costs however sensors, controller and rewards are written:
-    `Simulation.step` in free space (wheel terrain, the contact check, one pymunk step with the wheel
-    model's callbacks) and the region distances that sensors and controller read."""
+    `Simulation.step` at the world's start pose (wheel terrain, the contact check, pymunk's step with
+    the wheel model's callbacks: one step unless a solid is within reach) and the region distances
+    that sensors and controller read."""
     env = WorldEnv(world, cfg.env)
     env.reset()
     sim = env.sim
     position = sim.position
     start = time.perf_counter()
-    for _ in range(calls):  # at rest with no torque: the robot stays where it is, away from solids
+    for _ in range(calls):  # at rest with no torque: the robot stays where it is
         sim.step(0.0, 0.0)
         sim.region_distances(position)
     return (time.perf_counter() - start) / calls * 1e6

@@ -57,10 +57,9 @@ def _trials_side_by_side(world: World, cfg: TrainConfig, seeds: int, trials: int
     return count, time.perf_counter() - start
 
 
-def _learner_step_us(world: World, cfg: TrainConfig, seeds: int, calls: int = 1000) -> float:
+def _learner_step_us(env: WorldEnv, cfg: TrainConfig, seeds: int, calls: int = 1000) -> float:
     """Microseconds of one `Learner.step` (Steps 6-7 and the grid at s') for `seeds` seeds, on a real
     observation, every component learning."""
-    env = WorldEnv(world, cfg.env)
     learner = make_learner(cfg, env, tuple(range(cfg.seed, cfg.seed + seeds)))
     obs, _ = env.reset()
     states = np.repeat(learner.state_inputs(obs[None]), seeds, axis=0)
@@ -74,12 +73,11 @@ def _learner_step_us(world: World, cfg: TrainConfig, seeds: int, calls: int = 10
     return (time.perf_counter() - start) / calls * 1e6
 
 
-def _robot_floor_us(world: World, cfg: TrainConfig, calls: int = 5000) -> float:
+def _robot_floor_us(env: WorldEnv, calls: int = 5000) -> float:
     """Microseconds a robot's control step costs however sensors, controller and rewards are written:
     `Simulation.step` at the world's start pose (wheel terrain, the contact check, pymunk's step with
     the wheel model's callbacks: one step unless a solid is within reach) and the region distances
     that sensors and controller read."""
-    env = WorldEnv(world, cfg.env)
     env.reset()
     sim = env.sim
     position = sim.position
@@ -143,9 +141,9 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
     train_rate = statistics.median(c / t for (c, t), _ in pairs)
     seeds_rate = statistics.median(c / t for _, (c, t) in pairs)
     seeds_ratio = statistics.median((c8 / t8) / (c1 / t1) for (c1, t1), (c8, t8) in pairs)
-    learner_one = statistics.median(_learner_step_us(world, cfg, 1) for _ in range(repeats))
-    learner_many = statistics.median(_learner_step_us(world, cfg, seeds) for _ in range(repeats))
-    floor = statistics.median(_robot_floor_us(world, cfg) for _ in range(repeats))
+    learner_one = statistics.median(_learner_step_us(env, cfg, 1) for _ in range(repeats))
+    learner_many = statistics.median(_learner_step_us(env, cfg, seeds) for _ in range(repeats))
+    floor = statistics.median(_robot_floor_us(env) for _ in range(repeats))
     eval_seconds = 1.0 / _median_rate(evaluation, repeats)
     trial_seconds = statistics.median(trial_times)
     evaluations = cfg.trials // cfg.eval_every + 1 if cfg.eval_every else 0

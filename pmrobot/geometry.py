@@ -152,15 +152,31 @@ class PolygonDistances:
         self.ab2 = (self.ab * self.ab).sum(-1)
         self.dy = np.where(self.ab[:, 1] == 0, 1.0, self.ab[:, 1])
 
-    def __call__(self, points):
+    def _edges(self, points):
+        """Per point and edge: the nearest point of the edge (N, E, 2) and its distance (N, E); and
+        whether each point lies inside (N,), by the even-odd rule."""
         import numpy as np
 
         a, b, ab = self.a, self.b, self.ab
         p = np.asarray(points, dtype=float)[:, None, :]  # (N, 1, 2)
         t = np.clip(((p - a) * ab).sum(-1) / self.ab2, 0.0, 1.0)  # (N, E)
         nearest = a + t[..., None] * ab
-        d = np.sqrt(((p - nearest) ** 2).sum(-1)).min(axis=1)
+        d = np.sqrt(((p - nearest) ** 2).sum(-1))
         x, y = p[:, 0, 0:1], p[:, 0, 1:2]  # (N, 1)
         crosses = ((a[:, 1] > y) != (b[:, 1] > y)) & (x < a[:, 0] + (y - a[:, 1]) * ab[:, 0] / self.dy)
-        inside = crosses.sum(axis=1) % 2 == 1
-        return np.where(inside, 0.0, d)
+        return nearest, d, crosses.sum(axis=1) % 2 == 1
+
+    def __call__(self, points):
+        import numpy as np
+
+        _, d, inside = self._edges(points)
+        return np.where(inside, 0.0, d.min(axis=1))
+
+    def with_nearest(self, points):
+        """(distances (N,), nearest boundary points (N, 2)): the distances as `__call__` gives them."""
+        import numpy as np
+
+        nearest, d, inside = self._edges(points)
+        k = d.argmin(axis=1)
+        rows = np.arange(len(k))
+        return np.where(inside, 0.0, d[rows, k]), nearest[rows, k]

@@ -140,3 +140,27 @@ def test_vectorised_region_distances_equal_the_scalar_ones():
     for path in ("worlds/paper.yaml", "worlds/concave.yaml", "worlds/overlap.yaml"):
         for region in load_world(path).regions:
             np.testing.assert_allclose(region.distances(points), [region.distance(tuple(p)) for p in points], atol=1e-12)
+
+
+def test_polygon_distances_with_nearest_points():
+    """`with_nearest` gives `__call__`'s distances, and outside a polygon its point lies on the boundary
+    at that distance (as pymunk's query finds it, for the convex ones)."""
+    import numpy as np
+
+    from pmrobot.geometry import PolygonDistances
+    from pmrobot.simulation import Simulation
+    from pmrobot.world import load_world
+
+    rng = np.random.default_rng(2)
+    points = rng.uniform(-1, 11, size=(300, 2))
+    sim = Simulation(load_world("worlds/paper.yaml"))
+    for region, pieces in zip(sim.world.regions, sim._shapes_of_region):
+        if region.polygon is None:
+            continue
+        distances, nearest = PolygonDistances(region.polygon).with_nearest(points)
+        np.testing.assert_array_equal(distances, region.distances(points))
+        for p, d, q in zip(points, distances, nearest):
+            if d > 0:
+                assert np.hypot(*(p - q)) == pytest.approx(d, abs=1e-12)
+                info = pieces[0].point_query(tuple(p))
+                assert (info.point.x, info.point.y) == pytest.approx(tuple(q), abs=1e-9)

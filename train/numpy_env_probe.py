@@ -27,24 +27,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from pmrobot.env import WorldEnv  # noqa: E402
-from pmrobot.world import load_world  # noqa: E402
-
-
-def polygon_distances(points: np.ndarray, polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Distance from each point to a convex counter-clockwise polygon (0 inside) and the nearest point."""
-    a, b = polygon, np.roll(polygon, -1, 0)
-    ab = b - a
-    ap = points[:, None, :] - a[None]
-    t = np.clip((ap * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
-    q = a[None] + t[..., None] * ab[None]
-    d2 = ((points[:, None, :] - q) ** 2).sum(-1)
-    k, rows = d2.argmin(1), np.arange(len(points))
-    inside = ((ab[None, :, 0] * ap[..., 1] - ab[None, :, 1] * ap[..., 0]) > 0).all(1)
-    return np.where(inside, 0.0, np.sqrt(d2[rows, k])), q[rows, k]
-
-
-def wrap(angle: np.ndarray) -> np.ndarray:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+from pmrobot.geometry import PolygonDistances  # noqa: E402
+from pmrobot.sensors import wrap_angle as wrap  # noqa: E402 (works on arrays too)
 
 
 class Probe:
@@ -54,13 +38,13 @@ class Probe:
         self.target = np.asarray(world.target_position)
         (x0, y0), (x1, y1) = world.bounds
         self.low, self.high = np.array([x0, y0]), np.array([x1, y1])
-        self.obstacle = np.asarray(world.of_kind("obstacle")[0].polygon, dtype=float)
-        self.danger = np.asarray(world.of_kind("danger")[0].polygon, dtype=float)
+        self.obstacle = PolygonDistances(world.of_kind("obstacle")[0].polygon).with_nearest
+        self.danger = PolygonDistances(world.of_kind("danger")[0].polygon)
         slippery = world.of_kind("slippery")
         self.centres = np.array([r.circle[0] for r in slippery])
         self.radii = np.array([r.circle[1] for r in slippery])
         self.slippery_scale, self.danger_scale = slippery[0].torque_scale, world.of_kind("danger")[0].torque_scale
-        self.footprint, self.half_track = world.robot.footprint_radius, sim._half_track
+        self.footprint = world.robot.footprint_radius
         self.dt, self.bound = cfg.dt, cfg.qnet_torque_bound
         self.pf, self.rw = cfg.controller, cfg.rewards
         h, _, _, _, quadrature = sim._whole_step
@@ -86,10 +70,11 @@ class Probe:
         # controller (eq. 9): attraction, the obstacle's and the walls' repulsions, steering
         to_target = self.target - pos
         f = to_target / np.sqrt((to_target**2).sum(1))[:, None]
-        d_obstacle, nearest = polygon_distances(pos, self.obstacle)
+        d_obstacle, nearest = self.obstacle(pos)
         away = pos - nearest
         f = f + self.repulsion(d_obstacle - self.footprint)[:, None] * away / np.sqrt((away**2).sum(1))[:, None]
-        walls = self.repulsion(np.concatenate([pos - self.low, self.high - pos], 1) - self.footprint)
+        wall_distances = np.concatenate([pos - self.low, self.high - pos], 1)
+        walls = self.repulsion(wall_distances - self.footprint)
         f = f + np.stack([walls[:, 0] - walls[:, 2], walls[:, 1] - walls[:, 3]], 1)
         error = wrap(np.arctan2(f[:, 1], f[:, 0]) - phi)
         forward = self.pf.forward_torque * np.maximum(0.0, np.cos(error))
@@ -97,20 +82,20 @@ class Probe:
         u = np.stack([forward + turn, forward - turn], 1) + np.clip(self.u_q, -self.bound, self.bound)
         # terrain under the wheels
         c, s = np.cos(phi), np.sin(phi)
-        offset = np.stack([-s * self.half_track, c * self.half_track], 1)
+        offset = np.stack([-s * self.half, c * self.half], 1)
         wheels = np.concatenate([pos - offset, pos + offset])
         scale = np.ones(2 * self.n)
         for centre, radius in zip(self.centres, self.radii):
             on = ((wheels - centre) ** 2).sum(1) < radius**2
             scale = np.where(on, np.minimum(scale, self.slippery_scale), scale)
-        in_danger = polygon_distances(wheels, self.danger)[0] == 0.0
+        in_danger = self.danger(wheels) == 0.0
         scale = np.where(in_danger, np.minimum(scale, self.danger_scale), scale)
         drive = self.gain * u * scale.reshape(2, self.n).T
         v_ss = drive.sum(1) / (2 * self.damping)
         w_ss = (drive[:, 0] - drive[:, 1]) * self.half / (2 * self.damping * self.half**2)
         # contact check: a solid within reach
         reach = self.dt * np.maximum(np.abs(v), np.abs(v_ss)) + 0.01 + self.footprint
-        contact = (d_obstacle < reach) | ((np.concatenate([pos - self.low, self.high - pos], 1)).min(1) < reach)
+        contact = (d_obstacle < reach) | (wall_distances.min(1) < reach)
         # the wheel model over one step (free space): 5-point Gauss-Legendre for the pose
         speed = v_ss[:, None] + (v - v_ss)[:, None] * self.ea
         angle = phi[:, None] + w_ss[:, None] * self.nodes + (w - w_ss)[:, None] * self.eb
@@ -122,7 +107,7 @@ class Probe:
         to_target = self.target - pos
         distance = np.sqrt((to_target**2).sum(1))
         target_bearing = wrap(np.arctan2(to_target[:, 1], to_target[:, 0]) - phi)
-        d_obstacle, nearest = polygon_distances(pos, self.obstacle)
+        d_obstacle, nearest = self.obstacle(pos)
         obstacle_bearing = wrap(np.arctan2(nearest[:, 1] - pos[:, 1], nearest[:, 0] - pos[:, 0]) - phi)
         delta = pos[:, None, :] - self.centres[None]
         norm = np.sqrt((delta**2).sum(-1))
@@ -132,7 +117,7 @@ class Probe:
         d_slippery = np.take_along_axis(d_slippery, order, 1)
         points = np.take_along_axis(points, order[..., None], 1)
         bearings = wrap(np.arctan2(points[..., 1] - pos[:, None, 1], points[..., 0] - pos[:, None, 0]) - phi[:, None])
-        d_danger = polygon_distances(pos, self.danger)[0]
+        d_danger = self.danger(pos)
         observation = np.concatenate(
             [distance[:, None], target_bearing[:, None], d_obstacle[:, None], obstacle_bearing[:, None],
              d_slippery[:, :1], bearings[:, :1], d_slippery[:, 1:], bearings[:, 1:], pos, velocity,

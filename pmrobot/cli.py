@@ -24,6 +24,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_check_world(args) -> int:
+    from .env import EnvConfig, world_fields
+    from .fields import NoRoute
+
     bad = 0
     for path in args.worlds:
         try:
@@ -33,22 +36,38 @@ def _cmd_check_world(args) -> int:
             for problem in exc.problems:
                 print(problem, file=sys.stderr)
             continue
+        try:
+            fields = world_fields(EnvConfig(), world)
+        except NoRoute as exc:
+            bad += 1
+            for problem in exc.problems:
+                print(problem, file=sys.stderr)
+            continue
         kinds = {k: len(world.of_kind(k)) for k in ("obstacle", "slippery", "danger")}
         (x0, y0), (x1, y1) = world.bounds
         print(
             f"{path}: ok: '{world.name}', {x1 - x0:g} x {y1 - y0:g} m, "
             f"{kinds['obstacle']} obstacle, {kinds['slippery']} slippery, {kinds['danger']} danger; "
-            f"start {list(world.start_position)} -> target {list(world.target_position)}"
+            f"start {list(world.start_position)} -> target {list(world.target_position)}, "
+            f"route {fields.value('distance', world.start_position):.1f} m"
         )
     return 1 if bad else 0
 
 
 def _cmd_show_world(args) -> int:
-    from .plots import plot_world
+    from .plots import plot_field, plot_world
 
     world = load_world(args.world)
     check_writable(args.output, args.force)
-    plot_world(world, args.output)
+    if args.field:
+        from .config import load_config
+        from .env import EnvConfig, world_fields
+        from .fields import OBJECTIVE_FIELDS
+
+        env_cfg = load_config(args.config).env if args.config else EnvConfig()
+        plot_field(world, world_fields(env_cfg, world), OBJECTIVE_FIELDS.get(args.field, args.field), args.output, args.field)
+    else:
+        plot_world(world, args.output)
     print(f"wrote {args.output}")
     return 0
 
@@ -258,6 +277,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("world", metavar="WORLD", help="world YAML file")
     p.add_argument("-o", "--output", required=True, metavar="FILE.png", help="image to write")
     p.add_argument("--force", action="store_true", help="overwrite FILE.png if it exists (default: refuse)")
+    p.add_argument(
+        "--field",
+        choices=("energy", "hasty", "safe", "distance"),
+        help="draw an objective's cost-to-go field with its streamlines instead (distance: the navigation controller's)",
+    )
+    p.add_argument("--config", metavar="train/X.yaml", help="the training config whose field settings to use (default: the defaults)")
     p.set_defaults(run=_cmd_show_world)
 
     p = sub.add_parser(

@@ -4,7 +4,7 @@ A config file has the top-level keys of `TrainConfig` and one section per settin
 
     seed: 0
     trials: 1000
-    env:        {dt: 0.1, substeps: 4, time_limit_s: 40, qnet_torque_bound: 0.004}
+    env:        {dt: 0.1, substeps: 4, time_limit_s: 0, qnet_torque_bound: 0.004}
     controller: {forward_torque: 0.012, ...}     # PotentialFieldConfig
     rewards:    {recipe: aligned, ...}           # RewardConfig
     learner:    {gamma: 0.7, lr: 0.001, ...}     # LearnerConfig
@@ -22,13 +22,13 @@ from pathlib import Path
 
 import yaml
 
-from .controller import PotentialFieldConfig
+from .controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
 from .env import EnvConfig
 from .learner import LearnerConfig
 from .rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from .yamlread import Invalid, NodeReader, Problem
 
-CHOICES = {("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
+CHOICES = {("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,11 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("checkpoint_every", cfg.checkpoint_every >= 1, "must be at least 1"),
         ("env.dt", cfg.env.dt > 0, "must be positive"),
         ("env.substeps", cfg.env.substeps >= 1, "must be at least 1"),
-        ("env.time_limit_s", cfg.env.time_limit_s > 0, "must be positive"),
+        ("env.time_limit_s", cfg.env.time_limit_s >= 0, "must be 0 (automatic) or more"),
+        ("env.time_limit_factor", cfg.env.time_limit_factor > 0, "must be positive"),
+        ("env.time_limit_min_s", cfg.env.time_limit_min_s >= 0, "must be 0 or more"),
+        ("env.field_resolution_m", cfg.env.field_resolution_m > 0, "must be positive"),
+        ("env.field_margin_m", cfg.env.field_margin_m >= 0, "must be 0 or more"),
         ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),

@@ -1,9 +1,16 @@
 """The conventional controller `u_c` of eq. (9): a potential field the Q-net's torques add to.
 
-The paper names the method and nothing else; this is ours. A unit attraction points at the target;
-each obstacle (and each wall) within `influence_m` of the robot's footprint pushes away from its
-nearest point with the classic Khatib magnitude `repulsion_gain * (1/d - 1/influence_m) / d^2`,
-`d` the clearance. The robot steers towards the resulting direction: forward torque
+The paper names the method and nothing else; these are ours, two kinds (`kind`):
+
+- `navigation` (default): a navigation function. The robot steers down the gradient of the geodesic
+  distance to the target (`pmrobot.fields`, obstacles and walls only, the footprint inflated): a
+  potential with no local minimum, so the controller alone never gets trapped.
+- `khatib`: a unit attraction points at the target; each obstacle (and each wall) within
+  `influence_m` of the robot's footprint pushes away from its nearest point with the classic Khatib
+  magnitude `repulsion_gain * (1/d - 1/influence_m) / d^2`, `d` the clearance. It has local minima
+  (a concave obstacle's cup traps it).
+
+Either way the robot steers towards the field's direction: forward torque
 `forward_torque * max(0, cos(error))` on both wheels, and a differential torque
 `heading_gain * error - yaw_damping * phidot` (right wheel +, left wheel -).
 """
@@ -13,12 +20,23 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .fields import CostFields
 from .sensors import Readout, wrap_angle
 from .world import World
+
+CONTROLLER_KINDS = ("navigation", "khatib")
+CONTROLLER_FIELDS = ("distance", "terrain")
 
 
 @dataclass(frozen=True)
 class PotentialFieldConfig:
+    kind: str = "navigation"
+    """'navigation' (down the geodesic distance field; no local minima) or 'khatib' (attraction and
+    repulsion; local minima)"""
+    field: str = "distance"
+    """navigation: the field to steer down: 'distance' (obstacles and walls only: the learner alone
+    knows terrain) or 'terrain' (each metre priced 1/torque_scale: routes round slippery and danger
+    ground where that is shorter in time)"""
     forward_torque: float = 0.012
     """torque on each wheel when heading straight at the goal direction (steady speed 94x this, m/s)"""
     heading_gain: float = 0.01
@@ -26,11 +44,11 @@ class PotentialFieldConfig:
     yaw_damping: float = 0.006
     """differential torque per rad/s of yaw rate (damps the turn)"""
     influence_m: float = 1.5
-    """obstacles and walls repel within this clearance of the footprint [m]"""
+    """khatib: obstacles and walls repel within this clearance of the footprint [m]"""
     repulsion_gain: float = 0.5
-    """strength of the repulsion, relative to the unit attraction at 1 m clearance"""
+    """khatib: strength of the repulsion, relative to the unit attraction at 1 m clearance"""
     walls: bool = True
-    """walls repel as obstacles do"""
+    """khatib: walls repel as obstacles do"""
 
 
 def _repulsion(cfg: PotentialFieldConfig, position, clearance: float, away: tuple[float, float]) -> tuple[float, float]:
@@ -60,9 +78,18 @@ def goal_direction(cfg: PotentialFieldConfig, world: World, readout: Readout) ->
     return fx, fy
 
 
-def potential_field(cfg: PotentialFieldConfig, world: World, readout: Readout) -> tuple[float, float]:
-    """The controller's torques (u_cr, u_cl)."""
-    fx, fy = goal_direction(cfg, world, readout)
+def navigation_direction(fields: CostFields, readout: Readout, name: str = "distance") -> tuple[float, float]:
+    """Down the gradient of field `name` (unnormalised)."""
+    _, gx, gy = fields.sample(name, readout.position)
+    return -gx, -gy
+
+
+def potential_field(cfg: PotentialFieldConfig, world: World, readout: Readout, fields: CostFields | None = None) -> tuple[float, float]:
+    """The controller's torques (u_cr, u_cl); `navigation` needs the world's `fields`."""
+    if cfg.kind == "navigation":
+        fx, fy = navigation_direction(fields, readout, cfg.field)
+    else:
+        fx, fy = goal_direction(cfg, world, readout)
     error = wrap_angle(math.atan2(fy, fx) - readout.heading)
     forward = cfg.forward_torque * max(0.0, math.cos(error))
     turn = cfg.heading_gain * error - cfg.yaw_damping * readout.yaw_rate

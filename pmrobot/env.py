@@ -12,11 +12,15 @@ import numpy as np
 from gymnasium import spaces
 
 from .controller import PotentialFieldConfig, potential_field
+from .fields import CostFields, FieldSettings, cost_fields
 from .model import steady_speed
 from .rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
-from .sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance
+from .sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wrap_angle
 from .simulation import Simulation
 from .world import World, load_world
+
+FIELD_BEARINGS = ("terrain", "safe")
+"""the fields whose descent bearings `field_inputs` adds to the observation, in this order"""
 
 
 @dataclass(frozen=True)
@@ -28,12 +32,53 @@ class EnvConfig:
     adaptive_substeps: bool = True
     """one pymunk step per control step when no solid is within reach (the wheel model is exact for
     any step; substeps only matter for contacts); false: always `substeps`"""
-    time_limit_s: float = 40.0
-    """an episode is truncated after this much simulated time"""
+    time_limit_s: float = 0.0
+    """an episode is truncated after this much simulated time [s]; 0: the larger of `time_limit_min_s`
+    and `time_limit_factor` times the geodesic time at cruising speed (`time_limit`)"""
+    time_limit_factor: float = 3.5
+    """the automatic time limit in units of the start's terrain cost-to-go at the cruising speed"""
+    time_limit_min_s: float = 40.0
+    """the automatic time limit is never shorter than this [s] (40 s suits the paper's 10 m world)"""
+    danger_inputs: bool = False
+    """observations 15-16: distance and angle to the nearest danger region (the paper's 14 inputs say
+    nothing of danger but through x and y)"""
+    field_inputs: bool = False
+    """observations after those: the bearing (relative to the heading) of the steepest descent of the
+    terrain and of the safe cost-to-go fields, where each objective's route goes next"""
+    field_resolution_m: float = 0.05
+    """node spacing of the cost-to-go fields (pmrobot.fields) [m]"""
+    field_margin_m: float = 0.1
+    """the fields inflate the footprint by this margin against obstacles and walls [m]"""
     qnet_torque_bound: float = 0.004
     """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
     controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
     rewards: RewardConfig = field(default_factory=RewardConfig)
+
+
+def needs_fields(cfg: EnvConfig) -> bool:
+    """Whether this configuration reads the cost-to-go fields (then they are computed, once a world)."""
+    return (
+        cfg.controller.kind == "navigation"
+        or cfg.time_limit_s == 0
+        or cfg.field_inputs
+        or (cfg.rewards.recipe == "aligned" and cfg.rewards.progress == "field")
+    )
+
+
+def world_fields(cfg: EnvConfig, world: World) -> CostFields:
+    """The cost-to-go fields of `world` for this configuration (cached)."""
+    rewards = cfg.rewards
+    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m)
+    return cost_fields(world, settings)
+
+
+def time_limit(cfg: EnvConfig, world: World, fields: CostFields | None) -> float:
+    """The episode's time limit [s]: `time_limit_s`, or (0) the larger of `time_limit_min_s` and
+    `time_limit_factor` x the start's terrain cost-to-go over the controller's cruising speed."""
+    if cfg.time_limit_s > 0:
+        return cfg.time_limit_s
+    cruise, _ = steady_speed(world.robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
+    return max(cfg.time_limit_min_s, cfg.time_limit_factor * fields.value("terrain", world.start_position) / cruise)
 
 
 def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
@@ -110,10 +155,17 @@ class WorldEnv(gym.Env):
         self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
         b = cfg.qnet_torque_bound
         self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
-        low, high = observation_bounds(self.world)
+        low, high = observation_bounds(self.world, danger=cfg.danger_inputs)
+        if cfg.field_inputs:
+            pi = np.full(len(FIELD_BEARINGS), np.pi, dtype=np.float32)
+            low, high = np.append(low, -pi), np.append(high, pi)
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
-        self._max_steps = int(round(cfg.time_limit_s / cfg.dt))
+        self.fields = world_fields(cfg, self.world) if needs_fields(cfg) else None
+        self.time_limit_s = time_limit(cfg, self.world, self.fields)
+        self._max_steps = int(round(self.time_limit_s / cfg.dt))
+        self._danger_inputs = cfg.danger_inputs
+        self._progress = cfg.rewards.progress if cfg.rewards.recipe == "aligned" else None
         self._danger = self.world.indices_of("danger")
         self._obstacles = self.world.indices_of("obstacle")
         self._far = far_distance(self.world)
@@ -134,13 +186,27 @@ class WorldEnv(gym.Env):
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
     def _potentials(self, readout: Readout) -> tuple[float, float]:
-        """(terrain distance, danger exposure ahead) for the aligned recipe's progress terms."""
-        rewards = self.config.rewards
-        if rewards.recipe != "aligned":
+        """(energy and hasty's potential, safe's potential) for the aligned recipe's progress terms."""
+        progress, rewards, position = self._progress, self.config.rewards, readout.position
+        if progress is None:
             return 0.0, 0.0
-        terrain = terrain_distance(self.world, readout.position) if rewards.progress == "terrain" else 0.0
-        ahead = exposure_ahead(self.world, readout.position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
-        return terrain, ahead
+        if progress == "field":
+            return self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0]
+        target = math.dist(position, self.world.target_position)
+        potential = terrain_distance(self.world, position) if progress == "terrain" else target
+        ahead = exposure_ahead(self.world, position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
+        return potential, target + rewards.safe_danger_cost * ahead
+
+    def _observe(self) -> np.ndarray:
+        obs = observe(self.world, self._readout, self._danger_inputs)
+        if not self.config.field_inputs:
+            return obs
+        readout = self._readout
+        bearings = []
+        for name in FIELD_BEARINGS:
+            _, gx, gy = self.fields.sample(name, readout.position)
+            bearings.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
+        return np.append(obs, np.asarray(bearings, dtype=np.float32))
 
     # -- gymnasium API ---------------------------------------------------------------------------
 
@@ -155,11 +221,11 @@ class WorldEnv(gym.Env):
         target, clearance, danger = self._distances(self._readout)
         self._target_distance = target
         info = {"target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0}
-        return observe(self.world, self._readout), info
+        return self._observe(), info
 
     def controller_torques(self) -> tuple[float, float]:
         """u_c at the current state."""
-        return potential_field(self.config.controller, self.world, self._readout)
+        return potential_field(self.config.controller, self.world, self._readout, self.fields)
 
     def step(self, action):
         if self._readout is None:
@@ -199,4 +265,4 @@ class WorldEnv(gym.Env):
             "collisions": self.sim.collisions,
             "time_s": self._steps * cfg.dt,
         }
-        return observe(self.world, self._readout), reward, reached, truncated, info
+        return self._observe(), reward, reached, truncated, info

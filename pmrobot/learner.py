@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from .qnet import INPUTS, STATE_INPUTS, VectorQNet
+from .qnet import VectorQNet
 from .wrappers import torque_grid
 
 
@@ -58,7 +58,7 @@ class Learner:
         self.bound = bound
         self.objectives = objectives
         self.seeds = tuple(seeds)
-        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds)
+        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds, state_inputs=len(input_offset))
         self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
         self._offset = np.asarray(input_offset, dtype=np.float32)
         self._scale = np.asarray(input_scale, dtype=np.float32)
@@ -66,8 +66,9 @@ class Learner:
         # Input columns of the batched forward pass: 0 is a transition's (s, a); 1..C are s' with each
         # candidate of the grid (rows 14-15 hold the grid for good); the rest pad (see VectorQNet.columns).
         candidates = len(self.grid)
-        self._inputs = np.zeros((len(self.seeds), INPUTS, self.net.columns(1 + candidates)), dtype=np.float32)
-        self._inputs[:, STATE_INPUTS:, 1 : 1 + candidates] = self.action_inputs(self.grid).T
+        self._states = self.net.state_inputs
+        self._inputs = np.zeros((len(self.seeds), self.net.inputs, self.net.columns(1 + candidates)), dtype=np.float32)
+        self._inputs[:, self._states :, 1 : 1 + candidates] = self.action_inputs(self.grid).T
         self._candidates = slice(1, 1 + candidates)
         self.sigma_max = cfg.sigma_max_factor * bound
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
@@ -85,7 +86,7 @@ class Learner:
 
     def _forward(self, states: np.ndarray) -> tuple[torch.Tensor, np.ndarray]:
         """The forward pass over the input columns, with `states` (seeds, 14) beside every grid torque."""
-        self._inputs[:, :STATE_INPUTS, self._candidates] = states[:, :, None]
+        self._inputs[:, : self._states, self._candidates] = states[:, :, None]
         hidden, q = self.net.forward(torch.from_numpy(self._inputs))
         return hidden, q.numpy()
 

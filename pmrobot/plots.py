@@ -81,6 +81,30 @@ def plot_world(world: World, path: str | Path) -> None:
     save_figure(fig, path)
 
 
+def plot_field(world: World, fields, name: str, path: str | Path, label: str | None = None) -> None:
+    """The cost-to-go field `name` (pmrobot.fields) as filled contours, with the streamlines the robot
+    would follow down its gradient; nodes the inflated footprint cannot reach are hatched out."""
+    import numpy as np
+
+    xs, ys = fields.grid()
+    values = fields.values[name]
+    gy, gx = np.gradient(values, fields.hy, fields.hx)
+    norm = np.hypot(gx, gy)
+    norm[norm == 0] = 1.0
+    fig, ax = plt.subplots(figsize=(7, 7 * world.size[1] / max(world.size[0], 1e-9) + 0.6))
+    filled = ax.contourf(xs, ys, values, levels=30, cmap="viridis")
+    fig.colorbar(filled, ax=ax, shrink=0.8, label=f"{name} cost-to-go [m of plain driving]")
+    ax.contour(xs, ys, values, levels=15, colors="white", linewidths=0.4, alpha=0.6)
+    ax.contourf(xs, ys, (~fields.free).astype(float), levels=[0.5, 1.5], colors="none", hatches=["////"])
+    draw_world(ax, world)
+    for patch in ax.patches:
+        patch.set_alpha(0.35)
+    ax.streamplot(xs, ys, -gx / norm, -gy / norm, color="white", linewidth=0.7, density=1.2, arrowsize=0.8)
+    title = name if label in (None, name) else f"{label} ({name})"
+    ax.set_title(f"{world.name}: {title} field (resolution {fields.hx:.3g} m, footprint + {fields.margin_m:g} m)", fontsize=9)
+    save_figure(fig, path)
+
+
 def _min_span(ax, values, span: float, axis: str = "y") -> None:
     """Widen an axis to at least `span`, so that round-off (1e-17) is not drawn as a curve."""
     lo, hi = float(min(values)), float(max(values))

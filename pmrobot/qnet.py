@@ -19,6 +19,7 @@ import math
 import torch
 
 STATE_INPUTS = 14
+"""the paper's state inputs; the environment's `danger_inputs` adds two"""
 ACTION_INPUTS = 2
 INPUTS = STATE_INPUTS + ACTION_INPUTS
 
@@ -30,26 +31,28 @@ SIMD_ALIGN = 64
 class VectorQNet:
     """Parameters: `w1` (seeds, objectives, hidden, 16), `b1` and `w2` (seeds, objectives, hidden)."""
 
-    def __init__(self, objectives: int = 3, hidden: int = 50, init_scale: float = 0.1, seeds: tuple[int, ...] = (0,)):
-        parts = [self._initial(objectives, hidden, init_scale, seed) for seed in seeds]
+    def __init__(self, objectives: int = 3, hidden: int = 50, init_scale: float = 0.1, seeds: tuple[int, ...] = (0,), state_inputs: int = STATE_INPUTS):
+        self.state_inputs = state_inputs
+        self.inputs = state_inputs + ACTION_INPUTS
+        parts = [self._initial(objectives, hidden, init_scale, seed, state_inputs) for seed in seeds]
         self.w1 = torch.stack([p[0] for p in parts]).contiguous()
         self.b1 = torch.stack([p[1] for p in parts]).contiguous()
         self.w2 = torch.stack([p[2] for p in parts]).contiguous()
         s, o, h = self.w2.shape
         # Views of the same storage, shaped for the batched products (in-place updates keep them valid).
-        self._w1_rows = self.w1.view(s, o * h, INPUTS)
+        self._w1_rows = self.w1.view(s, o * h, self.inputs)
         self._b1_rows = self.b1.view(s, o * h, 1)
         self._w2_rows = self.w2.unsqueeze(2)  # (s, o, 1, h)
 
     @staticmethod
-    def _initial(objectives: int, hidden: int, init_scale: float, seed: int) -> tuple[torch.Tensor, ...]:
+    def _initial(objectives: int, hidden: int, init_scale: float, seed: int, state_inputs: int) -> tuple[torch.Tensor, ...]:
         """One seed's initial weights, uniform in [-init_scale, init_scale] (drawn in a fixed order)."""
         g = torch.Generator().manual_seed(seed)
 
         def uniform(*size: int) -> torch.Tensor:
             return (torch.rand(*size, generator=g, dtype=torch.float32) * 2 - 1) * init_scale
 
-        w1s = uniform(objectives, hidden, STATE_INPUTS)
+        w1s = uniform(objectives, hidden, state_inputs)
         w1a = uniform(objectives, hidden, ACTION_INPUTS)
         b1, w2 = uniform(objectives, hidden), uniform(objectives, hidden)
         return torch.cat([w1s, w1a], dim=-1), b1, w2
@@ -72,8 +75,8 @@ class VectorQNet:
         """Seed `seed`'s tensors: w1s (objectives, hidden, 14), w1a (.., 2), b1, w2 (objectives, hidden)."""
         w1 = self.w1[seed]
         return {
-            "w1s": w1[..., :STATE_INPUTS].clone(),
-            "w1a": w1[..., STATE_INPUTS:].clone(),
+            "w1s": w1[..., : self.state_inputs].clone(),
+            "w1a": w1[..., self.state_inputs :].clone(),
             "b1": self.b1[seed].clone(),
             "w2": self.w2[seed].clone(),
         }
@@ -102,7 +105,7 @@ class VectorQNet:
 
     def q(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Q of every objective for one (state, action) per seed: (seeds, objectives) from (seeds, 14), (seeds, 2)."""
-        inputs = torch.zeros(self.seeds, INPUTS, self.columns(1))
+        inputs = torch.zeros(self.seeds, self.inputs, self.columns(1))
         inputs[:, :, 0] = torch.cat([states, actions], dim=1)
         return self.forward(inputs)[1][..., 0]
 
@@ -116,4 +119,4 @@ class VectorQNet:
         d_pre = step * self.w2 * hidden * (1 - hidden)  # lr Δ dQ/d(pre-activation), before w2 moves
         self.w2.addcmul_(step, hidden)
         self.b1.add_(d_pre)
-        self.w1.addcmul_(d_pre.unsqueeze(-1), inputs.view(self.seeds, 1, 1, INPUTS))  # elementwise: alike for any seed count
+        self.w1.addcmul_(d_pre.unsqueeze(-1), inputs.view(self.seeds, 1, 1, self.inputs))  # elementwise: alike for any seed count

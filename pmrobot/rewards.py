@@ -20,7 +20,7 @@ OBJECTIVES = ("energy", "hasty", "safe")
 
 RECIPES = ("paper", "aligned")
 ENERGY_TERMS = ("printed", "exp100")
-PROGRESS_POTENTIALS = ("straight", "terrain")
+PROGRESS_POTENTIALS = ("straight", "terrain", "field")
 
 
 class StepOutcome(NamedTuple):
@@ -41,16 +41,18 @@ class StepOutcome(NamedTuple):
     reached: bool
     collided: bool
     """a contact with an obstacle or a wall began during the step"""
-    terrain_distance_before: float = 0.0
-    terrain_distance: float = 0.0
-    """the straight-line distance to the target with terrain surcharges (sensors.terrain_distance),
-    before and after the step; used by the aligned recipe's 'terrain' progress"""
+    potential_before: float = 0.0
+    potential: float = 0.0
+    """the energy and hasty objectives' progress potential before and after the step [m]: the target
+    distance (`progress: straight`), that distance with terrain surcharges (`terrain`), or the terrain
+    cost-to-go field (`field`); used by the aligned recipe"""
     travelled: float = 0.0
     """path length of the step [m]"""
-    exposure_ahead_before: float = 0.0
-    exposure_ahead: float = 0.0
-    """danger exposure along the straight line to the target (sensors.exposure_ahead) [m], before and
-    after the step; used by the aligned recipe's safe look-ahead"""
+    safe_potential_before: float = 0.0
+    safe_potential: float = 0.0
+    """the safe objective's progress potential before and after the step [m]: the target distance plus
+    the danger exposure ahead on the straight line (`straight`, `terrain`), or the safe cost-to-go
+    field (`field`); used by the aligned recipe"""
 
 
 @dataclass(frozen=True)
@@ -94,12 +96,15 @@ class RewardConfig:
     danger quickly is not safer"""
     safe_danger_length_m: float = 1.0
     safe_lookahead: bool = True
-    """aligned: safe's progress also counts the drop of the danger exposure along the straight line to
-    the target (a potential: it telescopes too), so that the danger ahead is seen before it is near"""
-    progress: str = "terrain"
-    """aligned: the potential whose decrease counts as progress: 'straight' (the distance to the
-    target) or 'terrain' (that distance with each metre of slippery or danger ground on the straight
-    line counted as 1/torque_scale metres). Either way the progress telescopes to a constant."""
+    """aligned, `progress: straight | terrain`: safe's potential also counts the danger exposure along the
+    straight line to the target, so that the danger ahead is seen before it is near (the `field`
+    potential holds the exposure of the whole route already)"""
+    progress: str = "field"
+    """aligned: the potentials whose decrease counts as progress (each telescopes to a constant over a
+    trial: potential-based shaping). 'field' (default): the cost-to-go fields of `pmrobot.fields`,
+    which see obstacles, terrain and danger along the route the robot can take; 'terrain': the
+    straight-line distance to the target with each metre of slippery or danger ground on it counted
+    as 1/torque_scale metres; 'straight': the plain distance to the target"""
 
 
 # -- terms ------------------------------------------------------------------------------------
@@ -160,22 +165,17 @@ def paper_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, floa
 def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, float]:
     """Per step, in units of one step's travel at the reference speed on plain ground:
 
-    - energy: progress - energy spent as metres of plain-ground driving (return: D0 - E/energy_per_metre)
-    - hasty:  progress - 1                  (return: D0/step - steps taken)
-    - safe:   progress - danger exposure    (return: D0/step - the path integral of safe_danger_cost e^(-d/length));
-              its progress is the plain distance's, plus the drop of the exposure ahead (safe_lookahead)
+    - energy: progress - energy spent as metres of plain-ground driving (return: (P0 - E/energy_per_metre)/step)
+    - hasty:  progress - 1                  (return: P0/step - steps taken)
+    - safe:   safe progress - danger exposure (return: S0/step - the path integral of safe_danger_cost e^(-d/length)/step)
+    with P0, S0 the start's potentials (see RewardConfig.progress); progress is a potential's decrease
     each + arrival_bonus on arrival and - collision_penalty per contact begun.
     """
     step = cfg.reference_speed * o.dt
-    if cfg.progress == "terrain":
-        progress = (o.terrain_distance_before - o.terrain_distance) / step
-    else:
-        progress = (o.target_distance_before - o.target_distance) / step
+    progress = (o.potential_before - o.potential) / step
     spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * o.travelled / step
-    safe_progress = (o.target_distance_before - o.target_distance) / step
-    if cfg.safe_lookahead:
-        safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step
+    safe_progress = (o.safe_potential_before - o.safe_potential) / step
     common = (cfg.arrival_bonus if o.reached else 0.0) - (cfg.collision_penalty if o.collided else 0.0)
     return progress - spent + common, progress - 1.0 + common, safe_progress - exposure + common
 

@@ -31,6 +31,8 @@ OBSERVATION_NAMES = (
     "azimuth_rad",
     "azimuth_rate_rad_s",
 )
+DANGER_OBSERVATION_NAMES = ("danger_distance_m", "danger_angle_rad")
+"""with the environment's `danger_inputs`: distance and angle to the nearest danger region, after the 14"""
 
 
 def wrap_angle(angle: float) -> float:
@@ -70,8 +72,9 @@ def far_distance(world: World) -> float:
     return math.hypot(w, h)
 
 
-def observe(world: World, readout: Readout) -> np.ndarray:
-    """The 14 paper inputs, in physical units (see OBSERVATION_NAMES), as float32."""
+def observe(world: World, readout: Readout, danger: bool = False) -> np.ndarray:
+    """The 14 paper inputs, in physical units (see OBSERVATION_NAMES), as float32; `danger`: then the
+    distance and angle to the nearest danger region (DANGER_OBSERVATION_NAMES)."""
     p, heading = readout.position, readout.heading
     far = far_distance(world)
     target_d = math.dist(p, world.target_position)
@@ -86,20 +89,29 @@ def observe(world: World, readout: Readout) -> np.ndarray:
             else:
                 out += [far, 0.0]
     out += [p[0], p[1], readout.velocity[0], readout.velocity[1], wrap_angle(heading), readout.yaw_rate]
+    if danger:
+        found = nearest_of_kind(world, readout, "danger", 1)
+        if found:
+            d, q = found[0]
+            out += [d, bearing(p, heading, q) if d > 0 else 0.0]
+        else:
+            out += [far, 0.0]
     return np.asarray(out, dtype=np.float32)
 
 
-def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: float = 50.0) -> tuple[np.ndarray, np.ndarray]:
+def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: float = 50.0, danger: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """(low, high) of every observation, for the environment's Box."""
     (x0, y0), (x1, y1) = world.bounds
     far = far_distance(world)
     pi = math.pi
     low = [0, -pi, 0, -pi, 0, -pi, 0, -pi, x0, y0, -max_speed, -max_speed, -pi, -max_yaw_rate]
     high = [far, pi, far, pi, far, pi, far, pi, x1, y1, max_speed, max_speed, pi, max_yaw_rate]
+    if danger:
+        low, high = low + [0, -pi], high + [far, pi]
     return np.asarray(low, dtype=np.float32), np.asarray(high, dtype=np.float32)
 
 
-def input_scale(world: World, speed_scale: float = 2.0, yaw_rate_scale: float = 3.0) -> tuple[np.ndarray, np.ndarray]:
+def input_scale(world: World, speed_scale: float = 2.0, yaw_rate_scale: float = 3.0, danger: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """(offset, scale) so that (observation - offset) / scale is O(1): the Q-net's inputs.
 
     Distances over the world's diagonal, angles over pi, position mapped to [-1, 1] across the
@@ -113,6 +125,9 @@ def input_scale(world: World, speed_scale: float = 2.0, yaw_rate_scale: float = 
         [far, pi, far, pi, far, pi, far, pi, (x1 - x0) / 2, (y1 - y0) / 2, speed_scale, speed_scale, pi, yaw_rate_scale],
         dtype=np.float32,
     )
+    if danger:  # the danger distance over 2 m, not the diagonal: it matters within a few metres
+        offset = np.concatenate([offset, np.zeros(2, dtype=np.float32)])
+        scale = np.concatenate([scale, np.array([2.0, pi], dtype=np.float32)])
     return offset, scale
 
 

@@ -24,7 +24,7 @@ import numpy as np
 import torch
 
 from .config import TrainConfig, config_to_yaml, load_config
-from .env import WorldEnv
+from .env import FIELD_BEARINGS, WorldEnv
 from .files import atomic_write, atomic_write_text
 from .learner import Learner
 from .rewards import OBJECTIVES
@@ -211,7 +211,9 @@ def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, m
 
 def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> Learner:
     """The learner of `cfg` (its seed, or each of `seeds` side by side)."""
-    offset, scale = input_scale(env.world)
+    offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
+    if cfg.env.field_inputs:
+        offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
     return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,))
 
 

@@ -11,6 +11,10 @@ from pmrobot.rewards import RewardConfig, StepOutcome, aligned_rewards, paper_re
 def outcome(**kw) -> StepOutcome:
     base = dict(u_r=0.01, u_l=0.01, dt=0.1, target_distance_before=5.0, target_distance=4.9, obstacle_clearance=2.0, danger_distance=3.0, reached=False, collided=False)
     base.update(kw)
+    # the straight-line potentials the environment computes for `progress: straight` (no look-ahead)
+    for name in ("potential", "safe_potential"):
+        base.setdefault(f"{name}_before", base["target_distance_before"])
+        base.setdefault(name, base["target_distance"])
     return StepOutcome(**base)
 
 
@@ -94,11 +98,30 @@ def test_reward_vector_is_float32_in_objective_order():
     assert R.OBJECTIVES == ("energy", "hasty", "safe")
 
 
-def test_terrain_progress_uses_the_surcharged_distance():
-    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, progress="terrain")
-    o = outcome(u_r=0.0, u_l=0.0, target_distance_before=5.0, target_distance=5.0, terrain_distance_before=9.0, terrain_distance=8.0)
+def test_progress_is_the_decrease_of_the_potentials():
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, progress="field")
+    o = outcome(u_r=0.0, u_l=0.0, target_distance_before=5.0, target_distance=5.0, potential_before=9.0, potential=8.0, safe_potential_before=12.0, safe_potential=12.5)
     e, h, s = aligned_rewards(cfg, o)
-    assert h == pytest.approx(1.0 / 0.1 - 1.0), "steering so the straight line crosses less mud is progress"
+    assert h == pytest.approx(1.0 / 0.1 - 1.0), "steering so that less mud lies ahead is progress"
+    assert s == pytest.approx(-0.5 / 0.1), "safe follows its own potential: towards danger is a loss"
+
+
+def test_environment_potentials_per_progress_mode(paper_path):
+    """The environment hands the rewards the potentials of its `progress` mode."""
+    from pmrobot.env import EnvConfig, WorldEnv
+    from pmrobot.sensors import exposure_ahead, terrain_distance
+
+    point = (2.0, 6.0)
+    for progress in R.PROGRESS_POTENTIALS:
+        env = WorldEnv(paper_path, EnvConfig(rewards=RewardConfig(recipe="aligned", progress=progress)))
+        env.reset(options={"position": point, "heading_deg": 0.0})
+        world, target = env.world, math.dist(point, env.world.target_position)
+        if progress == "field":
+            expected = (env.fields.value("terrain", point), env.fields.value("safe", point))
+        else:
+            ahead = 5.0 * exposure_ahead(world, point, 1.0)
+            expected = (terrain_distance(world, point) if progress == "terrain" else target, target + ahead)
+        assert env._potential == pytest.approx(expected, rel=1e-6), progress
 
 
 def test_terrain_distance_by_hand():

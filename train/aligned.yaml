@@ -11,15 +11,24 @@ env:
   dt: 0.1               # control step [s]
   substeps: 4           # pymunk steps per control step when a contact is possible
   adaptive_substeps: true  # one pymunk step when no solid is within reach
-  time_limit_s: 40.0    # a trial is truncated after this much simulated time
+  time_limit_s: 0.0     # 0: automatic, the larger of time_limit_min_s and time_limit_factor x the
+                        # geodesic time at cruising speed (terrain priced); or a fixed limit [s]
+  time_limit_factor: 3.5
+  time_limit_min_s: 40.0
+  danger_inputs: true   # observations 15-16: distance and angle to the nearest danger region
+  field_resolution_m: 0.05  # node spacing of the cost-to-go fields
+  field_margin_m: 0.1   # the fields inflate the footprint by this much against obstacles and walls
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
 controller:             # the potential field u_c (pmrobot/controller.py)
+  kind: navigation      # down the gradient of a cost-to-go field (no local minima); or khatib
+  field: terrain        # navigation: the terrain-priced field (round slippery and danger ground
+                        # where that is quicker); or distance (obstacles and walls only)
   forward_torque: 0.012 # per wheel when aligned with the field: cruises at 1.13 m/s
   heading_gain: 0.01    # differential torque per rad of heading error
   yaw_damping: 0.006    # differential torque per rad/s of yaw rate
-  influence_m: 1.5      # obstacles and walls repel within this clearance
-  repulsion_gain: 0.5   # Khatib repulsion strength, relative to the unit attraction
-  walls: true
+  influence_m: 1.5      # khatib only: obstacles and walls repel within this clearance
+  repulsion_gain: 0.5   # khatib only: repulsion strength, relative to the unit attraction
+  walls: true           # khatib only
 rewards:
   recipe: aligned
   reference_speed: 0.0       # [m/s] progress unit; 0 = the controller's cruising speed (1.13)
@@ -28,8 +37,10 @@ rewards:
   collision_penalty: 5.0     # subtracted from every objective per contact begun
   safe_danger_cost: 5.0      # safe: cost per step-length of path at the danger edge and inside
   safe_danger_length_m: 1.0  # ... decaying as e^(-d / 1 m) outside
-  progress: terrain          # progress = decrease of the distance to the target with terrain
-                             # surcharges (1/torque_scale per metre on the straight line); or straight
+  progress: field            # progress = decrease of each objective's cost-to-go field (energy and
+                             # hasty: 1/torque_scale per metre; safe: plus the danger exposure), on
+                             # the routes the footprint can take; or terrain, straight (straight line)
+  safe_lookahead: true       # terrain and straight only: safe's potential adds the exposure ahead
 learner:
   gamma: 0.9            # per step (energy and safe): a horizon of about 1 s, longer than the
                         # speed's 0.67 s time constant, so that less torque is seen to mean less progress

@@ -14,9 +14,13 @@ env:
   dt: 0.1               # control step [s]
   substeps: 4           # pymunk steps per control step when a contact is possible
   adaptive_substeps: true  # one pymunk step when no solid is within reach
-  time_limit_s: 40.0    # a trial is truncated after this much simulated time
+  time_limit_s: 0.0     # 0: automatic, the larger of time_limit_min_s and time_limit_factor x the
+                        # geodesic time at cruising speed (40 s on worlds/paper.yaml); or fixed [s]
+  time_limit_factor: 3.5
+  time_limit_min_s: 40.0
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
 controller:             # the potential field u_c (pmrobot/controller.py)
+  kind: khatib          # the classic attraction-repulsion field (local minima); or navigation
   forward_torque: 0.012 # per wheel when aligned with the field: cruises at 1.13 m/s
   heading_gain: 0.01    # differential torque per rad of heading error
   yaw_damping: 0.006    # differential torque per rad/s of yaw rate

@@ -1,0 +1,152 @@
+"""Cost-to-go fields against hand-computed cases, their cache, and the navigation controller."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pmrobot.controller import PotentialFieldConfig
+from pmrobot.env import EnvConfig, WorldEnv, needs_fields, time_limit, world_fields
+from pmrobot.fields import FieldSettings, NoRoute, cost_fields
+from pmrobot.rewards import RewardConfig
+from pmrobot.world import load_world_text
+
+CORRIDOR = """
+name: corridor
+bounds: [[0, 0], [10, 2]]
+start: {position: [1, 1], heading_deg: 0}
+target: {position: [9, 1], radius: 0.3}
+regions: [REGIONS]
+"""
+
+
+def corridor(regions: str = ""):
+    return load_world_text(CORRIDOR.replace("REGIONS", regions))
+
+
+def test_straight_corridor_is_the_distance_to_the_target_disc():
+    fields = cost_fields(corridor())
+    for x in (1.0, 3.3, 5.0, 8.0):
+        for name in ("distance", "terrain", "safe"):  # no terrain, no danger: all three agree
+            assert fields.value(name, (x, 1.0)) == pytest.approx(9 - 0.3 - x, abs=0.02)
+    value, gx, gy = fields.sample("distance", (4.0, 1.0))
+    assert gx == pytest.approx(-1.0, abs=0.02) and gy == pytest.approx(0.0, abs=0.02)
+
+
+def test_terrain_strip_is_priced_at_one_over_its_torque_scale():
+    strip = "{name: slush, kind: slippery, torque_scale: 0.5, polygon: [[4, 0], [6, 0], [6, 2], [4, 2]]}"
+    fields = cost_fields(corridor(strip))
+    assert fields.value("distance", (1, 1)) == pytest.approx(7.7, abs=0.02), "the plain distance ignores terrain"
+    assert fields.value("terrain", (1, 1)) == pytest.approx(7.7 + 2 * (1 / 0.5 - 1), abs=0.03)
+    assert fields.value("terrain", (7, 1)) == pytest.approx(1.7, abs=0.02), "past the strip, plain ground"
+
+
+def test_safe_adds_the_danger_exposure_by_hand():
+    pit = "{name: pit, kind: danger, polygon: [[4, 0], [5, 0], [5, 2], [4, 2]]}"
+    fields = cost_fields(corridor(pit), FieldSettings(danger_cost=5.0, danger_length_m=1.0))
+    # along the centre line: 1 + 5 e^(-d) per metre outside, 1/0.2 + 5 inside
+    before = 3.0 + 5 * (1 - math.exp(-3.0))
+    inside = 1.0 * (5 + 5)
+    after = 3.7 + 5 * (1 - math.exp(-3.7))
+    assert fields.value("safe", (1, 1)) == pytest.approx(before + inside + after, rel=0.01)
+    assert fields.value("terrain", (1, 1)) == pytest.approx(7.7 + 1 * (5 - 1), abs=0.03)
+
+
+def test_wall_with_a_gap_goes_round_the_inflated_corner():
+    world = load_world_text(
+        """
+name: wall
+bounds: [[0, 0], [10, 10]]
+start: {position: [2, 2], heading_deg: 0}
+target: {position: [8, 2], radius: 0.3}
+regions:
+  - {name: wall, kind: obstacle, polygon: [[4.8, 0], [5.2, 0], [5.2, 6], [4.8, 6]]}
+"""
+    )
+    settings = FieldSettings(margin_m=0.1)
+    fields = cost_fields(world, settings)
+    rho = world.robot.footprint_radius + settings.margin_m  # the wall's top corners, inflated
+    corner = np.array([4.8, 6.0])
+    d = math.dist((2, 2), corner)
+    tangent = math.sqrt(d * d - rho * rho)
+    to_start = np.array([2.0, 2.0]) - corner
+    theta = math.acos(to_start @ np.array([0.0, 1.0]) / d)  # from straight up to the start's direction
+    arc = rho * (theta - math.acos(rho / d))
+    expected = 2 * (tangent + arc) + 0.4 - 0.3  # symmetric: down to the target the same way, minus its radius
+    # Fast marching is first order where the front wraps round a masked boundary: 1.1 % long at 5 cm,
+    # converging to the hand value as the grid is refined.
+    error = fields.value("distance", (2, 2)) - expected
+    finer = cost_fields(world, FieldSettings(resolution_m=0.025, margin_m=0.1)).value("distance", (2, 2)) - expected
+    assert 0 <= finer < error < 0.012 * expected
+    assert not fields.free[fields.grid()[1].searchsorted(3.0), fields.grid()[0].searchsorted(5.0)], "the wall is not free"
+
+
+def test_no_route_is_one_readable_problem():
+    world = load_world_text(
+        """
+name: fenced
+bounds: [[0, 0], [10, 10]]
+start: {position: [1, 1], heading_deg: 0}
+target: {position: [8, 8], radius: 0.3}
+regions:
+  - {name: fence, kind: obstacle, polygon: [[6, 6], [10, 6], [10, 6.4], [6.4, 6.4], [6.4, 10], [6, 10]]}
+"""
+    )
+    with pytest.raises(NoRoute) as caught:
+        cost_fields(world)
+    (problem,) = caught.value.problems
+    assert "no route from the start" in problem.message and problem.path == "regions"
+
+
+def test_fields_are_cached_per_world_and_settings(paper_path):
+    from pmrobot.world import load_world
+
+    world = load_world(paper_path)
+    first = cost_fields(world, FieldSettings())
+    assert cost_fields(world, FieldSettings()) is first
+    assert cost_fields(world, FieldSettings(resolution_m=0.1)) is not first
+    cfg = EnvConfig(rewards=RewardConfig(recipe="aligned", progress="field"))
+    assert WorldEnv(world, cfg).fields is WorldEnv(world, cfg).fields, "environments of one world share the fields"
+    khatib = EnvConfig(time_limit_s=40.0, controller=PotentialFieldConfig(kind="khatib"), rewards=RewardConfig(recipe="paper"))
+    assert not needs_fields(khatib) and WorldEnv(world, khatib).fields is None, "the paper's settings need none"
+
+
+def test_a_pickled_environment_keeps_its_fields(paper_path):
+    import pickle
+
+    env = WorldEnv(paper_path, EnvConfig(rewards=RewardConfig(recipe="aligned")))
+    copy = pickle.loads(pickle.dumps(env))
+    assert copy.fields.sample("safe", (3.0, 7.0)) == env.fields.sample("safe", (3.0, 7.0))
+
+
+def run_controller(env: WorldEnv, **reset):
+    env.reset(options=reset or None)
+    while True:
+        _, _, terminated, truncated, info = env.step(np.zeros(2))
+        if terminated or truncated:
+            return terminated, info
+
+
+@pytest.mark.parametrize("start", [None, {"position": (5.7, 4.0), "heading_deg": 0.0}], ids=["start", "inside-the-cup"])
+def test_navigation_controller_escapes_the_concave_cup(start):
+    from pmrobot.world import load_world
+
+    world = load_world("worlds/concave.yaml")
+    navigation = WorldEnv(world, EnvConfig(controller=PotentialFieldConfig(kind="navigation")))
+    reached, info = run_controller(navigation, **(start or {}))
+    assert reached and info["collisions"] == 0, info
+    khatib = WorldEnv(world, EnvConfig(controller=PotentialFieldConfig(kind="khatib")))
+    reached, _ = run_controller(khatib, **(start or {}))
+    assert not reached, "the Khatib field is trapped in the cup (the case the navigation function is for)"
+
+
+def test_automatic_time_limit_scales_with_the_world(paper_path):
+    from pmrobot.world import load_world
+
+    cfg = EnvConfig()
+    paper, large = load_world(paper_path), load_world("worlds/large.yaml")
+    assert time_limit(cfg, paper, world_fields(cfg, paper)) == 40.0, "the 40 s floor holds on the paper's map"
+    limit = time_limit(cfg, large, world_fields(cfg, large))
+    cruise = 94.15 * cfg.controller.forward_torque
+    assert limit > 90.0 and limit == pytest.approx(3.5 * world_fields(cfg, large).value("terrain", large.start_position) / cruise, rel=0.01)
+    assert time_limit(EnvConfig(time_limit_s=25.0), large, None) == 25.0

@@ -395,6 +395,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .runfolder import RunFileError, RunFolderBusy
     from .training import TrainingRefused
 
     try:
@@ -405,7 +406,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader went away (| head): stop quietly, as other tools do
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
-    except (UsageError, OutputExists, TrainingRefused) as exc:
+    except (UsageError, OutputExists, TrainingRefused, RunFileError, RunFolderBusy) as exc:
         print(exc if isinstance(exc, UsageError) else f"pmrobot: {exc}", file=sys.stderr)
         return 1
     except Exception as exc:

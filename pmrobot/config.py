@@ -41,6 +41,8 @@ class TrainConfig:
     """greedy rollouts of every behaviour after every this many trials (learning curves); 0: never"""
     checkpoint_every: int = 50
     """write a checkpoint after every this many trials"""
+    checkpoint_every_s: float = 60.0
+    """and after the first trial to end this many seconds after the last checkpoint"""
     env: EnvConfig = field(default_factory=EnvConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
 
@@ -92,6 +94,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("trials", cfg.trials >= 1, "must be at least 1"),
         ("eval_every", cfg.eval_every >= 0, "must be 0 (never) or more"),
         ("checkpoint_every", cfg.checkpoint_every >= 1, "must be at least 1"),
+        ("checkpoint_every_s", cfg.checkpoint_every_s > 0, "must be positive"),
         ("env.dt", cfg.env.dt > 0, "must be positive"),
         ("env.substeps", cfg.env.substeps >= 1, "must be at least 1"),
         ("env.time_limit_s", cfg.env.time_limit_s >= 0, "must be 0 (automatic) or more"),
@@ -103,6 +106,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
         ("learner.lr", cfg.learner.lr > 0, "must be positive"),
+        ("learner.lr_final_factor", 0 <= cfg.learner.lr_final_factor <= 1, "must be in [0, 1] (1: constant)"),
         ("learner.grid_size", cfg.learner.grid_size >= 2, "must be at least 2"),
         ("learner.hidden", cfg.learner.hidden >= 1, "must be at least 1"),
         ("learner.sigma_max_factor", cfg.learner.sigma_max_factor >= 0, "must be 0 or more"),
@@ -139,10 +143,11 @@ def parse_config(text: str, filename: str = "<string>", base: TrainConfig | None
     except Invalid:
         raise ConfigError(reader.sorted_problems()) from None
     top_values = {}
-    for name in _TOP_FIELDS:  # all whole numbers
+    for name in _TOP_FIELDS:
         if name in top:
             try:
-                top_values[name] = reader.integer(top[name], name)
+                read = reader.number if isinstance(getattr(base, name), float) else reader.integer
+                top_values[name] = read(top[name], name)
             except Invalid:
                 pass
     section_values = {}

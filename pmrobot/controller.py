@@ -2,10 +2,11 @@
 
 The paper names the method and nothing else; these are ours, two kinds (`kind`):
 
-- `navigation` (default): a navigation function. The robot steers down the gradient of the geodesic
-  distance to the target (`pmrobot.fields`, obstacles and walls only, the footprint inflated): a
-  potential with no local minimum, so the controller alone never gets trapped.
-- `khatib`: a unit attraction points at the target; each obstacle (and each wall) within
+- `navigation`: a navigation function. The robot steers down the gradient of a cost-to-go field
+  (`pmrobot.fields`: `field: terrain`, each metre priced 1/torque_scale, or `distance`, obstacles and
+  walls only; the footprint inflated either way): a potential with no local minimum, so the
+  controller alone never gets trapped. The aligned recipe's.
+- `khatib` (the default, the paper recipe's): a unit attraction points at the target; each obstacle (and each wall) within
   `influence_m` of the robot's footprint pushes away from its nearest point with the classic Khatib
   magnitude `repulsion_gain * (1/d - 1/influence_m) / d^2`, `d` the clearance. It has local minima
   (a concave obstacle's cup traps it).
@@ -30,10 +31,10 @@ CONTROLLER_FIELDS = ("distance", "terrain")
 
 @dataclass(frozen=True)
 class PotentialFieldConfig:
-    kind: str = "navigation"
-    """'navigation' (down the geodesic distance field; no local minima) or 'khatib' (attraction and
-    repulsion; local minima)"""
-    field: str = "distance"
+    kind: str = "khatib"
+    """'khatib' (attraction and repulsion; local minima; the paper recipe's) or 'navigation' (down a
+    cost-to-go field; no local minima; the aligned recipe's)"""
+    field: str = "terrain"
     """navigation: the field to steer down: 'distance' (obstacles and walls only: the learner alone
     knows terrain) or 'terrain' (each metre priced 1/torque_scale: routes round slippery and danger
     ground where that is shorter in time)"""

@@ -185,17 +185,18 @@ class WorldEnv(gym.Env):
         danger = min([d[i][0] for i in self._danger], default=self._far)
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
-    def _potentials(self, readout: Readout) -> tuple[float, float]:
-        """(energy and hasty's potential, safe's potential) for the aligned recipe's progress terms."""
+    def _potentials(self, readout: Readout) -> tuple[float, float, float]:
+        """(energy and hasty's potential, safe's potential, danger exposure ahead) for the aligned
+        recipe's progress terms (see RewardConfig.progress)."""
         progress, rewards, position = self._progress, self.config.rewards, readout.position
         if progress is None:
-            return 0.0, 0.0
+            return 0.0, 0.0, 0.0
         if progress == "field":
-            return self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0]
+            return self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0], 0.0
         target = math.dist(position, self.world.target_position)
         potential = terrain_distance(self.world, position) if progress == "terrain" else target
         ahead = exposure_ahead(self.world, position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
-        return potential, target + rewards.safe_danger_cost * ahead
+        return potential, target, ahead
 
     def _observe(self) -> np.ndarray:
         obs = observe(self.world, self._readout, self._danger_inputs)
@@ -249,7 +250,7 @@ class WorldEnv(gym.Env):
         outcome = StepOutcome(
             u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before,
             potential_before[0], self._potential[0], math.dist(position_before, self._readout.position),
-            potential_before[1], self._potential[1],
+            potential_before[1], self._potential[1], potential_before[2], self._potential[2],
         )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps

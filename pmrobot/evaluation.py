@@ -24,7 +24,7 @@ def episode_metrics(ep: Episode) -> dict:
 
 
 def orderings(b: dict[str, dict]) -> dict[str, bool]:
-    """The paper's claims (DESIGN.md §5) on one evaluation's metrics."""
+    """The paper's claims (docs/results.md) on one evaluation's metrics."""
     e, h, s, pf = b["energy"], b["hasty"], b["safe"], b["potential_field"]
     return {
         "all_reach": e["reached"] and h["reached"] and s["reached"],

@@ -19,6 +19,16 @@ def signed_area(polygon: Sequence[Point]) -> float:
     return 0.5 * sum(polygon[i][0] * polygon[(i + 1) % n][1] - polygon[(i + 1) % n][0] * polygon[i][1] for i in range(n))
 
 
+def collinear(points: Sequence[Point]) -> bool:
+    """Whether every vertex lies on one straight line (within rounding)."""
+    a = points[0]
+    b = max(points, key=lambda p: (p[0] - a[0]) ** 2 + (p[1] - a[1]) ** 2)
+    length = math.hypot(b[0] - a[0], b[1] - a[1])
+    if length == 0:
+        return True
+    return all(abs(_orientation(a, b, p)) <= 1e-9 * length * max(length, 1.0) for p in points)
+
+
 def _orientation(a: Point, b: Point, c: Point) -> float:
     return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 

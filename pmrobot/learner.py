@@ -36,6 +36,9 @@ class LearnerConfig:
         return tuple(g or self.gamma for g in (self.gamma_energy, self.gamma_hasty, self.gamma_safe))
     lr: float = 0.001
     """SGD step size on 0.5 * TD error^2"""
+    lr_final_factor: float = 1.0
+    """the step size falls linearly over the trials to this fraction of `lr` (1: constant), so that
+    the greedy behaviours settle instead of flipping between late snapshots"""
     grid_size: int = 5
     """the max over U_q searches a grid_size x grid_size grid of (u_qr, u_ql)"""
     hidden: int = 50
@@ -71,6 +74,7 @@ class Learner:
         self._inputs[:, self._states :, 1 : 1 + candidates] = self.action_inputs(self.grid).T
         self._candidates = slice(1, 1 + candidates)
         self.sigma_max = cfg.sigma_max_factor * bound
+        self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
         # Which components learn in behaviour p's trials: all of them, or only p (the ablation).
         self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
@@ -98,6 +102,11 @@ class Learner:
         """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
         return self.grid[int(np.argmax(q_grid[behaviour]))]
 
+    def set_schedule(self, trial: int, trials: int, seed: int = 0) -> None:
+        """Seed `seed`'s step size for its 0-based `trial` of `trials` (see `lr_final_factor`)."""
+        cfg = self.cfg
+        self._lr[seed] = cfg.lr if cfg.lr_final_factor == 1.0 else cfg.lr * (1.0 - (1.0 - cfg.lr_final_factor) * trial / max(trials - 1, 1))
+
     def explore(self, u_opt: np.ndarray, reward: float, seed: int = 0) -> np.ndarray:
         """Step 8: u_opt + N(0, sigma_max / (1 + e^r)), clipped to the box (`seed`: index into the seeds)."""
         sigma = self.sigma_max / (1.0 + math.exp(min(reward, 50.0)))
@@ -121,7 +130,7 @@ class Learner:
         if mask.any():
             bootstrapped = rewards + self._gammas * q_next.max(axis=2)
             targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
-            step = (self.cfg.lr * (targets - q[:, :, 0]) * mask).astype(np.float32)
+            step = (self._lr * (targets - q[:, :, 0]) * mask).astype(np.float32)
             self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
         return q_next
 

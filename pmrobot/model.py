@@ -1,7 +1,7 @@
 """The paper's state-space model (§2), as an independent reference for the pymunk simulation.
 
 State `x = [v, phi, phidot]`, input `u = [u_r, u_l]`, `xdot = A x + B diag(s) u`, where `s` is
-the terrain torque scale under each wheel (DESIGN.md §1-2: the signs the extracted text lost are
+the terrain torque scale under each wheel (docs/physics.md: the signs the extracted text lost are
 restored so that forward torque speeds the robot up and `u_r > u_l` turns it counter-clockwise).
 
 The discretisation is exact for inputs held over a step (zero-order hold, via the matrix exponential

@@ -35,6 +35,36 @@ def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
     return lines
 
 
+def margins(behaviours: dict[str, dict]) -> dict[str, float]:
+    """How far each ordering claim holds (positive) or fails (negative) in one evaluation: energy's
+    saving over the next-best behaviour [%], hasty's lead over the next-fastest [s], safe's extra
+    distance from danger over the nearer of the other two [m]."""
+    e, h, s = behaviours["energy"], behaviours["hasty"], behaviours["safe"]
+    return {
+        "energy_saving_pct": 100 * (min(h["energy"], s["energy"]) - e["energy"]) / min(h["energy"], s["energy"]),
+        "hasty_lead_s": min(e["time_s"], s["time_s"]) - h["time_s"],
+        "safe_extra_distance_m": s["min_danger_distance_m"] - max(e["min_danger_distance_m"], h["min_danger_distance_m"]),
+    }
+
+
+def claims_table(families: dict[str, list[dict]]) -> list[str]:
+    """One row per family (world and config): each claim held in k of n seeds, and the margins
+    (mean ± 95 % CI across seeds, see `margins`)."""
+    claims = None
+    rows = []
+    for family, cells in families.items():
+        results = [json.loads((c["run"] / "evaluation.json").read_text()) for c in cells]
+        claims = claims or list(results[0]["orderings"])
+        cells_out = [family, str(len(results))]
+        cells_out += [f"{sum(r['orderings'][c] for r in results)}/{len(results)}" for c in claims]
+        for name, values in zip(("energy_saving_pct", "hasty_lead_s", "safe_extra_distance_m"), zip(*(margins(r["behaviours"]).values() for r in results))):
+            a = np.asarray(values, dtype=float)
+            cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
+        rows.append("| " + " | ".join(cells_out) + " |")
+    head = ["world-config", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]"]
+    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
+
+
 def report(sweep_dir: str | Path) -> Path:
     """Write report.md, curves-<family>.png and thresholds-<family>.png into the sweep folder; returns report.md."""
     from .plots import plot_group_curves, plot_thresholds
@@ -57,6 +87,15 @@ def report(sweep_dir: str | Path) -> Path:
     lines = [f"# Sweep {manifest['name']}", ""]
     if missing:
         lines += [f"Not complete, left out: {', '.join(missing)}.", ""]
+    lines += ["## The paper's claims per world and config (seeds where each holds) and their margins", ""]
+    lines += claims_table(families)
+    lines += [
+        "",
+        "Margins, mean ± 95 % CI across seeds (positive: the claim holds by that much): energy's saving over the "
+        "next-best behaviour, hasty's lead over the next-fastest, safe's minimum distance from danger beyond the "
+        "nearer of the other two.",
+        "",
+    ]
     for family, cells in families.items():
         arm_of = {str(c["run"]): c["arm"] for c in cells}
         groups = compare_runs([c["run"] for c in cells], group_of=lambda r, arm_of=arm_of: arm_of[r["run"]])

@@ -1,6 +1,6 @@
 """The reward vector `[r_energy, r_hasty, r_safe]`: small pure terms and two recipes.
 
-`paper` is eqs. (5)-(8) as read (DESIGN.md §4), every constant a setting. `aligned` is ours: the
+`paper` is eqs. (5)-(8) as read (docs/learning.md, docs/deviations.md), every constant a setting. `aligned` is ours: the
 same three intents, but each objective's undiscounted return equals, up to a constant, minus the
 metric that judges it (energy spent, time taken, danger exposure), plus a bonus for arriving; no
 positive per-step reward makes arriving a loss. The "progress" term in `aligned` telescopes to the
@@ -50,9 +50,12 @@ class StepOutcome(NamedTuple):
     """path length of the step [m]"""
     safe_potential_before: float = 0.0
     safe_potential: float = 0.0
-    """the safe objective's progress potential before and after the step [m]: the target distance plus
-    the danger exposure ahead on the straight line (`straight`, `terrain`), or the safe cost-to-go
-    field (`field`); used by the aligned recipe"""
+    """the safe objective's progress potential before and after the step [m]: the target distance
+    (`straight`, `terrain`) or the safe cost-to-go field (`field`); used by the aligned recipe"""
+    exposure_ahead_before: float = 0.0
+    exposure_ahead: float = 0.0
+    """danger exposure along the straight line to the target (sensors.exposure_ahead) [m], before and
+    after the step; the safe look-ahead of `progress: straight | terrain` (0 otherwise)"""
 
 
 @dataclass(frozen=True)
@@ -176,6 +179,8 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * o.travelled / step
     safe_progress = (o.safe_potential_before - o.safe_potential) / step
+    if cfg.safe_lookahead:
+        safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step
     common = (cfg.arrival_bonus if o.reached else 0.0) - (cfg.collision_penalty if o.collided else 0.0)
     return progress - spent + common, progress - 1.0 + common, safe_progress - exposure + common
 

@@ -1,6 +1,6 @@
 """The robot in a pymunk space: wheel torques become forces at the wheel contact points.
 
-The body carries the effective mass `M + 2 Iw/r^2` and moment `Iv + 2 Iw l^2/r^2` (DESIGN.md §1).
+The body carries the effective mass `M + 2 Iw/r^2` and moment `Iv + 2 Iw l^2/r^2` (docs/physics.md).
 Each wheel pushes along the heading with `(k/r)·s·u − (c/r²)·v_wheel`, `s` the terrain scale under
 that wheel. The wheels' side friction is a constraint: the body never slips sideways (its velocity
 is kept along its heading), except for the push of a collision, which lasts one substep.

@@ -24,7 +24,6 @@ import dataclasses
 import itertools
 import json
 import os
-import shutil
 import signal
 import sys
 import time
@@ -36,6 +35,7 @@ import yaml
 
 from .config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
 from .files import atomic_write_text
+from .runfolder import LOCK_NAME, RunFolderBusy, RunLock, trials_done
 from .world import WorldError, load_world
 from .yamlread import Invalid, NodeReader, Problem
 
@@ -211,10 +211,7 @@ def cell_state(cell: Cell, out: Path) -> str:
     if cell_complete(run_dir):
         return "complete"
     if (run_dir / "checkpoint.pt").exists():
-        import torch
-
-        trial = torch.load(run_dir / "checkpoint.pt", weights_only=False)["trial"]
-        return f"stopped at trial {trial} of {cell.config.trials}"
+        return f"stopped at trial {trials_done(run_dir)} of {cell.config.trials}"
     return "not started"
 
 
@@ -226,15 +223,21 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
     began = time.perf_counter()
     run_dir = Path(run_dir)
     try:
+        lock = RunLock(run_dir).acquire()  # two sweeps on one folder split the cells between them
+    except RunFolderBusy as exc:
+        return {"status": "elsewhere", "error": str(exc), "seconds": 0.0}
+    try:
+        if cell_complete(run_dir):  # finished by another sweep process meanwhile
+            return {"status": "skipped", "error": None, "seconds": 0.0}
         if not (run_dir / "model.pt").exists():
             if (run_dir / "checkpoint.pt").exists():
                 train(None, cfg, run_dir, resume=True)
             else:
-                if run_dir.exists():
-                    stray = {p.name for p in run_dir.iterdir()} - RUN_FILES
-                    if stray:
-                        raise RuntimeError(f"{run_dir} holds files a run does not write ({', '.join(sorted(stray))}); move them away")
-                    shutil.rmtree(run_dir)
+                stray = {p.name for p in run_dir.iterdir()} - RUN_FILES - {LOCK_NAME}
+                if stray:
+                    raise RuntimeError(f"{run_dir} holds files a run does not write ({', '.join(sorted(stray))}); move them away")
+                for name in RUN_FILES:
+                    (run_dir / name).unlink(missing_ok=True)
                 train(world, cfg, run_dir)
         evaluate_run(run_dir, figures=False)
         return {"status": "done", "error": None, "seconds": time.perf_counter() - began}
@@ -244,6 +247,8 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
         problems = getattr(exc, "problems", None)
         message = "; ".join(map(str, problems)) if problems else f"{type(exc).__name__}: {exc}"
         return {"status": "failed", "error": message, "seconds": time.perf_counter() - began}
+    finally:
+        lock.release()
 
 
 def _manifest(sweep: Sweep, out: Path) -> dict:
@@ -333,7 +338,12 @@ def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | No
     submit = _ray_tasks(address) if backend == "ray" else _local_tasks(workers or os.cpu_count() or 1)
     for done, (cell, result) in enumerate(submit(todo), 1):
         results[cell.name] = result
-        what = f"done in {result['seconds']:.0f} s" if result["status"] == "done" else f"{result['status'].upper()}: {result['error']}"
+        if result["status"] == "done":
+            what = f"done in {result['seconds']:.0f} s"
+        elif result["status"] in ("skipped", "elsewhere"):
+            what = "complete (another sweep process ran it)" if result["status"] == "skipped" else "running in another process"
+        else:
+            what = f"{result['status'].upper()}: {result['error']}"
         log(f"[{done}/{len(todo)}] {cell.name}: {what}")
     status = {name: results[name] for name in (c.name for c in sweep.cells)}
     atomic_write_text(out / "status.json", json.dumps(status, indent=2) + "\n")
@@ -352,9 +362,13 @@ def main_sweep(args) -> int:
     except KeyboardInterrupt:
         print("\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
         return 130
-    failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped")]
-    counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "failed", "interrupted")}
-    print(f"{out}: {counts['done']} run, {counts['skipped']} already complete, {counts['failed']} failed" + (f", {counts['interrupted']} interrupted" if counts["interrupted"] else ""))
+    failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped", "elsewhere")]
+    counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "elsewhere", "failed", "interrupted")}
+    print(
+        f"{out}: {counts['done']} run, {counts['skipped']} already complete, {counts['failed']} failed"
+        + (f", {counts['elsewhere']} running in another process" if counts["elsewhere"] else "")
+        + (f", {counts['interrupted']} interrupted" if counts["interrupted"] else "")
+    )
     for name in failed:
         print(f"  {name}: {status[name]['error']}", file=sys.stderr)
     return 1 if failed else 0

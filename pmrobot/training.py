@@ -10,9 +10,8 @@ with greedy evaluations for the learning curves and atomic checkpoints along the
 
 from __future__ import annotations
 
-import csv
+import contextlib
 import dataclasses
-import io
 import math
 import signal
 import time
@@ -25,9 +24,10 @@ import torch
 
 from .config import TrainConfig, config_to_yaml, load_config
 from .env import FIELD_BEARINGS, WorldEnv
-from .files import atomic_write, atomic_write_text
+from .files import atomic_write_text
 from .learner import Learner
 from .rewards import OBJECTIVES
+from .runfolder import LOCK_NAME, RunFileError, RunLock, csv_text, load_checkpoint, load_model, read_csv, save_checkpoint, save_model
 from .sensors import input_scale
 from .world import World, load_world
 
@@ -227,19 +227,6 @@ def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> li
 # -- run folders ------------------------------------------------------------------------------
 
 
-def _csv_text(rows: list[dict], header: tuple[str, ...]) -> str:
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=header, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    return buffer.getvalue()
-
-
-def read_csv(path: Path) -> list[dict]:
-    with open(path, newline="", encoding="utf-8") as f:
-        return list(csv.DictReader(f))
-
-
 def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -> Path:
     """runs/<world>-<recipe>-seed<S>, with -2, -3, ... appended if taken."""
     base = root / f"{world.name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}"
@@ -251,56 +238,58 @@ def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -
 
 
 def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, index: int, trials: list[dict], evals: list[dict]) -> None:
-    atomic_write_text(run_dir / "metrics.csv", _csv_text(trials, TRIAL_FIELDS))
-    atomic_write_text(run_dir / "evals.csv", _csv_text(evals, EVAL_FIELDS))
-    state = {"trial": trial, "learner": learner.state_dict(index), "trials": trials, "evals": evals}
-    atomic_write(run_dir / "checkpoint.pt", lambda tmp: torch.save(state, tmp))
+    atomic_write_text(run_dir / "metrics.csv", csv_text(trials, TRIAL_FIELDS))
+    atomic_write_text(run_dir / "evals.csv", csv_text(evals, EVAL_FIELDS))
+    save_checkpoint(run_dir / "checkpoint.pt", trial, learner.state_dict(index), trials, evals)
 
 
 class _StopAtTrialEnd:
-    """Ctrl-C during training asks to stop at the end of the running trial.
+    """Ctrl-C (SIGINT) or SIGTERM (what Slurm, Ray, systemd and `timeout` send) during training asks
+    to stop at the end of the running trial.
 
     A KeyboardInterrupt raised where it falls could land inside pymunk's position or velocity
-    callback, where cffi swallows it after the step is half done. So SIGINT only sets a flag, and the
-    loop stops at a trial boundary, where the state is whole and can be checkpointed.
+    callback, where cffi swallows it after the step is half done. So the signals only set a flag, and
+    the loop stops at a trial boundary, where the state is whole and can be checkpointed.
     """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
     def __init__(self):
         self.asked = False
-        self._previous = None
+        self._previous: dict = {}
 
     def __enter__(self):
         try:
-            self._previous = signal.signal(signal.SIGINT, self._ask)
-        except ValueError:  # not the main thread: no signal handling, Ctrl-C is the caller's
-            self._previous = None
+            self._previous = {s: signal.signal(s, self._ask) for s in self.SIGNALS}
+        except ValueError:  # not the main thread: no signal handling, the signals are the caller's
+            self._previous = {}
         return self
 
     def _ask(self, signum, frame) -> None:
         self.asked = True
 
     def __exit__(self, *exc) -> None:
-        if self._previous is not None:
-            signal.signal(signal.SIGINT, self._previous)
-
-
-def save_model(path: Path, learner: Learner, index: int = 0) -> None:
-    atomic_write(path, lambda tmp: torch.save({"net": learner.net.parameters(index)}, tmp))
+        for s, previous in self._previous.items():
+            signal.signal(s, previous)
 
 
 def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
-    """The config, environment and trained learner of a run folder (final model, else last checkpoint)."""
+    """The config, environment and trained learner of a run folder (final model, else last checkpoint);
+    RunFileError if a file is unusable."""
     run_dir = Path(run_dir)
     cfg = load_config(run_dir / "config.yaml")
     env = WorldEnv(load_world(run_dir / "world.yaml"), cfg.env)
     learner = make_learner(cfg, env)
-    model = run_dir / "model.pt"
-    if model.exists():
-        learner.net.load_parameters(torch.load(model, weights_only=False)["net"])
-    elif (run_dir / "checkpoint.pt").exists():
-        learner.load_state_dict(torch.load(run_dir / "checkpoint.pt", weights_only=False)["learner"])
-    else:
-        raise TrainingRefused(f"{run_dir} holds no model.pt or checkpoint.pt: not a training run folder")
+    model, checkpoint = run_dir / "model.pt", run_dir / "checkpoint.pt"
+    try:
+        if model.exists():
+            learner.net.load_parameters(load_model(model))
+        elif checkpoint.exists():
+            learner.load_state_dict(load_checkpoint(checkpoint)["learner"])
+        else:
+            raise TrainingRefused(f"{run_dir} holds no model.pt or checkpoint.pt: not a training run folder")
+    except (RuntimeError, KeyError, TypeError, ValueError) as exc:  # tensors of other shapes than config.yaml's
+        raise RunFileError(f"{model if model.exists() else checkpoint}: does not fit {run_dir / 'config.yaml'} ({exc})") from None
     return cfg, env, learner
 
 
@@ -343,7 +332,7 @@ def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) 
             raise TrainingRefused(f"{run_dir} has no checkpoint.pt to resume from")
         saved = load_config(run_dir / "config.yaml")
         return _SeedRun(saved if cfg is None else cfg, run_dir, None, True, saved), load_world(run_dir / "world.yaml")
-    if run_dir.exists() and any(run_dir.iterdir()):
+    if run_dir.exists() and any(p.name != LOCK_NAME for p in run_dir.iterdir()):
         raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
     return _SeedRun(cfg or TrainConfig(), run_dir, Path(world_path), False), load_world(world_path)
 
@@ -358,6 +347,7 @@ def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTria
         for spec in greedy:
             run.evals.append((yield spec).row(0, with_random=False))
     done_here = 0
+    saved_at = time.monotonic()
     for trial in range(run.start, cfg.trials):
         stopping = stop_after is not None and done_here >= stop_after
         if interrupt.asked or stopping:  # Ctrl-C: keep every finished trial, then stop
@@ -365,6 +355,7 @@ def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTria
             run.interrupted = not stopping
             return
         behaviour, random = schedule(trial)
+        learner.set_schedule(trial, cfg.trials, index)
         episode = yield EpisodeSpec(behaviour, "learn", random)
         run.trials.append(episode.row(trial + 1))
         done_here += 1
@@ -372,11 +363,12 @@ def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTria
         if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
             for spec in greedy:
                 run.evals.append((yield spec).row(count, with_random=False))
-        if count % cfg.checkpoint_every == 0 or count == cfg.trials:
+        if count % cfg.checkpoint_every == 0 or count == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s:
             _save_checkpoint(run.run_dir, count, learner, index, run.trials, run.evals)
+            saved_at = time.monotonic()
         if progress is not None:
             progress(episode)
-    save_model(run.run_dir / "model.pt", learner, index)
+    save_model(run.run_dir / "model.pt", learner.net.parameters(index))
 
 
 def train_seeds(
@@ -392,6 +384,23 @@ def train_seeds(
 
     Ctrl-C stops every seed at the end of its running trial, checkpointed.
     """
+    with contextlib.ExitStack() as claims:
+        for run_dir in run_dirs:
+            existed = Path(run_dir).exists()
+            claims.enter_context(RunLock(run_dir))
+            if not existed:  # a folder this call made: removed again if training never starts in it
+                claims.callback(_remove_if_empty, Path(run_dir))
+        return _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after)
+
+
+def _remove_if_empty(run_dir: Path) -> None:
+    try:
+        run_dir.rmdir()
+    except OSError:
+        pass
+
+
+def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after) -> list[Path]:
     opened = [_open_run(world_path, cfg, run_dir, resume) for cfg, run_dir in zip(cfgs, run_dirs)]
     runs = [run for run, _ in opened]
     world = opened[0][1]
@@ -405,8 +414,11 @@ def train_seeds(
     learner = make_learner(first, envs[0], tuple(run.cfg.seed for run in runs))
     for index, run in enumerate(runs):
         if run.resume:
-            state = torch.load(run.run_dir / "checkpoint.pt", weights_only=False)
-            learner.load_state_dict(state["learner"], index)
+            state = load_checkpoint(run.run_dir / "checkpoint.pt")
+            try:
+                learner.load_state_dict(state["learner"], index)
+            except (RuntimeError, KeyError, TypeError, ValueError) as exc:
+                raise RunFileError(f"{run.run_dir / 'checkpoint.pt'}: does not fit {run.run_dir / 'config.yaml'} ({exc})") from None
             run.start, run.trials, run.evals = state["trial"], state["trials"], state["evals"]
             if run.cfg.trials != run.saved.trials:
                 atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))

@@ -307,9 +307,11 @@ class _Loader(NodeReader):
         for i in range(len(points)):
             if points[i] == points[i - 1]:
                 raise self.fail(items[i], f"{path}[{i}]", f"vertex {list(points[i])} repeats the vertex before it")
+        # In this order, so that the message names the real cause: a bow-tie's signed area can cancel to
+        # zero, and collinear vertices make every edge overlap the closing one.
         area = geometry.signed_area(points)
         extent = max(max(abs(x), abs(y)) for x, y in points)
-        if abs(area) <= 1e-12 * max(extent, 1.0) ** 2:
+        if geometry.collinear(points):
             raise self.fail(node, path, "the polygon has zero area (its vertices are collinear)")
         crossing = geometry.self_intersection(points)
         if crossing is not None:
@@ -321,6 +323,8 @@ class _Loader(NodeReader):
                 f"the polygon intersects itself: edge {list(points[i])}->{list(points[(i + 1) % n])} "
                 f"meets edge {list(points[j])}->{list(points[(j + 1) % n])}",
             )
+        if abs(area) <= 1e-12 * max(extent, 1.0) ** 2:
+            raise self.fail(node, path, "the polygon has zero area")
         return tuple(points) if area > 0 else tuple(reversed(points))
 
     def circle(self, node: yaml.Node, path: str) -> tuple[Point, float]:

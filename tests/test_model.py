@@ -1,4 +1,4 @@
-"""The reference model on cases worked out by hand (DESIGN.md §1 scale checks)."""
+"""The reference model on cases worked out by hand (docs/physics.md scale checks)."""
 
 import math
 
@@ -31,7 +31,7 @@ def test_right_wheel_faster_turns_counter_clockwise():
 
 def test_speed_time_constant_is_two_thirds_of_a_second():
     a, _ = state_matrices(P)
-    assert -1 / a[0, 0] == pytest.approx(0.6747, abs=1e-4)  # DESIGN.md: "about 0.67 s"
+    assert -1 / a[0, 0] == pytest.approx(0.6747, abs=1e-4)  # docs/physics.md: "0.67 s"
 
 
 def test_expm_matches_eigendecomposition():

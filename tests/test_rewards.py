@@ -26,7 +26,7 @@ def test_torque_term_readings():
     assert R.torque_reward(0.0, 0.0, "printed") == pytest.approx(4 / 101)
     assert R.torque_reward(0.0, 0.0, "exp100") == pytest.approx(2.0)
     assert R.torque_reward(0.012, 0.012, "exp100") == pytest.approx(4 / (1 + math.exp(2.4)))
-    # the printed reading is flat over the sensible range (DESIGN.md §4)
+    # the printed reading is flat over the sensible range (docs/deviations.md)
     assert R.torque_reward(0.0, 0.0, "printed") - R.torque_reward(0.04, 0.04, "printed") < 0.0032
     assert R.torque_reward(1.0, 1.0, "exp100") == pytest.approx(0.0, abs=1e-80)  # no overflow
 
@@ -117,11 +117,11 @@ def test_environment_potentials_per_progress_mode(paper_path):
         env.reset(options={"position": point, "heading_deg": 0.0})
         world, target = env.world, math.dist(point, env.world.target_position)
         if progress == "field":
-            expected = (env.fields.value("terrain", point), env.fields.value("safe", point))
+            expected = (env.fields.value("terrain", point), env.fields.value("safe", point), 0.0)
         else:
-            ahead = 5.0 * exposure_ahead(world, point, 1.0)
-            expected = (terrain_distance(world, point) if progress == "terrain" else target, target + ahead)
-        assert env._potential == pytest.approx(expected, rel=1e-6), progress
+            ahead = exposure_ahead(world, point, 1.0)
+            expected = (terrain_distance(world, point) if progress == "terrain" else target, target, ahead)
+        assert env._potential[: len(expected)] == pytest.approx(expected, rel=1e-6), progress
 
 
 def test_terrain_distance_by_hand():

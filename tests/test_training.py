@@ -123,7 +123,7 @@ def test_config_errors_name_line_and_key():
         parse_config("learner: {gamma: 1.0}")
 
 
-SWEEPS = ("ablation.yaml",)
+SWEEPS = ("ablation.yaml", "worlds.yaml")
 
 
 @pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)
@@ -242,7 +242,8 @@ def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
 REFERENCE_RUNS = {
     # (steps, return_energy, return_hasty, return_safe, energy) of trials 1-6, seed 0, recorded with the
     # code that made the README's tables. A change that moves them changes what training computes: it
-    # needs a reason, and the tables rerun (pmrobot sweep train/ablation.yaml && pmrobot report runs/ablation).
+    # needs a reason, and the tables rerun (pmrobot sweep train/ablation.yaml && pmrobot report runs/ablation;
+    # pmrobot sweep train/worlds.yaml && pmrobot report runs/worlds).
     "paper": [
         (221, 387.234515, 719.809946, -7569.453399, 0.350675),
         (200, 288.561205, 670.840189, -7271.777145, 0.412653),
@@ -251,13 +252,21 @@ REFERENCE_RUNS = {
         (159, 236.830272, 640.047306, -5223.425456, 0.350305),
         (164, 252.695379, 651.526786, -5094.543685, 0.341624),
     ],
-    "aligned": [
+    "aligned-straight": [  # the aligned recipe before the cost-to-go fields: the ablation's figures
         (200, 54.112975, -1.467851, 128.509382, 0.346606),
         (130, 56.263643, 68.863964, 124.911652, 0.342241),
         (207, 55.279736, -8.735829, 127.240101, 0.343163),
         (161, 50.240473, 37.087165, 125.029086, 0.354832),
         (158, 55.844768, 40.730955, 125.836738, 0.342927),
         (159, 56.480553, 39.19988, 124.908548, 0.340126),
+    ],
+    "aligned": [
+        (136, 2.534655, -25.263915, 29.778639, 0.259683),
+        (93, -0.921442, 17.831421, 36.658695, 0.268207),
+        (139, 3.202583, -28.192204, 36.625521, 0.258253),
+        (110, 0.782844, 0.83142, 35.619269, 0.264117),
+        (112, 0.555914, -1.168579, 39.840582, 0.264661),
+        (112, -0.154357, -1.168579, 35.208278, 0.266366),
     ],
 }
 

@@ -101,6 +101,20 @@ BAD = [
         "regions[0].polygon",
     ),
     (
+        "bow-tie, signed area cancels",  # zero signed area and a crossing: the crossing is the cause
+        ("polygon: [[4, 4], [5.5, 4], [5.5, 5.5], [4, 5.5]]", "polygon: [[4, 4], [5, 5], [5, 4], [4, 5]]"),
+        "intersects itself: edge [4.0, 4.0]->[5.0, 5.0] meets edge [5.0, 4.0]->[4.0, 5.0]",
+        8,
+        "regions[0].polygon",
+    ),
+    (
+        "collinear, edges overlap",  # every edge overlaps the closing one: collinear is the cause
+        ("polygon: [[4, 4], [5.5, 4], [5.5, 5.5], [4, 5.5]]", "polygon: [[4, 4], [6, 4], [5, 4]]"),
+        "zero area (its vertices are collinear)",
+        8,
+        "regions[0].polygon",
+    ),
+    (
         "self-intersecting",
         ("polygon: [[4, 4], [5.5, 4], [5.5, 5.5], [4, 5.5]]", "polygon: [[4, 4], [5.5, 5.5], [5.5, 4], [4, 5]]"),
         "intersects itself",

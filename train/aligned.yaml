@@ -15,7 +15,8 @@ env:
                         # geodesic time at cruising speed (terrain priced); or a fixed limit [s]
   time_limit_factor: 3.5
   time_limit_min_s: 40.0
-  danger_inputs: true   # observations 15-16: distance and angle to the nearest danger region
+  danger_inputs: false  # true: observations 15-16, distance and angle to the nearest danger region
+  field_inputs: false   # true: then the bearings of the terrain and safe fields' descent
   field_resolution_m: 0.05  # node spacing of the cost-to-go fields
   field_margin_m: 0.1   # the fields inflate the footprint by this much against obstacles and walls
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel

@@ -1,5 +1,5 @@
-# The paper's recipe: rewards of eqs. (5)-(8) as read (DESIGN.md §4), with only the deviations
-# without which the three behaviours do not exist at all (README, "Deviations from the paper"):
+# The paper's recipe: rewards of eqs. (5)-(8) as read (docs/learning.md), with only the deviations
+# without which the three behaviours do not exist at all (docs/deviations.md):
 #  - energy_term exp100: the printed 4/(1+100 e^(|u_r|+|u_l|)) varies by 0.0016 over the whole
 #    torque range, no signal; 4/(1+e^(100(|u_r|+|u_l|))) is read as what was meant.
 #  - obstacle_amplitude 10 (paper: 100): 100 swamps every other term.

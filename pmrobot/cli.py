@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 from .files import OutputExists, check_writable
 from .world import WorldError, load_world
-from .yamlread import Problem
+from .yamlread import FileProblems
 
 
 class UsageError(Exception):
@@ -196,7 +196,7 @@ def _cmd_evaluate(args) -> int:
 
 
 def _cmd_compare(args) -> int:
-    from .evaluation import compare_runs, format_comparison, mean_curves
+    from .statistics import compare_runs, format_comparison, mean_curves
 
     groups = compare_runs(args.run_dirs)
     if args.json:
@@ -395,8 +395,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from .runfolder import RunFileError, RunFolderBusy
-    from .training import TrainingRefused
+    from .runfolder import RunFileError, RunFolderBusy, TrainingRefused
 
     try:
         args = build_parser().parse_args(argv)
@@ -409,12 +408,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, OutputExists, TrainingRefused, RunFileError, RunFolderBusy) as exc:
         print(exc if isinstance(exc, UsageError) else f"pmrobot: {exc}", file=sys.stderr)
         return 1
-    except Exception as exc:
-        # A bad world or config file: one line per problem, no traceback. Anything else is a bug.
-        problems = getattr(exc, "problems", None)
-        if not problems or not all(isinstance(p, Problem) for p in problems):
-            raise
-        for problem in problems:
+    except FileProblems as exc:  # a bad world, config or sweep file: one line per problem
+        for problem in exc.problems:
             print(problem, file=sys.stderr)
         return 1
     except KeyboardInterrupt:

@@ -24,11 +24,41 @@ import yaml
 
 from .controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
 from .env import EnvConfig
-from .learner import LearnerConfig
 from .rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
-from .yamlread import Invalid, NodeReader, Problem
+from .yamlread import FileProblems, Invalid, NodeReader, read_text
 
 CHOICES = {("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    gamma: float = 0.7
+    """discount per control step"""
+    gamma_energy: float = 0.0
+    """the energy component's own discount; 0: gamma"""
+    gamma_hasty: float = 0.0
+    """the hasty component's own discount; 0: gamma"""
+    gamma_safe: float = 0.0
+    """the safe component's own discount; 0: gamma"""
+
+    def gammas(self) -> tuple[float, float, float]:
+        """Discount per objective, in OBJECTIVES order."""
+        return tuple(g or self.gamma for g in (self.gamma_energy, self.gamma_hasty, self.gamma_safe))
+    lr: float = 0.001
+    """SGD step size on 0.5 * TD error^2"""
+    lr_final_factor: float = 1.0
+    """the step size falls linearly over the trials to this fraction of `lr` (1: constant), so that
+    the greedy behaviours settle instead of flipping between late snapshots"""
+    grid_size: int = 5
+    """the max over U_q searches a grid_size x grid_size grid of (u_qr, u_ql)"""
+    hidden: int = 50
+    """hidden sigmoid units per objective (paper: 50)"""
+    init_scale: float = 0.5
+    """initial weights uniform in [-init_scale, init_scale]"""
+    sigma_max_factor: float = 2.0
+    """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""
+    cross_criticism: bool = True
+    """every component learns at every step; false: component k learns only in behaviour k's trials"""
 
 
 @dataclass(frozen=True)
@@ -51,10 +81,8 @@ class TrainConfig:
         return self.env.rewards.recipe
 
 
-class ConfigError(Exception):
-    def __init__(self, problems: list[Problem]):
-        self.problems = problems
-        super().__init__("\n".join(map(str, problems)))
+class ConfigError(FileProblems):
+    """A training config could not be loaded; `problems` lists every reason."""
 
 
 _ENV_FIELDS = tuple(f.name for f in fields(EnvConfig) if f.name not in ("controller", "rewards"))
@@ -172,12 +200,7 @@ def parse_config(text: str, filename: str = "<string>", base: TrainConfig | None
 
 
 def load_config(path: str | Path) -> TrainConfig:
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError([Problem(str(path), 1, 1, "", f"cannot read the file: {getattr(exc, 'strerror', None) or exc}")]) from None
-    return parse_config(text, str(path))
+    return parse_config(read_text(path, ConfigError), str(path))
 
 
 def config_to_dict(cfg: TrainConfig) -> dict:

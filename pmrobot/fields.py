@@ -32,14 +32,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .world import World
-from .yamlread import Problem
+from .yamlread import FileProblems, Problem
 
 FIELD_NAMES = ("distance", "terrain", "safe")
 OBJECTIVE_FIELDS = {"energy": "terrain", "hasty": "terrain", "safe": "safe"}
 """the field each objective's shaping uses"""
 
 
-class NoRoute(Exception):
+class NoRoute(FileProblems):
     """The robot's footprint cannot get from the start to the target; `problems` holds the one reason."""
 
     def __init__(self, world: World):
@@ -48,8 +48,7 @@ class NoRoute(Exception):
             f"no route from the start {list(world.start_position)} to the target {list(world.target_position)} "
             f"for the robot's footprint (radius {footprint:g} m): obstacles or walls close every way"
         )
-        self.problems = [Problem(world.source, 1, 1, "regions", message)]
-        super().__init__(str(self.problems[0]))
+        super().__init__([Problem(world.source, 1, 1, "regions", message)])
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluation import ci95, compare_runs, format_comparison, mean_curves, median_trials
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
+from .statistics import ci95, compare_runs, format_comparison, mean_curves, median_trials
 
 
 class ReportError(Exception):
@@ -57,7 +57,7 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
         claims = claims or list(results[0]["orderings"])
         cells_out = [family, str(len(results))]
         cells_out += [f"{sum(r['orderings'][c] for r in results)}/{len(results)}" for c in claims]
-        for name, values in zip(("energy_saving_pct", "hasty_lead_s", "safe_extra_distance_m"), zip(*(margins(r["behaviours"]).values() for r in results))):
+        for values in zip(*(margins(r["behaviours"]).values() for r in results)):
             a = np.asarray(values, dtype=float)
             cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
         rows.append("| " + " | ".join(cells_out) + " |")

@@ -35,6 +35,10 @@ class RunFileError(Exception):
     """A run folder's file cannot be used: the message names the file and what is wrong."""
 
 
+class TrainingRefused(Exception):
+    """Training cannot start (the dynamics cross-check failed, or the run folder is unusable)."""
+
+
 class RunFolderBusy(Exception):
     """Another live process holds the run folder's lock."""
 

@@ -37,17 +37,15 @@ from .config import ConfigError, TrainConfig, load_config, parse_config, parse_s
 from .files import atomic_write_text
 from .runfolder import LOCK_NAME, RunFolderBusy, RunLock, trials_done
 from .world import WorldError, load_world
-from .yamlread import Invalid, NodeReader, Problem
+from .yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 
 SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
 RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
 """what a cell that never reached its first checkpoint may hold: removed when it starts again"""
 
 
-class SweepError(Exception):
-    def __init__(self, problems: list[Problem]):
-        self.problems = problems
-        super().__init__("\n".join(map(str, problems)))
+class SweepError(FileProblems):
+    """A sweep file could not be loaded, or a sweep cannot run; `problems` lists every reason."""
 
 
 @dataclass(frozen=True)
@@ -84,10 +82,7 @@ def _override(base: TrainConfig, key: str, value) -> TrainConfig:
 def load_sweep(path: str | Path) -> Sweep:
     path = Path(path)
     reader = NodeReader(str(path))
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SweepError([Problem(str(path), 1, 1, "", f"cannot read the file: {getattr(exc, 'strerror', None) or exc}")]) from None
+    text = read_text(path, SweepError)
     root = reader.compose(text, "the sweep file is empty")
     if root is None:
         raise SweepError(reader.problems)
@@ -244,8 +239,7 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
     except KeyboardInterrupt:
         return {"status": "interrupted", "error": "interrupted", "seconds": time.perf_counter() - began}
     except Exception as exc:  # a failed cell is reported, not fatal
-        problems = getattr(exc, "problems", None)
-        message = "; ".join(map(str, problems)) if problems else f"{type(exc).__name__}: {exc}"
+        message = "; ".join(map(str, exc.problems)) if isinstance(exc, FileProblems) else f"{type(exc).__name__}: {exc}"
         return {"status": "failed", "error": message, "seconds": time.perf_counter() - began}
     finally:
         lock.release()

@@ -27,17 +27,23 @@ from .env import FIELD_BEARINGS, WorldEnv
 from .files import atomic_write_text
 from .learner import Learner
 from .rewards import OBJECTIVES
-from .runfolder import LOCK_NAME, RunFileError, RunLock, csv_text, load_checkpoint, load_model, read_csv, save_checkpoint, save_model
+from .runfolder import (
+    LOCK_NAME,
+    RunFileError,
+    RunLock,
+    TrainingRefused,
+    csv_text,
+    load_checkpoint,
+    load_model,
+    save_checkpoint,
+    save_model,
+)
 from .sensors import input_scale
 from .world import World, load_world
 
 METRIC_FIELDS = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m")
 TRIAL_FIELDS = ("trial", "behaviour", "random", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
 EVAL_FIELDS = ("trial", "behaviour", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
-
-
-class TrainingRefused(Exception):
-    """Training cannot start (the dynamics cross-check failed, or the run folder is unusable)."""
 
 
 def schedule(trial: int) -> tuple[int, bool]:

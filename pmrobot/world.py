@@ -19,7 +19,7 @@ import yaml
 
 from . import geometry
 from .schema import REGION_KINDS, keys_of
-from .yamlread import Invalid, NodeReader, Problem
+from .yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 
 Point = tuple[float, float]
 
@@ -128,24 +128,13 @@ class World:
         return x1 - x0, y1 - y0
 
 
-class WorldError(Exception):
+class WorldError(FileProblems):
     """A world file could not be loaded; `problems` lists every reason."""
-
-    def __init__(self, problems: list[Problem]):
-        self.problems = problems
-        super().__init__("\n".join(str(p) for p in problems))
 
 
 def load_world(path: str | Path) -> World:
     """Read and validate a world file."""
-    path = Path(path)
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except OSError as exc:
-        raise WorldError([Problem(str(path), 1, 1, "", f"cannot read the file: {exc.strerror or exc}")]) from None
-    except UnicodeDecodeError as exc:
-        raise WorldError([Problem(str(path), 1, 1, "", f"not UTF-8 text ({exc.reason} at byte {exc.start})")]) from None
-    return load_world_text(text, str(path))
+    return load_world_text(read_text(path, WorldError), str(path))
 
 
 def load_world_text(text: str, filename: str = "<string>") -> World:

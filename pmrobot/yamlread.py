@@ -31,6 +31,31 @@ class Problem:
 
 
 
+class FileProblems(Exception):
+    """A file the user gave has problems: `problems` lists every one, each with file, line, column and
+    key path. World, config and sweep files raise it (as WorldError, ConfigError, SweepError); the CLI
+    prints one line per problem and exits 1."""
+
+    def __init__(self, problems: list[Problem]):
+        self.problems = list(problems)
+        super().__init__("\n".join(map(str, self.problems)))
+
+
+def read_text(path, error: type[FileProblems]) -> str:
+    """A file's UTF-8 text, or `error` with one problem saying why it cannot be read."""
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise error([Problem(str(path), 1, 1, "", f"cannot read the file: {exc.strerror or exc}")]) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error([Problem(str(path), 1, 1, "", f"not UTF-8 text ({exc.reason} at byte {exc.start})")]) from None
+
+
 class Invalid(Exception):
     """A value failed its check; its problem is already recorded."""
 

@@ -122,7 +122,7 @@ def test_numpy_env_probe_runs(capsys):
     """The README's probe of a numpy step over robots: it runs and prints its figures."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("numpy_env_probe", ROOT / "train" / "numpy_env_probe.py")
+    spec = importlib.util.spec_from_file_location("numpy_env_probe", ROOT / "benchmarks" / "numpy_env_probe.py")
     probe = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(probe)
     probe.main(robots=3, steps=20, repeats=1)

@@ -143,6 +143,23 @@ def test_report_writes_the_ablation_table_and_figures(sweep_file, tmp_path):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
     proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "report", str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 1 and "not a sweep folder" in proc.stderr and "Traceback" not in proc.stderr
+    assert "## The paper's claims per world and config" in text and "| paper-tiny | 4 |" in text
+
+
+def test_report_compare_and_list_do_not_load_torch(sweep_file, tmp_path):
+    """Reading CSV and JSON needs no torch: report, compare and sweep --list run without importing it."""
+    out = tmp_path / "out"
+    run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
+    cell = next((out / "cells").iterdir())
+    script = (
+        "import sys; from pmrobot.cli import main\n"
+        f"codes = [main(['report', {str(out)!r}]), main(['sweep', {str(sweep_file)!r}, '--out', {str(out)!r}, '--list']),"
+        f" main(['compare', {str(cell)!r}])]\n"
+        "assert codes == [0, 0, 0], codes\n"
+        "assert 'torch' not in sys.modules, 'torch was imported'\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
 
 
 def test_ray_backend_gives_the_local_pools_metrics(sweep_file, tmp_path):
@@ -186,14 +203,16 @@ def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
 def test_median_trials_counts_never_as_latest_and_ci95_uses_students_t():
     import numpy as np
 
-    from pmrobot.evaluation import ci95, median_trials
+    from pmrobot.statistics import ci95, median_trials
 
     assert median_trials([0, 30, None, 90]) == "60"
     assert median_trials([0, None, None]) == "never"
     assert median_trials([None, 10, 20]) == "20"
     values = np.array([1.0, 2.0, 3.0, 4.0])
-    assert float(ci95(values)) == pytest.approx(3.182 * values.std(ddof=1) / 2)
+    assert float(ci95(values)) == pytest.approx(3.1824 * values.std(ddof=1) / 2, rel=1e-4)
     assert float(ci95(np.array([5.0]))) == 0.0
+    wide = np.arange(41.0)  # 40 degrees of freedom: t is 2.021, not the normal 1.96
+    assert float(ci95(wide)) == pytest.approx(2.0211 * wide.std(ddof=1) / np.sqrt(41), rel=1e-4)
 
 
 def test_a_cell_of_another_configuration_is_not_reused(sweep_file, tmp_path):

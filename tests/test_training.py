@@ -9,7 +9,8 @@ import pytest
 import torch
 
 from pmrobot.config import ConfigError, TrainConfig, load_config, parse_config
-from pmrobot.training import TrainingRefused, read_csv, schedule, train, train_seeds
+from pmrobot.runfolder import read_csv
+from pmrobot.training import TrainingRefused, schedule, train, train_seeds
 
 from .conftest import ROOT
 
@@ -262,11 +263,11 @@ REFERENCE_RUNS = {
     ],
     "aligned": [
         (136, 2.534655, -25.263915, 29.778639, 0.259683),
-        (93, -0.921442, 17.831421, 36.658695, 0.268207),
-        (139, 3.202583, -28.192204, 36.625521, 0.258253),
-        (110, 0.782844, 0.83142, 35.619269, 0.264117),
-        (112, 0.555914, -1.168579, 39.840582, 0.264661),
-        (112, -0.154357, -1.168579, 35.208278, 0.266366),
+        (99, -0.382795, 11.803732, 28.135486, 0.266848),
+        (140, 3.319281, -29.2198, 35.082037, 0.257906),
+        (110, 0.981686, 0.795029, 33.680294, 0.263552),
+        (111, 1.678918, -0.214684, 36.230638, 0.261855),
+        (111, 0.601467, -0.170737, 37.243596, 0.264547),
     ],
 }
 

@@ -16,7 +16,8 @@ env:
   time_limit_factor: 3.5
   time_limit_min_s: 40.0
   danger_inputs: false  # true: observations 15-16, distance and angle to the nearest danger region
-  field_inputs: false   # true: then the bearings of the terrain and safe fields' descent
+  field_inputs: true    # observations 15-16: the bearings, relative to the heading, of the terrain
+                        # and safe fields' steepest descent (where each objective's route goes next)
   field_resolution_m: 0.05  # node spacing of the cost-to-go fields
   field_margin_m: 0.1   # the fields inflate the footprint by this much against obstacles and walls
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
@@ -47,6 +48,8 @@ learner:
                         # speed's 0.67 s time constant, so that less torque is seen to mean less progress
   gamma_hasty: 0.8      # hasty's own discount (0: gamma). Chosen on tuning seeds 100-102, not 0-4
   lr: 0.001             # SGD step on 0.5 TD^2
+  lr_final_factor: 0.1  # the step falls linearly to 0.1 x lr by the last trial (the greedy
+                        # behaviours settle instead of flipping between late snapshots)
   grid_size: 5          # the max over U_q searches 5 x 5 candidate torque pairs
   hidden: 50            # paper: 50 sigmoid units per objective
   init_scale: 0.5

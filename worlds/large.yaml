@@ -1,6 +1,6 @@
 # A large 30 x 20 m map: several obstacles, ice and danger spread over it. The straight line from start
 # to target crosses a rock, a marsh and a danger field; the geodesic time at cruising speed is about
-# 30 s, so a fixed 40 s limit would cut most episodes off.
+# 28 s, so a fixed 40 s limit would cut most episodes off.
 name: large
 description: A 30 x 20 m map with four obstacles, three slippery and two danger regions.
 bounds: [[0, 0], [30, 20]]

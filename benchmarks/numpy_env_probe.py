@@ -1,6 +1,6 @@
 """What an environment step vectorised over robots in numpy would cost: a probe, not an environment.
 
-    python train/numpy_env_probe.py [ROBOTS]   (default 8; about 20 s)
+    python benchmarks/numpy_env_probe.py [ROBOTS]   (default 8; about 20 s)
 
 Issue 4 asks 8 seeds side by side for 4x the robot steps/s of one seed. `pmrobot bench` shows that
 robots that each keep their own pymunk step cannot get there (its "ceiling"). The other road is an

@@ -1,6 +1,6 @@
 """What each speed optimisation of issue 4 gained: the README's table, measured in one run.
 
-    python train/gains.py [ROUNDS]   (about 1 minute a round, default 3; needs this repository's git history)
+    python benchmarks/gains.py [ROUNDS]   (about 1 minute a round, default 3; needs this repository's git history)
 
 Each commit of the table is checked out into a temporary git worktree and measured there, one core,
 in a fresh process: environment steps/s under the potential field alone, and training steps/s of

@@ -37,7 +37,11 @@ import numpy as np, torch
 torch.set_num_threads(1)
 from pmrobot.config import load_config
 from pmrobot.env import WorldEnv
-from pmrobot.training import make_learner, run_episode, schedule
+from pmrobot.training import schedule
+try:
+    from pmrobot.rollouts import make_learner, run_episode
+except ImportError:  # commits before the rollout engine had its own module
+    from pmrobot.training import make_learner, run_episode
 
 root, recipe = sys.argv[1], sys.argv[2]
 cfg = load_config(f"{root}/train/{recipe}.yaml")

@@ -22,7 +22,8 @@ import torch
 
 from .config import TrainConfig
 from .env import WorldEnv
-from .training import EpisodeSpec, evaluate_greedy, make_learner, run_programs, schedule
+from .rollouts import EpisodeSpec, evaluate_greedy, make_learner, run_programs
+from .training import schedule
 from .world import World
 
 

@@ -96,9 +96,10 @@ class WorldEnv(gym.Env):
     """The differential-drive robot of Kiguchi et al. (2003) in a pymunk world.
 
     ## Action Space
-    `Box(-b, b, (2,), float32)`, `b = qnet_torque_bound` (0.004 by default): the Q-net's torques
-    `u_q = [u_qr, u_ql]` (right, left wheel). The environment adds the potential-field controller's
-    `u_c` (eq. 9) and applies `u = u_c + u_q`, held for `dt` (0.1 s).
+    `Box(-b, b, (2,), float32)`, `b = qnet_torque_bound` ({bound:g} by default): the Q-net's torques
+    `u_q = [u_qr, u_ql]` (right, left wheel). The environment adds the controller's `u_c` (eq. 9;
+    `controller.kind`: the Khatib potential field, or the navigation function down the terrain
+    cost-to-go field) and applies `u = u_c + u_q`, held for `dt` ({dt:g} s).
 
     ## Observation Space
     `Box(14,)`, float32, the paper's Q-net inputs 1-14 in its order; angles relative to the heading:
@@ -116,26 +117,32 @@ class WorldEnv(gym.Env):
     | 12 | azimuth (heading) | rad | [-pi, pi) |
     | 13 | azimuth rate | rad/s | |
 
-    A region the world lacks reads as the world's diagonal away, angle 0.
+    A region the world lacks reads as the world's diagonal away, angle 0. Then, if set:
+    `danger_inputs` adds the distance and angle to the nearest danger region; `field_inputs` adds
+    the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
+    safe cost-to-go fields (`pmrobot.fields`).
 
     ## Rewards
     A vector `[r_energy, r_hasty, r_safe]` (float32), `reward_space = Box(-inf, inf, (3,))`,
     `reward_dim = 3`. Recipe `paper`: eqs. (5)-(8) as read; `aligned`: each objective's return is
-    minus its metric plus an arrival bonus (see `pmrobot.rewards`).
+    minus its metric plus an arrival bonus of {bonus:g} and minus {collision:g} per collision (see
+    `pmrobot.rewards`); `progress` is the decrease of the objective's cost-to-go field over the step,
+    in steps at the cruising speed, and `|dp|/step` the step's path length in the same unit.
 
     | # | objective | paper (eqs. 6-8) | aligned (per step) |
     |---|---|---|---|
     | 0 | energy | torque term + r_obs + e^-D + P | progress - torque spent (as metres of driving) |
-    | 1 | hasty | 4 (v_tar + e^-D) + r_obs | progress - 1 |
-    | 2 | safe | -100 e^(-5 d_danger) + r_obs + e^-D | progress - 2 e^(-d_danger / 0.5 m) |
+    | 1 | hasty | {hasty_gain:g} (v_tar + e^-D) + r_obs | progress - 1 |
+    | 2 | safe | -{danger_amp:g} e^(-{danger_decay:g} d_danger) + r_obs + e^-D | safe progress - {safe_cost:g} e^(-d_danger / {safe_length:g} m) |dp|/step |
 
     ## Starting State
-    The world's start pose, at rest; `reset(options={"position": (x, y), "heading_deg": a})`
+    The world's start pose, at rest; `reset(options={{"position": (x, y), "heading_deg": a}})`
     places it elsewhere. Nothing is random: the seed only seeds `np_random` for wrappers.
 
     ## Episode End
-    `terminated` when the robot's centre is within the target radius; `truncated` when
-    `time_limit_s` of simulated time have passed first.
+    `terminated` when the robot's centre is within the target radius; `truncated` when the time
+    limit of simulated time has passed first: `time_limit_s`, or by default (0) the larger of
+    {min_limit:g} s and {factor:g} x the geodesic time at cruising speed (`self.time_limit_s`).
 
     ## Info
     `energy` (this step's commanded torque-seconds), `u_c`, `u` (torques), `wheel_scales` and
@@ -146,6 +153,19 @@ class WorldEnv(gym.Env):
 
     metadata = {"render_modes": []}
     reward_dim = len(OBJECTIVES)
+    __doc__ = __doc__.format(  # the defaults, so that the spec cannot go stale
+        bound=EnvConfig.qnet_torque_bound,
+        dt=EnvConfig.dt,
+        bonus=RewardConfig.arrival_bonus,
+        collision=RewardConfig.collision_penalty,
+        hasty_gain=RewardConfig.hasty_gain,
+        danger_amp=RewardConfig.danger_amplitude,
+        danger_decay=RewardConfig.danger_decay,
+        safe_cost=RewardConfig.safe_danger_cost,
+        safe_length=RewardConfig.safe_danger_length_m,
+        min_limit=EnvConfig.time_limit_min_s,
+        factor=EnvConfig.time_limit_factor,
+    )
 
     def __init__(self, world: str | Path | World = "worlds/paper.yaml", config: EnvConfig | None = None, **overrides):
         self.world = world if isinstance(world, World) else load_world(world)

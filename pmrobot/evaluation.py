@@ -7,9 +7,10 @@ from pathlib import Path
 
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
+from .rollouts import METRIC_FIELDS, Episode, evaluate_greedy
 from .runfolder import read_csv
 from .statistics import BEHAVIOURS
-from .training import METRIC_FIELDS, Episode, evaluate_greedy, load_learner
+from .training import load_learner
 
 
 def episode_metrics(ep: Episode) -> dict:

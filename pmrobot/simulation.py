@@ -25,9 +25,8 @@ import math
 import numpy as np
 import pymunk
 import pymunk.autogeometry
-from pymunk._chipmunk import ffi as _ffi
-from pymunk._chipmunk import lib as _lib
 
+from .chipmunk import NULL, body_handle, ffi, lib, shape_handle, space_handle
 from .world import Region, World
 
 COLLISION_SLOP = 1e-3
@@ -55,14 +54,14 @@ def _first(item: tuple) -> float:
 
 class ShapeQuery:
     """`Shape.point_query` through the same C call without pymunk's Python wrapper, which costs several
-    times the query itself; returns (signed distance, nearest point x, y). Uses pymunk's private `_shape`
-    handle (pymunk is pinned below 8); a test holds it equal to the public `point_query`."""
+    times the query itself; returns (signed distance, nearest point x, y), through `pmrobot.chipmunk`
+    (pymunk's private API, checked at import); a test holds it equal to the public `point_query`."""
 
     def __init__(self):
-        self.info = _ffi.new("cpPointQueryInfo *")
+        self.info = ffi.new("cpPointQueryInfo *")
 
     def __call__(self, shape: pymunk.Shape, point: tuple[float, float]) -> tuple[float, float, float]:
-        distance = _lib.cpShapePointQuery(shape._shape, point, self.info)
+        distance = lib.cpShapePointQuery(shape_handle(shape), point, self.info)
         nearest = self.info.point
         return distance, nearest.x, nearest.y
 
@@ -176,7 +175,7 @@ class Simulation:
         shape.friction = 0.2
         space.add(body, shape)
         self.body, self.shape = body, shape
-        self._b = body._body  # pymunk's C handle of the body (the wheel callbacks and read-outs use it)
+        self._b = body_handle(body)  # pymunk's C handle of the body (the wheel callbacks and read-outs use it)
         space.on_collision(ROBOT_TYPE, SOLID_TYPE, begin=self._on_contact)
 
     @staticmethod
@@ -193,13 +192,13 @@ class Simulation:
 
     def _update_position(self, body: pymunk.Body, h: float) -> None:
         b = self._b  # the getters and setters without their Python wrappers
-        phi = _lib.cpBodyGetAngle(b)
+        phi = lib.cpBodyGetAngle(b)
         c, s = math.cos(phi), math.sin(phi)
-        velocity = _lib.cpBodyGetVelocity(b)
+        velocity = lib.cpBodyGetVelocity(b)
         v = velocity.x * c + velocity.y * s
-        w = _lib.cpBodyGetAngularVelocity(b)
+        w = lib.cpBodyGetAngularVelocity(b)
         self._v0, self._w0 = v, w
-        _lib.cpBodyUpdatePosition(b, h)  # pymunk's Euler step, with the contact solver's bias velocity
+        lib.cpBodyUpdatePosition(b, h)  # pymunk's Euler step, with the contact solver's bias velocity
         # Exact displacement along the heading within the substep, minus what Euler already moved.
         v_ss, w_ss = self._v_ss, self._w_ss
         _, _, _, phi_b, quadrature = self._constants
@@ -209,9 +208,9 @@ class Simulation:
             angle = phi + w_ss * t + (w - w_ss) * eb
             dx += weight * speed * math.cos(angle)
             dy += weight * speed * math.sin(angle)
-        position = _lib.cpBodyGetPosition(b)
-        _lib.cpBodySetPosition(b, (position.x + dx - v * c * h, position.y + dy - v * s * h))
-        _lib.cpBodySetAngle(b, _lib.cpBodyGetAngle(b) + w_ss * h + (w - w_ss) * phi_b - w * h)
+        position = lib.cpBodyGetPosition(b)
+        lib.cpBodySetPosition(b, (position.x + dx - v * c * h, position.y + dy - v * s * h))
+        lib.cpBodySetAngle(b, lib.cpBodyGetAngle(b) + w_ss * h + (w - w_ss) * phi_b - w * h)
 
     def _update_velocity(self, body: pymunk.Body, gravity, damping: float, h: float) -> None:
         v, w = self._v0, self._w0
@@ -225,9 +224,9 @@ class Simulation:
         v += h * (f_right + f_left) / self.mass
         w += h * l * (f_right - f_left) / self.moment
         b = self._b
-        phi = _lib.cpBodyGetAngle(b)
-        _lib.cpBodySetVelocity(b, (v * math.cos(phi), v * math.sin(phi)))  # no lateral slip
-        _lib.cpBodySetAngularVelocity(b, w)
+        phi = lib.cpBodyGetAngle(b)
+        lib.cpBodySetVelocity(b, (v * math.cos(phi), v * math.sin(phi)))  # no lateral slip
+        lib.cpBodySetAngularVelocity(b, w)
 
     # -- public API -----------------------------------------------------------------------------
 
@@ -279,24 +278,24 @@ class Simulation:
         does not matter.
         """
         b = self._b
-        velocity = _lib.cpBodyGetVelocity(b)
+        velocity = lib.cpBodyGetVelocity(b)
         reach = self.dt * max(math.hypot(velocity.x, velocity.y), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
-        position = _lib.cpBodyGetPosition(b)
+        position = lib.cpBodyGetPosition(b)
         # Space.point_query_nearest without its wrapper: the C call, NULL when nothing is in reach.
-        return _lib.cpSpacePointQueryNearest(self.space._space, position, reach, self._solid_query, self._query.info) != _ffi.NULL
+        return lib.cpSpacePointQueryNearest(space_handle(self.space), position, reach, self._solid_query, self._query.info) != NULL
 
     # Read-outs call pymunk's C getters directly (the values of body.position etc., without the
     # Python wrappers' Vec2d objects).
 
     @property
     def position(self) -> tuple[float, float]:
-        p = _lib.cpBodyGetPosition(self._b)
+        p = lib.cpBodyGetPosition(self._b)
         return p.x, p.y
 
     @property
     def heading(self) -> float:
         """phi [rad], counter-clockwise from +x, not wrapped."""
-        return _lib.cpBodyGetAngle(self._b)
+        return lib.cpBodyGetAngle(self._b)
 
     @property
     def speed(self) -> float:
@@ -308,13 +307,13 @@ class Simulation:
     @property
     def velocity(self) -> tuple[float, float]:
         """(vx, vy) [m/s] in the world frame."""
-        v = _lib.cpBodyGetVelocity(self._b)
+        v = lib.cpBodyGetVelocity(self._b)
         return v.x, v.y
 
     @property
     def yaw_rate(self) -> float:
         """phidot [rad/s]."""
-        return _lib.cpBodyGetAngularVelocity(self._b)
+        return lib.cpBodyGetAngularVelocity(self._b)
 
     def state(self) -> np.ndarray:
         """[x, y, phi, v, phidot], the order of `model.POSE_NAMES`."""
@@ -346,7 +345,7 @@ class Simulation:
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        self._b = self.body._body
+        self._b = body_handle(self.body)
         self._query = ShapeQuery()
 
     def region_distances(self, point: tuple[float, float]) -> list[tuple[float, tuple[float, float]]]:

@@ -87,3 +87,13 @@ def test_same_actions_same_rollout():
     for (oa, ra), (ob, rb) in zip(rollout(a), rollout(b)):
         np.testing.assert_array_equal(oa, ob)
         np.testing.assert_array_equal(ra, rb)
+
+
+def test_the_docstring_spec_states_the_defaults():
+    """WorldEnv's docstring is the spec: its numbers are the settings' defaults, read into it."""
+    from pmrobot.rewards import RewardConfig
+
+    doc, r = WorldEnv.__doc__, RewardConfig()
+    assert f"{r.safe_danger_cost:g} e^(-d_danger / {r.safe_danger_length_m:g} m)" in doc
+    assert f"-{r.danger_amplitude:g} e^(-{r.danger_decay:g} d_danger)" in doc
+    assert f"({EnvConfig().qnet_torque_bound:g} by default)" in doc and "{" not in doc.replace('{"position"', "")

@@ -197,3 +197,17 @@ def test_terrain_at_equals_pymunks_space_query(name):
         expected = min((hit.shape.region.torque_scale for hit in hits), default=None)
         found = sim.terrain_at(point)
         assert (None if found is None else found.torque_scale) == expected
+
+
+def test_pymunks_private_api_is_checked_at_import():
+    """A pymunk without the C functions or handles the simulation calls is one clear ImportError."""
+    import pymunk
+
+    from pmrobot import chipmunk
+
+    chipmunk.check(chipmunk.lib, {"Body._body": True})  # the installed pymunk has everything
+    with pytest.raises(ImportError) as caught:
+        chipmunk.check(object(), {"Body._body": False})
+    message = str(caught.value)
+    assert f"pymunk {pymunk.version}" in message and "cpBodyGetAngle" in message and "Body._body" in message
+    assert "pip install 'pymunk>=7.4,<7.5'" in message

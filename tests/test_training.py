@@ -280,3 +280,29 @@ def test_reference_run_is_unchanged(recipe, tmp_path):
     for trial, (g, want) in enumerate(zip(got, REFERENCE_RUNS[recipe]), start=1):
         assert g[0] == want[0], f"trial {trial}: steps"
         assert g[1:] == pytest.approx(want[1:], rel=1e-4, abs=1e-4), f"trial {trial}"
+
+
+CORRIDOR = """
+name: corridor
+bounds: [[0, 0], [6, 2]]
+start: {position: [0.6, 1], heading_deg: 0}
+target: {position: [5.4, 1], radius: 0.3}
+regions: []
+"""
+
+
+def test_a_short_run_learns_to_beat_the_controller_alone(tmp_path):
+    """A learning check that can fail: 30 trials of the aligned recipe on a 6 m corridor. The hasty
+    behaviour must be faster than the controller alone and the energy behaviour cheaper, in most of
+    three seeds (at this budget seeds 0 and 2 learn it and seed 1 does not: hasty then drives no faster)."""
+    from pmrobot.evaluation import evaluate_run
+
+    world = tmp_path / "corridor.yaml"
+    world.write_text(CORRIDOR)
+    wins = 0
+    for seed in (0, 1, 2):
+        cfg = dataclasses.replace(load_config(ROOT / "train" / "aligned.yaml"), trials=30, eval_every=0, seed=seed)
+        b = evaluate_run(train(world, cfg, tmp_path / f"seed{seed}"), figures=False)["behaviours"]
+        pf = b["potential_field"]
+        wins += b["hasty"]["time_s"] < pf["time_s"] and b["energy"]["energy"] < pf["energy"]
+    assert wins >= 2, f"only {wins} of 3 seeds beat the controller alone"

@@ -1,0 +1,200 @@
+"""The rollout engine: episodes of one or more seeds side by side, each in its own environment,
+through one batched learner (`run_programs`), and the episode record they fill (`Episode`).
+
+`run_episode` is one seed's one episode; `evaluate_greedy` runs every behaviour greedily and the
+controller alone. Training (`pmrobot.training`) and the benchmarks drive episodes through here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .config import TrainConfig
+from .env import FIELD_BEARINGS, WorldEnv
+from .learner import Learner
+from .rewards import OBJECTIVES
+from .sensors import input_scale
+
+METRIC_FIELDS = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m")
+
+
+@dataclass
+class Episode:
+    """One trial's outcome; the trajectory only when recorded."""
+
+    behaviour: str
+    random: bool
+    steps: int = 0
+    returns: np.ndarray = field(default_factory=lambda: np.zeros(len(OBJECTIVES)))
+    reached: bool = False
+    time_s: float = 0.0
+    energy: float = 0.0
+    danger_time_s: float = 0.0
+    min_danger_distance_m: float = math.inf
+    collisions: int = 0
+    path_length_m: float = 0.0
+    trajectory: dict | None = None
+
+    def row(self, trial: int, with_random: bool = True) -> dict:
+        out = {"trial": trial, "behaviour": self.behaviour}
+        if with_random:
+            out["random"] = int(self.random)
+        out["steps"] = self.steps
+        out.update({f"return_{o}": round(float(r), 6) for o, r in zip(OBJECTIVES, self.returns)})
+        out.update({name: round(float(getattr(self, name)), 6) for name in METRIC_FIELDS})
+        out["reached"] = int(self.reached)
+        out["collisions"] = int(self.collisions)
+        return out
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """What to run: behaviour index (None: the potential field alone) and mode — 'learn': Steps 1-8
+    with exploration (`random`: uniform random torques instead); 'greedy': the behaviour's argmax,
+    no noise, no learning; 'controller': the potential field alone (u_q = 0)."""
+
+    behaviour: int | None
+    mode: str
+    random: bool = False
+    record: bool = False
+
+
+class _Rollout:
+    """One seed's running episode: its spec, the Episode being filled, and the last observation."""
+
+    def __init__(self, env: WorldEnv, spec: EpisodeSpec):
+        self.env, self.spec = env, spec
+        self.episode = Episode(OBJECTIVES[spec.behaviour] if spec.behaviour is not None else "potential_field", spec.random)
+        self.obs, info = env.reset()
+        self.episode.min_danger_distance_m = info["danger_distance"]
+        self.position = (float(self.obs[8]), float(self.obs[9]))
+        self.track = {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "u_r": [], "u_l": [], "u_cr": [], "u_cl": []} if spec.record else None
+
+    def add(self, obs: np.ndarray, reward: np.ndarray, info: dict) -> None:
+        ep = self.episode
+        ep.steps += 1
+        ep.returns += reward
+        ep.energy += info["energy"]
+        ep.danger_time_s += self.env.config.dt if info["danger_distance"] == 0.0 else 0.0
+        ep.min_danger_distance_m = min(ep.min_danger_distance_m, info["danger_distance"])
+        position = (float(obs[8]), float(obs[9]))
+        ep.path_length_m += math.dist(self.position, position)
+        self.position, self.obs = position, obs
+        if self.track is not None:
+            track = self.track
+            track["t"].append(info["time_s"])
+            track["x"].append(position[0])
+            track["y"].append(position[1])
+            for key, value in zip(("u_r", "u_l", "u_cr", "u_cl"), (*info["u"], *info["u_c"])):
+                track[key].append(value)
+
+    def finish(self, terminated: bool, info: dict) -> Episode:
+        ep = self.episode
+        ep.reached = bool(terminated)
+        ep.time_s = info["time_s"]
+        ep.collisions = info["collisions"]
+        ep.trajectory = {k: np.asarray(v) for k, v in self.track.items()} if self.track is not None else None
+        return ep
+
+
+def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) -> None:
+    """Run seeds side by side: seed i steps `envs[i]` and learns in the learner's seed i.
+
+    `programs[i]` is a generator that yields the EpisodeSpec to run next and is sent each finished
+    Episode; a seed stops when its program ends. All seeds' Q-nets are evaluated and updated in one
+    batched step; each seed's computation is the one it would do alone.
+    """
+    seeds = len(envs)
+    rollouts: list[_Rollout | None] = [None] * seeds
+    u_q = np.zeros((seeds, 2))
+    obs = np.zeros((seeds, envs[0].observation_space.shape[0]), dtype=np.float32)
+
+    def choose(i: int, q: np.ndarray | None, reward: float) -> np.ndarray:
+        spec = rollouts[i].spec
+        if spec.mode == "controller":
+            return np.zeros(2)
+        if spec.random:
+            return learner.random_action(i)
+        u_opt = learner.greedy(q[i], spec.behaviour)
+        return learner.explore(u_opt, reward, i) if spec.mode == "learn" else u_opt
+
+    def start(i: int, result: Episode | None) -> bool:
+        """Begin seed i's next episode; False when its program has ended."""
+        try:
+            spec = next(programs[i]) if result is None else programs[i].send(result)
+        except StopIteration:
+            rollouts[i] = None
+            return False
+        rollouts[i] = _Rollout(envs[i], spec)
+        obs[i] = rollouts[i].obs
+        return True
+
+    def first_actions(started: list[int]) -> np.ndarray | None:
+        """Choose the started seeds' first torques; returns every seed's Q-net inputs."""
+        states = learner.state_inputs(obs) if learner is not None else None
+        q = learner.q_grid(states) if learner is not None else None
+        for i in started:
+            u_q[i] = choose(i, q, 0.0)
+        return states
+
+    states = first_actions([i for i in range(seeds) if start(i, None)])
+    mask = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
+    rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
+    while any(r is not None for r in rollouts):
+        terminal = np.zeros(seeds, dtype=bool)
+        ended: dict[int, dict] = {}
+        mask[:] = 0.0
+        for i, rollout in enumerate(rollouts):
+            if rollout is None:
+                continue
+            o, reward, terminated, truncated, info = rollout.env.step(u_q[i])
+            rollout.add(o, reward, info)
+            obs[i], rewards[i], terminal[i] = o, reward, terminated
+            if rollout.spec.mode == "learn":
+                mask[i] = learner.masks[rollout.spec.behaviour]
+            if terminated or truncated:
+                ended[i] = info
+        next_states = learner.state_inputs(obs) if learner is not None else None
+        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask) if learner is not None else None
+        states = next_states
+        started = []
+        for i, rollout in enumerate(rollouts):
+            if rollout is None:
+                continue
+            if i in ended:
+                if start(i, rollout.finish(bool(terminal[i]), ended[i])):
+                    started.append(i)
+            else:
+                behaviour = rollout.spec.behaviour
+                u_q[i] = choose(i, q_next, float(rewards[i, behaviour]) if behaviour is not None else 0.0)
+        if started:
+            states = first_actions(started)  # with the weights after this step's update
+
+
+def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:
+    """One trial of one seed (see EpisodeSpec for the modes)."""
+    done: list[Episode] = []
+
+    def program():
+        done.append((yield EpisodeSpec(behaviour, mode, random, record)))
+
+    run_programs([env], learner, [program()])
+    return done[0]
+
+
+def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> Learner:
+    """The learner of `cfg` (its seed, or each of `seeds` side by side)."""
+    offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
+    if cfg.env.field_inputs:
+        offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
+    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,))
+
+
+def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> list[Episode]:
+    """Greedy rollouts of every behaviour, then of the potential field alone."""
+    episodes = [run_episode(env, learner, b, "greedy", record=record) for b in range(len(OBJECTIVES))]
+    episodes.append(run_episode(env, None, None, "controller", record=record))
+    return episodes

@@ -53,6 +53,7 @@ def test_schema_is_json_and_lists_the_loader_keys():
     assert set(schema["properties"]["regions"]["items"]["properties"]) == {"name", "kind", "polygon", "circle", "torque_scale"}
 
 
+@pytest.mark.expensive
 def test_validate_dynamics_json_and_plot(tmp_path):
     plot = tmp_path / "check.png"
     proc = run("validate-dynamics", "--world", "worlds/paper.yaml", "--json", "--plot", str(plot))

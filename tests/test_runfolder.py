@@ -98,6 +98,7 @@ def test_files_written_now_and_before_the_format_key_load(trained, tmp_path):
         load_model(tmp_path / "missing.pt")
 
 
+@pytest.mark.expensive
 def test_sigterm_checkpoints_like_ctrl_c(tmp_path):
     config = tmp_path / "c.yaml"
     config.write_text("trials: 400\ncheckpoint_every: 1000\ncheckpoint_every_s: 1.0\neval_every: 0\n")
@@ -119,6 +120,7 @@ def test_sigterm_checkpoints_like_ctrl_c(tmp_path):
     assert not (run / LOCK_NAME).exists(), "the lock is released"
 
 
+@pytest.mark.expensive
 def test_two_trainings_into_one_folder_one_is_refused(tmp_path):
     run = tmp_path / "run"
     config = tmp_path / "c.yaml"
@@ -154,6 +156,7 @@ def test_a_stale_lock_is_taken_over_and_a_live_one_refused(tmp_path):
         RunLock(run).acquire()
 
 
+@pytest.mark.expensive
 def test_two_sweeps_on_one_folder_split_the_cells(tmp_path):
     (tmp_path / "cfg.yaml").write_text("trials: 20\neval_every: 10\n")
     sweep = tmp_path / "s.yaml"

@@ -162,6 +162,7 @@ def test_report_compare_and_list_do_not_load_torch(sweep_file, tmp_path):
     assert proc.returncode == 0, proc.stderr
 
 
+@pytest.mark.expensive
 def test_ray_backend_gives_the_local_pools_metrics(sweep_file, tmp_path):
     pytest.importorskip("ray", reason="ray is not installed (pip install -e '.[ray]')")
     local, remote = tmp_path / "local", tmp_path / "ray"
@@ -171,6 +172,7 @@ def test_ray_backend_gives_the_local_pools_metrics(sweep_file, tmp_path):
     assert _metrics(local) == _metrics(remote)
 
 
+@pytest.mark.expensive
 def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
     """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) while cells are training:
     exit 130, the running cells checkpoint; running the command again finishes only what is missing,

@@ -147,6 +147,7 @@ def run_cli(*args, **kw):
     return subprocess.run([sys.executable, "-m", "pmrobot.cli", *args], capture_output=True, text=True, cwd=ROOT, **kw)
 
 
+@pytest.mark.expensive
 def test_train_and_evaluate_cli_end_to_end(tmp_path):
     run = tmp_path / "run"
     proc = run_cli("train", "worlds/paper.yaml", "--config", "train/paper.yaml", "--trials", "3", "--seed", "2", "--out", str(run))
@@ -212,6 +213,7 @@ def test_random_configs_never_crash_the_loader(doc):
         assert exc.problems and all(str(p) for p in exc.problems)
 
 
+@pytest.mark.expensive
 def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
     import signal
     import time
@@ -291,6 +293,7 @@ regions: []
 """
 
 
+@pytest.mark.expensive
 def test_a_short_run_learns_to_beat_the_controller_alone(tmp_path):
     """A learning check that can fail: 30 trials of the aligned recipe on a 6 m corridor. The hasty
     behaviour must be faster than the controller alone and the energy behaviour cheaper, in most of

@@ -124,7 +124,7 @@ def test_config_errors_name_line_and_key():
         parse_config("learner: {gamma: 1.0}")
 
 
-SWEEPS = ("ablation.yaml", "worlds.yaml")
+SWEEPS = ("ablation.yaml", "worlds.yaml", "inputs.yaml")
 
 
 @pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)

@@ -48,20 +48,24 @@ def margins(behaviours: dict[str, dict]) -> dict[str, float]:
 
 
 def claims_table(families: dict[str, list[dict]]) -> list[str]:
-    """One row per family (world and config): each claim held in k of n seeds, and the margins
+    """One row per arm (world, config and overrides): each claim held in k of n seeds, and the margins
     (mean ± 95 % CI across seeds, see `margins`)."""
     claims = None
     rows = []
-    for family, cells in families.items():
+    arms: dict[str, list[dict]] = {}
+    for cells in families.values():
+        for cell in cells:
+            arms.setdefault(cell["arm"], []).append(cell)
+    for arm, cells in arms.items():
         results = [json.loads((c["run"] / "evaluation.json").read_text()) for c in cells]
         claims = claims or list(results[0]["orderings"])
-        cells_out = [family, str(len(results))]
+        cells_out = [arm, str(len(results))]
         cells_out += [f"{sum(r['orderings'][c] for r in results)}/{len(results)}" for c in claims]
         for values in zip(*(margins(r["behaviours"]).values() for r in results)):
             a = np.asarray(values, dtype=float)
             cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
         rows.append("| " + " | ".join(cells_out) + " |")
-    head = ["world-config", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]"]
+    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]"]
     return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
 
 
@@ -87,7 +91,7 @@ def report(sweep_dir: str | Path) -> Path:
     lines = [f"# Sweep {manifest['name']}", ""]
     if missing:
         lines += [f"Not complete, left out: {', '.join(missing)}.", ""]
-    lines += ["## The paper's claims per world and config (seeds where each holds) and their margins", ""]
+    lines += ["## The paper's claims per arm (seeds where each holds) and their margins", ""]
     lines += claims_table(families)
     lines += [
         "",

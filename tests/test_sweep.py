@@ -143,7 +143,7 @@ def test_report_writes_the_ablation_table_and_figures(sweep_file, tmp_path):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
     proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "report", str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 1 and "not a sweep folder" in proc.stderr and "Traceback" not in proc.stderr
-    assert "## The paper's claims per world and config" in text and "| paper-tiny | 4 |" in text
+    assert "## The paper's claims per arm" in text and "| paper-tiny-cross_criticism=true | 2 |" in text.split("### Ablation")[0]
 
 
 def test_report_compare_and_list_do_not_load_torch(sweep_file, tmp_path):

@@ -96,6 +96,7 @@ class CostFields:
         self.margin_m, self.free = margin, free
         self.values = {name: self._filled(self._solve(target_phi, cost, free)) for name, cost in costs.items()}
         self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
+        self._last: dict[str, tuple] = {}
 
     def _solve(self, phi: np.ndarray, cost: np.ndarray, free: np.ndarray) -> np.ma.MaskedArray:
         import skfmm
@@ -131,7 +132,11 @@ class CostFields:
 
     def sample(self, name: str, point: tuple[float, float]) -> tuple[float, float, float]:
         """(value, d/dx, d/dy) of field `name` at `point`, bilinear between the four nodes around it
-        (points outside the bounds read the nearest edge)."""
+        (points outside the bounds read the nearest edge). The last sample of each field is kept: in a
+        step the controller, the rewards and the observation all read the same point."""
+        last = self._last.get(name)
+        if last is not None and last[0] == point:
+            return last[1]
         fx = min(max((point[0] - self.x0) / self.hx, 0.0), self.nx - 1.000001)
         fy = min(max((point[1] - self.y0) / self.hy, 0.0), self.ny - 1.000001)
         i, j = int(fx), int(fy)
@@ -140,7 +145,9 @@ class CostFields:
         v00, v10, v01, v11 = flat[k], flat[k + 1], flat[k + self.nx], flat[k + self.nx + 1]
         bottom, top = v00 + ax * (v10 - v00), v01 + ax * (v11 - v01)
         dx = ((1 - ay) * (v10 - v00) + ay * (v11 - v01)) / self.hx
-        return bottom + ay * (top - bottom), dx, (top - bottom) / self.hy
+        result = (bottom + ay * (top - bottom), dx, (top - bottom) / self.hy)
+        self._last[name] = (point, result)
+        return result
 
     def value(self, name: str, point: tuple[float, float]) -> float:
         return self.sample(name, point)[0]
@@ -151,12 +158,13 @@ class CostFields:
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        del state["_flat"]  # rebuilt from the arrays: a pickled environment stays small
+        del state["_flat"], state["_last"]  # rebuilt from the arrays: a pickled environment stays small
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
+        self._last = {}
 
 
 def _chunks(points: np.ndarray, size: int = 20_000):

@@ -135,6 +135,25 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         evaluate_greedy(env, learner)
         return 1, time.perf_counter() - start  # evaluations per second
 
+    render_env = WorldEnv(world, cfg.env, render_mode="rgb_array")
+
+    def frames(redraw_world: bool):
+        def measure():
+            render_env.reset()
+            render_env.render()  # the first frame draws the world once
+            zero, count = np.zeros(2), 60
+            start = time.perf_counter()
+            for _ in range(count):
+                render_env.step(zero)
+                if redraw_world:  # the baseline: no cached background, the whole figure every frame
+                    render_env._renderer.canvas.draw()
+                render_env.render()
+            return count, time.perf_counter() - start
+
+        return measure
+
+    render_rate = _median_rate(frames(False), repeats)
+    redraw_rate = _median_rate(frames(True), repeats)
     pymunk_rate = _median_rate(bare_pymunk, repeats)
     env_rate = _median_rate(env_steps, repeats)
     # One seed and many seeds in alternation, so that each ratio compares two runs of the same moment.
@@ -164,7 +183,10 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         "paper_recipe_projected_s": projected,
         "learner_step_us": {"1": learner_one, str(seeds): learner_many},
         "robot_floor_us": floor,
+        "rgb_array_frames_per_s": render_rate,
+        "rgb_array_full_redraw_frames_per_s": redraw_rate,
         "ratios": {
+            "rgb_array_cached_over_full_redraw": render_rate / redraw_rate,
             "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
             "env_cost_over_one_bare_step": pymunk_rate / env_rate,
             "train_cost_over_env": env_rate / train_rate,
@@ -194,6 +216,8 @@ def format_bench(result: dict) -> str:
             f"contact check, region distances)",
             f"  ceiling for {n} seeds     {r[f'seeds{n}_ceiling']:>12.1f}x  one seed, if sensors, controller, rewards and "
             f"bookkeeping cost nothing",
+            f"  rgb_array frame          {result['rgb_array_frames_per_s']:>12.1f} /s   (step + render; "
+            f"{r['rgb_array_cached_over_full_redraw']:.1f}x redrawing the whole figure each frame)",
             f"  one trial                {result['trial_s']:>12.3f} s",
             f"  one greedy evaluation    {result['evaluation_s']:>12.3f} s",
             f"  projected 1000-trial run {result['paper_recipe_projected_s']:>12.1f} s",

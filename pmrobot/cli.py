@@ -8,6 +8,7 @@ import json
 import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from .files import OutputExists, check_writable
 from .world import WorldError, load_world
@@ -21,6 +22,20 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):  # argparse would exit with status 2 and a usage dump
         raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+def _cmd_worlds(args) -> int:
+    from .world import shipped_worlds
+
+    for name, path in shipped_worlds().items():
+        world = load_world(path)
+        (w, h), kinds = world.size, [r.kind for r in world.regions]
+        counts = ", ".join(f"{kinds.count(k)} {k}" for k in ("obstacle", "slippery", "danger") if kinds.count(k))
+        size = f"{w:g} x {h:g} m"
+        print(f"{name:<10} {size:<10} {counts or 'no regions'}: {world.description or '(no description)'}")
+        if args.paths:
+            print(f"{'':<10} {path}")
+    return 0
 
 
 def _cmd_check_world(args) -> int:
@@ -126,6 +141,17 @@ def _progress_printer():
     return show
 
 
+def _parse_weights(text: str) -> tuple[float, float, float]:
+    from .selection import Weights
+
+    try:
+        values = tuple(float(x) for x in text.split(","))
+        Weights(values)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}" if "weights" in str(exc) else f"{text!r}: expected three numbers such as 1,2,1") from None
+    return values
+
+
 def _parse_seeds(text: str) -> tuple[int, ...]:
     from .config import parse_seeds
 
@@ -136,8 +162,6 @@ def _parse_seeds(text: str) -> tuple[int, ...]:
 
 
 def _cmd_train(args) -> int:
-    from pathlib import Path
-
     from .config import TrainConfig, load_config
     from .training import default_run_dir, train_seeds
 
@@ -171,8 +195,15 @@ def _cmd_train(args) -> int:
     seeds_text = ", ".join(str(c.seed) for c in cfgs)
     where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
     print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {where}", file=sys.stderr)
+    from .livelog import LiveLogError
+
     try:
-        train_seeds(world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else _progress_printer())
+        train_seeds(
+            world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else _progress_printer(),
+            tensorboard=args.tensorboard,
+        )
+    except LiveLogError as exc:
+        raise UsageError(f"pmrobot train: {exc}") from None
     except KeyboardInterrupt:
         again = " ".join(str(d) for d in run_dirs)
         print(f"\ninterrupted: every finished trial is checkpointed; continue with: pmrobot train --resume {again}", file=sys.stderr)
@@ -185,13 +216,92 @@ def _cmd_train(args) -> int:
 def _cmd_evaluate(args) -> int:
     from .evaluation import evaluate_run, format_evaluation
 
-    result = evaluate_run(args.run_dir, figures=not args.no_figures)
+    if args.selector and args.weights:
+        raise UsageError("pmrobot evaluate: give --selector or --weights, not both")
+    result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights)
     if args.json:
         print(json.dumps(result, indent=2))
     else:
         print(format_evaluation(result))
         if not args.no_figures:
             print(f"\nfigures: {args.run_dir}/trajectories.png, torques.png, learning_curves.png")
+    return 0
+
+
+def _cmd_animate(args) -> int:
+    from .animation import AnimationError, animate, check_output
+
+    out = args.output or str(Path(args.run_dir) / "animation.gif")
+    check_writable(out, args.force)
+    try:
+        check_output(out)  # before the rollouts: a missing ffmpeg is said at once
+        result = animate(args.run_dir, out, args.behaviour, args.fps, None if args.quiet else _frame_progress())
+    except AnimationError as exc:
+        raise UsageError(f"pmrobot animate: {exc}") from None
+    print(f"{result['path']}: {result['frames']} frames at {result['fps']:g} frames/s ({', '.join(result['behaviours'])})")
+    return 0
+
+
+def _frame_progress():
+    tty = sys.stderr.isatty()
+
+    def show(done: int, total: int) -> None:
+        if not tty and done != total:
+            return
+        width = 20
+        filled = int(width * done / total)
+        line = f"[{'#' * filled}{'.' * (width - filled)}] frame {done}/{total}"
+        print(("\r" + line) if tty else line, end="" if tty and done < total else "\n", file=sys.stderr, flush=True)
+
+    return show
+
+
+def _cmd_pareto(args) -> int:
+    from .pareto import ParetoError, format_pareto, pareto, plot_pareto
+
+    if args.output:
+        check_writable(args.output, args.force)
+    try:
+        result = pareto(args.run_dirs, args.weights_grid, args.rules or [], args.peer or [])
+    except ParetoError as exc:
+        raise UsageError(f"pmrobot pareto: {exc}") from None
+    if args.output:
+        plot_pareto(result, args.output)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(format_pareto(result))
+        if args.output:
+            print(f"\nfigure: {args.output}")
+    return 0
+
+
+def _cmd_envelope(args) -> int:
+    from .config import TrainConfig, load_config
+    from .envelope import PeerError, envelope_peer, require_morl, steps_of
+    from .files import atomic_write_text
+
+    check_writable(args.output, args.force)
+    if bool(args.steps) == bool(args.steps_of):
+        raise UsageError("pmrobot envelope: give --steps N or --steps-of RUN_DIR... (one of them)")
+    try:
+        require_morl()
+    except PeerError as exc:
+        raise UsageError(f"pmrobot envelope: {exc}") from None
+    world = load_world(args.world)
+    cfg = load_config(args.config) if args.config else TrainConfig()
+    if args.steps_of:
+        pairs = steps_of(args.steps_of)
+    else:
+        pairs = [(seed, args.steps) for seed in (args.seeds or (cfg.seed,))]
+    seeds, steps = [seed for seed, _ in pairs], [n for _, n in pairs]
+
+    def progress(seed: int, seconds: float) -> None:
+        print(f"envelope seed {seed}: trained in {seconds:.0f} s", file=sys.stderr, flush=True)
+
+    result = envelope_peer(world, cfg, seeds, steps, args.weights_grid, progress)
+    atomic_write_text(args.output, json.dumps(result, indent=2) + "\n")
+    print(f"{args.output}: {len(seeds)} seed(s), {sum(steps)} environment steps; next: pmrobot pareto RUN_DIR... --peer {args.output}")
     return 0
 
 
@@ -268,13 +378,22 @@ def build_parser() -> argparse.ArgumentParser:
         help="validate world files",
         description="Validate world files: a summary line per good file, every problem of a bad one. Exit 1 if any is bad.",
     )
-    p.add_argument("worlds", nargs="+", metavar="WORLD", help="world YAML files")
+    p.add_argument("worlds", nargs="+", metavar="WORLD", help="world files or shipped worlds' names (see pmrobot worlds)")
     p.set_defaults(run=_cmd_check_world)
+
+    p = sub.add_parser(
+        "worlds",
+        help="list the shipped worlds",
+        description="List the worlds installed with pmrobot, one line each: name, size, regions, description. "
+        "Any command that takes a WORLD takes one of these names as well as a path.",
+    )
+    p.add_argument("--paths", action="store_true", help="also print where each file is")
+    p.set_defaults(run=_cmd_worlds)
 
     p = sub.add_parser(
         "show-world", help="draw a world to a PNG", description="Draw a world: bounds, regions by kind, start pose, target."
     )
-    p.add_argument("world", metavar="WORLD", help="world YAML file")
+    p.add_argument("world", metavar="WORLD", help="a world file, or a shipped world's name (see pmrobot worlds)")
     p.add_argument("-o", "--output", required=True, metavar="FILE.png", help="image to write")
     p.add_argument("--force", action="store_true", help="overwrite FILE.png if it exists (default: refuse)")
     p.add_argument(
@@ -315,7 +434,7 @@ def build_parser() -> argparse.ArgumentParser:
         "metrics.csv, evals.csv, checkpoint.pt, model.pt. Ctrl-C stops at the end of the running trial, "
         "checkpointed; --resume continues it.",
     )
-    p.add_argument("world", nargs="?", metavar="WORLD", help="world YAML file (not with --resume)")
+    p.add_argument("world", nargs="?", metavar="WORLD", help="a world file, or a shipped world's name (see pmrobot worlds) (not with --resume)")
     p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: the built-in defaults, which are train/paper.yaml)")
     p.add_argument("--trials", type=_positive_int, help="number of trials (default: the config's, 1000)")
     p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
@@ -327,6 +446,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", metavar="DIR", nargs="+", help="continue the run(s) in DIR from the last checkpoint (--trials extends them); several DIRs of one world and config train side by side")
     p.add_argument("--no-cross-criticism", action="store_true", help="ablation: component k learns only in behaviour k's trials")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--tensorboard", metavar="DIR",
+        help="also write live curves for TensorBoard under DIR/<run folder name> (the tensorboard extra); the CSVs stay the record",
+    )
     p.set_defaults(run=_cmd_train)
 
     p = sub.add_parser(
@@ -338,7 +461,68 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run_dir", metavar="RUN_DIR", help="a folder made by pmrobot train")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.add_argument(
+        "--selector", metavar="RULES.yaml",
+        help="also drive one episode by a rules file (or a behaviour's name), reporting the time each behaviour was in charge",
+    )
+    p.add_argument(
+        "--weights", type=_parse_weights, metavar="WE,WH,WS",
+        help="also drive one episode by the argmax of the weighted, per-state normalised Q components (energy, hasty, safe)",
+    )
     p.set_defaults(run=_cmd_evaluate)
+
+    p = sub.add_parser(
+        "animate",
+        help="a GIF or MP4 of the learned behaviours driving",
+        description="Greedy rollouts of the learned behaviours (default: all three, side by side) from start to "
+        "target, with their wheel torques traced below, one frame per control step. GIF through Pillow; MP4 "
+        "needs ffmpeg (on PATH, or from the video extra).",
+    )
+    p.add_argument("run_dir", metavar="RUN_DIR", help="a folder made by pmrobot train")
+    p.add_argument(
+        "--behaviour", action="append", choices=("energy", "hasty", "safe", "potential_field"),
+        help="a behaviour to show (repeat for several; default: energy, hasty and safe)",
+    )
+    p.add_argument("-o", "--output", metavar="OUT.gif|OUT.mp4", help="file to write (default: RUN_DIR/animation.gif)")
+    p.add_argument("--fps", type=_positive_float, help="playback frames per second (default: 1/dt, simulated time)")
+    p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=_cmd_animate)
+
+    p = sub.add_parser(
+        "pareto",
+        help="the behaviours, weighted mixtures and rule selectors in (time, energy, danger exposure)",
+        description="Greedy rollouts of every run's pure behaviours, the controller alone, a simplex grid of weight "
+        "vectors and any rules files, on the objectives' own metrics; the non-dominated set and its hypervolume per "
+        "seed (exact, moocore) against one reference point for the call (1.1 x the worst reached value per metric). "
+        "Peers' points (--peer, from benchmarks/envelope.py) join the same figure and reference.",
+    )
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train (e.g. one per seed)")
+    p.add_argument("--weights-grid", type=_positive_int, default=4, metavar="N", help="simplex divisions per axis (default 4: 15 vectors, 12 besides the pure behaviours)")
+    p.add_argument("--rules", action="append", metavar="RULES.yaml", help="a rules selector to add (repeat for several)")
+    p.add_argument("--peer", action="append", metavar="POINTS.json", help="another method's points (repeat for several)")
+    p.add_argument("-o", "--output", metavar="FILE.png", help="also draw the points and fronts")
+    p.add_argument("--force", action="store_true", help="overwrite FILE.png if it exists")
+    p.add_argument("--json", action="store_true", help="print JSON (every point, front and hypervolume) instead of tables")
+    p.set_defaults(run=_cmd_pareto)
+
+    p = sub.add_parser(
+        "envelope",
+        help="train MORL-Baselines' Envelope Q-learning as a peer (the morl extra)",
+        description="Train Envelope Q-learning (Yang et al. 2019, MORL-Baselines) on the same environment, torque grid, "
+        "observations and rewards as the vector Q-net, for --steps N environment steps per seed or as many as each "
+        "given run's trials took (--steps-of), then write its greedy points on a simplex grid of weights as JSON for "
+        "pmrobot pareto --peer.",
+    )
+    p.add_argument("world", metavar="WORLD", help="a world file, or a shipped world's name (see pmrobot worlds)")
+    p.add_argument("--config", metavar="train/X.yaml", help="the environment and rewards to use (default: the built-in defaults)")
+    p.add_argument("--steps", type=_positive_int, help="environment steps per seed")
+    p.add_argument("--steps-of", nargs="+", metavar="RUN_DIR", help="one seed per run folder, with that run's seed and its trials' environment steps")
+    p.add_argument("--seeds", type=_parse_seeds, metavar="0-4", help="with --steps: the seeds (default: the config's)")
+    p.add_argument("--weights-grid", type=_positive_int, default=4, metavar="N", help="simplex divisions per axis for the greedy points (default 4)")
+    p.add_argument("-o", "--output", required=True, metavar="POINTS.json", help="file to write")
+    p.add_argument("--force", action="store_true", help="overwrite POINTS.json if it exists")
+    p.set_defaults(run=_cmd_envelope)
 
     p = sub.add_parser(
         "compare",
@@ -385,7 +569,7 @@ def build_parser() -> argparse.ArgumentParser:
         "steps/s under the potential field, training steps/s of one seed and of --seeds seeds side by side, the "
         "time of a trial and the projected time of a full run, with the ratios between them (medians of repeats).",
     )
-    p.add_argument("--world", default="worlds/paper.yaml", metavar="WORLD", help="world file (default: worlds/paper.yaml)")
+    p.add_argument("--world", default="paper", metavar="WORLD", help="a world file, or a shipped world's name (see pmrobot worlds) (default: paper)")
     p.add_argument("--config", metavar="train/X.yaml", help="training configuration (default: train/paper.yaml's)")
     p.add_argument("--repeats", type=_positive_int, default=5, help="repeats of each measurement (default 5)")
     p.add_argument("--seeds", type=_positive_int, default=8, help="seeds trained side by side for the many-seeds rate (default 8)")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -151,7 +152,7 @@ class WorldEnv(gym.Env):
     `time_s`.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": round(1 / EnvConfig.dt)}
     reward_dim = len(OBJECTIVES)
     __doc__ = __doc__.format(  # the defaults, so that the spec cannot go stale
         bound=EnvConfig.qnet_torque_bound,
@@ -167,7 +168,11 @@ class WorldEnv(gym.Env):
         factor=EnvConfig.time_limit_factor,
     )
 
-    def __init__(self, world: str | Path | World = "worlds/paper.yaml", config: EnvConfig | None = None, **overrides):
+    def __init__(
+        self, world: str | Path | World = "paper", config: EnvConfig | None = None, render_mode: str | None = None, **overrides
+    ):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.world = world if isinstance(world, World) else load_world(world)
         config = config or EnvConfig()
         config = dataclasses.replace(config, **overrides) if overrides else config
@@ -190,6 +195,11 @@ class WorldEnv(gym.Env):
         self._obstacles = self.world.indices_of("obstacle")
         self._far = far_distance(self.world)
         self._readout: Readout | None = None
+        self.metadata = {**type(self).metadata, "render_fps": 1 / cfg.dt}  # frames play at simulated speed
+        self.render_mode = render_mode
+        self.driving: str | None = None  # the behaviour in charge, if a caller says (shown by render)
+        self._renderer = self._window = None
+        self._track: dict | None = None  # what render shows: trail, energy so far, wheels' terrain
 
     # -- read-outs ------------------------------------------------------------------------------
 
@@ -233,6 +243,7 @@ class WorldEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
+        refuse_scalar_vector(self)
         options = options or {}
         heading = options.get("heading_deg")
         self.sim.reset(position=options.get("position"), heading=None if heading is None else math.radians(heading))
@@ -241,7 +252,17 @@ class WorldEnv(gym.Env):
         self._potential = self._potentials(self._readout)
         target, clearance, danger = self._distances(self._readout)
         self._target_distance = target
-        info = {"target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0}
+        terrain = self.sim.last_terrain
+        info = {
+            "wheel_scales": tuple(1.0 if r is None else r.torque_scale for r in terrain),
+            "terrain": tuple(None if r is None else r.name for r in terrain),
+            "target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0,
+        }
+        if self.render_mode is not None:
+            x, y = self._readout.position
+            self._track = {"x": [x], "y": [y], "energy": 0.0, "terrain": info["terrain"]}
+            if self.render_mode == "human":
+                self.render()
         return self._observe(), info
 
     def controller_torques(self) -> tuple[float, float]:
@@ -286,4 +307,81 @@ class WorldEnv(gym.Env):
             "collisions": self.sim.collisions,
             "time_s": self._steps * cfg.dt,
         }
+        if self._track is not None:
+            track = self._track
+            track["x"].append(self._readout.position[0])
+            track["y"].append(self._readout.position[1])
+            track["energy"] += info["energy"]
+            track["terrain"] = info["terrain"]
+            if self.render_mode == "human":
+                self.render()
         return self._observe(), reward, reached, truncated, info
+
+    def render(self):
+        """rgb_array: the current frame, (height, width, 3) uint8. human: shows it in a window (called
+        by reset and step). None without a render_mode. Set `driving` to name the behaviour shown."""
+        if self.render_mode is None:
+            gym.logger.warn("render() without a render_mode: make the environment with render_mode='rgb_array' or 'human'")
+            return None
+        if self._track is None:
+            raise RuntimeError("call reset() before render()")
+        from .render import FrameRenderer, HumanWindow, RobotState
+
+        if self._renderer is None:
+            self._renderer = FrameRenderer(self.world)
+        track = self._track
+        frame = self._renderer.frame(
+            RobotState(
+                self._readout.position, self._readout.heading, (track["x"], track["y"]), track["terrain"], self.driving,
+                self._steps * self.config.dt, track["energy"],
+            )
+        )
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._window is None:
+            self._window = HumanWindow(self.metadata["render_fps"])
+        self._window.show(frame)
+        return None
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_renderer"] = state["_window"] = None  # a canvas is not data; the next render() draws anew
+        return state
+
+    def close(self):
+        if self._window is not None:
+            self._window.close()
+        self._renderer = self._window = None
+
+
+_PASS_THROUGH = {"OrderEnforcing", "PassiveEnvChecker", "TimeLimit", "EnvChecker"}
+_SCALAR_VECTORS = {
+    "gymnasium.vector.sync_vector_env": "Gymnasium's SyncVectorEnv",
+    "gymnasium.vector.async_vector_env": "Gymnasium's AsyncVectorEnv",
+    "stable_baselines3.common.vec_env.dummy_vec_env": "Stable-Baselines3's DummyVecEnv",
+    "stable_baselines3.common.vec_env.subproc_vec_env": "Stable-Baselines3's SubprocVecEnv",
+}
+
+
+def refuse_scalar_vector(env: WorldEnv) -> None:
+    """Called by `WorldEnv.reset`: if the caller is a vector environment that stores one float of
+    reward per environment (Gymnasium's sync and async, SB3's), reached through nothing but
+    Gymnasium's bookkeeping wrappers, raise a TypeError that says what to do. Any other wrapper in
+    between (`ScalarReward`, a user's own) is trusted to make the reward a scalar."""
+    frame = sys._getframe(2)
+    for _ in range(16):
+        if frame is None:
+            return
+        owner = frame.f_locals.get("self")
+        if isinstance(owner, gym.Wrapper) and type(owner).__name__ not in _PASS_THROUGH:
+            return
+        module = frame.f_globals.get("__name__", "")
+        vector = _SCALAR_VECTORS.get(module)
+        if vector is not None and (owner is None or type(owner).__module__ == module):  # not a subclass elsewhere (MO-Gymnasium's)
+            raise TypeError(
+                f"pmrobot's WorldEnv returns a reward vector of shape ({env.reward_dim},), and {vector} stores one float "
+                "per environment. Use gymnasium.make_vec('pmrobot/World-v0', num_envs=N) (vector rewards (N, 3)), or "
+                "MO-Gymnasium's MOSyncVectorEnv, or scalarise each environment first: "
+                "make_vec(..., vectorization_mode='sync', wrappers=[pmrobot.wrappers.ScalarReward])"
+            )
+        frame = frame.f_back

@@ -17,7 +17,11 @@ def episode_metrics(ep: Episode) -> dict:
     out = {name: getattr(ep, name) for name in METRIC_FIELDS}
     out["reached"] = bool(ep.reached)
     out["collisions"] = int(ep.collisions)
+    out["exposure_m"] = ep.exposure_m
     out["returns"] = {o: float(r) for o, r in zip(OBJECTIVES, ep.returns)}
+    if ep.in_charge_s is not None:
+        out["in_charge_s"] = ep.in_charge_s
+        out["switches"] = ep.switches
     return {k: (round(v, 6) if isinstance(v, float) else v) for k, v in out.items()}
 
 
@@ -39,12 +43,22 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
     }
 
 
-def evaluate_run(run_dir: str | Path, figures: bool = True) -> dict:
-    """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder."""
+def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> dict:
+    """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
+    `selector` (see `pmrobot.selection.selector_from`): also one episode driven by it, reported under
+    "selector" with the time each behaviour was in charge, and drawn beside the behaviours."""
     run_dir = Path(run_dir)
     cfg, env, learner = load_learner(run_dir)
     episodes = evaluate_greedy(env, learner, record=figures)
     behaviours = {ep.behaviour: episode_metrics(ep) for ep in episodes}
+    selected = None
+    if selector is not None:
+        from .policy import Policy
+        from .rollouts import run_policy
+        from .selection import selector_from
+
+        chosen = selector_from(selector)
+        selected = run_policy(env, Policy(learner, chosen, cfg, env.world), record=figures)
     result = {
         "world": env.world.name,
         "run": str(run_dir),
@@ -55,11 +69,13 @@ def evaluate_run(run_dir: str | Path, figures: bool = True) -> dict:
         "behaviours": behaviours,
         "orderings": orderings(behaviours),
     }
+    if selected is not None:
+        result["selector"] = {"name": selected.behaviour, "kind": type(chosen).__name__.lower(), **episode_metrics(selected)}
     atomic_write_text(run_dir / "evaluation.json", json.dumps(result, indent=2) + "\n")
     if figures:
         from .plots import plot_learning_curves, plot_torques, plot_trajectories
 
-        plot_trajectories(env.world, episodes, run_dir / "trajectories.png")
+        plot_trajectories(env.world, episodes + ([selected] if selected is not None else []), run_dir / "trajectories.png")
         plot_torques(episodes, run_dir / "torques.png")
         if (run_dir / "evals.csv").exists():
             pf_returns = behaviours["potential_field"]["returns"]
@@ -76,6 +92,15 @@ def format_evaluation(result: dict) -> str:
             f"{name:<16}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
             f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
         )
+    sel = result.get("selector")
+    if sel is not None:
+        m = sel
+        rows.append(
+            f"{'selector':<16}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
+            f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
+        )
+        charge = ", ".join(f"{name} {seconds:.1f} s" for name, seconds in m["in_charge_s"].items())
+        rows.append(f"  {m['name']} ({m['kind']}): in charge {charge}; {m['switches']} switch{'es' if m['switches'] != 1 else ''}")
     rows.append("")
     rows += [f"{'yes' if ok else 'NO ':>3}  {claim.replace('_', ' ')}" for claim, ok in result["orderings"].items()]
     return "\n".join(rows)

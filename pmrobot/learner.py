@@ -47,6 +47,9 @@ class Learner:
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
         # Which components learn in behaviour p's trials: all of them, or only p (the ablation).
         self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
+        # Sum of |TD error| and count of updates per seed and component, since `take_td_error` (live logs).
+        self._td_sum = np.zeros((len(self.seeds), objectives))
+        self._td_count = np.zeros((len(self.seeds), objectives))
 
     def state_inputs(self, observations: np.ndarray) -> np.ndarray:
         """Q-net inputs 1-14 per seed: the observations (seeds, 14) normalised to O(1), float32."""
@@ -99,9 +102,22 @@ class Learner:
         if mask.any():
             bootstrapped = rewards + self._gammas * q_next.max(axis=2)
             targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
-            step = (self._lr * (targets - q[:, :, 0]) * mask).astype(np.float32)
+            td = targets - q[:, :, 0]
+            self._td_sum += np.abs(td) * mask
+            self._td_count += mask
+            step = (self._lr * td * mask).astype(np.float32)
             self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
         return q_next
+
+    def take_td_error(self, seed: int = 0) -> np.ndarray:
+        """Seed `seed`'s mean |TD error| per component over the updates since the last call (NaN where
+        none), and start counting again."""
+        count = self._td_count[seed]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean = np.where(count > 0, self._td_sum[seed] / count, np.nan)
+        self._td_sum[seed] = 0.0
+        self._td_count[seed] = 0.0
+        return mean
 
     # -- checkpoints ------------------------------------------------------------------------
 

@@ -1,18 +1,19 @@
-"""Figures (matplotlib, Agg backend): the world map and the dynamics cross-check."""
+"""Figures: the world map and its fields, the dynamics cross-check, trajectories, torques and learning
+curves. Drawn on `matplotlib.figure.Figure` objects, not pyplot: nothing here touches the global
+backend or opens a window, so plotting works headless, in worker processes, and beside a user's own
+interactive figures."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
-
-from .files import atomic_write  # noqa: E402
-from .world import World  # noqa: E402
+from .files import atomic_write
+from .world import World
 
 KIND_STYLE = {
     "obstacle": {"facecolor": "#555555", "edgecolor": "#222222"},
@@ -23,7 +24,12 @@ KIND_STYLE = {
 
 def save_figure(fig, path: str | Path) -> None:
     atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, bbox_inches="tight", format="png"))
-    plt.close(fig)
+
+
+def subplots(nrows: int = 1, ncols: int = 1, figsize=None, **kwargs):
+    """`pyplot.subplots` without pyplot: a bare Figure (rendered by Agg when saved)."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
 def draw_world(ax, world: World) -> None:
@@ -75,7 +81,7 @@ def draw_world(ax, world: World) -> None:
 
 
 def plot_world(world: World, path: str | Path) -> None:
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig, ax = subplots(figsize=(6, 6))
     draw_world(ax, world)
     ax.set_title(f"{world.name}" + (f": {world.description}" if world.description else ""), fontsize=9)
     save_figure(fig, path)
@@ -91,7 +97,7 @@ def plot_field(world: World, fields, name: str, path: str | Path, label: str | N
     gy, gx = np.gradient(values, fields.hy, fields.hx)
     norm = np.hypot(gx, gy)
     norm[norm == 0] = 1.0
-    fig, ax = plt.subplots(figsize=(7, 7 * world.size[1] / max(world.size[0], 1e-9) + 0.6))
+    fig, ax = subplots(figsize=(7, 7 * world.size[1] / max(world.size[0], 1e-9) + 0.6))
     filled = ax.contourf(xs, ys, values, levels=30, cmap="viridis")
     fig.colorbar(filled, ax=ax, shrink=0.8, label=f"{name} cost-to-go [m of plain driving]")
     ax.contour(xs, ys, values, levels=15, colors="white", linewidths=0.4, alpha=0.6)
@@ -116,7 +122,7 @@ def _min_span(ax, values, span: float, axis: str = "y") -> None:
 def plot_crosscheck(results, path: str | Path) -> None:
     """Paths and v, phi, phidot over time of pymunk (solid) and the reference (dashed), per scenario."""
     rows = len(results)
-    fig, axes = plt.subplots(rows, 4, figsize=(14, 2.2 * rows), squeeze=False)
+    fig, axes = subplots(rows, 4, figsize=(14, 2.2 * rows), squeeze=False)
     for row, result in zip(axes, results):
         sim, ref = result.simulated, result.reference
         t = [i * 1.0 for i in range(len(sim))]
@@ -149,13 +155,16 @@ BEHAVIOUR_TITLES = {
 
 def plot_trajectories(world: World, episodes, path: str | Path) -> None:
     """Paper Fig. 4: each behaviour's greedy path on the world map."""
-    fig, axes = plt.subplots(1, len(episodes), figsize=(4.2 * len(episodes), 4.4))
-    for ax, ep in zip(axes, episodes):
+    fig, axes = subplots(1, len(episodes), figsize=(4.2 * len(episodes), 4.4), squeeze=False)
+    for ax, ep in zip(axes[0], episodes):
         draw_world(ax, world)
         tr = ep.trajectory
-        ax.plot(tr["x"], tr["y"], color=BEHAVIOUR_COLOURS[ep.behaviour], linewidth=2)
+        if "driving" in tr:  # a selector's episode: each step coloured by the behaviour driving it
+            _path_by_driver(ax, tr)
+        else:
+            ax.plot(tr["x"], tr["y"], color=BEHAVIOUR_COLOURS[ep.behaviour], linewidth=2)
         ax.set_title(
-            f"{BEHAVIOUR_TITLES[ep.behaviour]}\n{'reached' if ep.reached else 'NOT reached'} in {ep.time_s:.1f} s, "
+            f"{BEHAVIOUR_TITLES.get(ep.behaviour, ep.behaviour)}\n{'reached' if ep.reached else 'NOT reached'} in {ep.time_s:.1f} s, "
             f"energy {ep.energy:.3f}, danger {ep.danger_time_s:.1f} s",
             fontsize=8,
         )
@@ -163,9 +172,23 @@ def plot_trajectories(world: World, episodes, path: str | Path) -> None:
     save_figure(fig, path)
 
 
+def _path_by_driver(ax, tr) -> None:
+    from matplotlib.collections import LineCollection
+
+    points = np.column_stack([tr["x"], tr["y"]])
+    segments = np.stack([points[:-1], points[1:]], axis=1)
+    drivers = list(tr["driving"])
+    colours = [BEHAVIOUR_COLOURS.get(d, "tab:purple") for d in drivers]
+    ax.add_collection(LineCollection(segments, colors=colours, linewidths=2))
+    from matplotlib.lines import Line2D
+
+    seen = list(dict.fromkeys(drivers))
+    ax.legend(handles=[Line2D([], [], color=BEHAVIOUR_COLOURS.get(d, "tab:purple"), linewidth=2, label=d) for d in seen], fontsize=7, loc="lower right")
+
+
 def plot_torques(episodes, path: str | Path) -> None:
     """Paper Fig. 5: right and left wheel torques over time, total (u_c + u_q) and the controller's share."""
-    fig, axes = plt.subplots(len(episodes), 1, figsize=(8, 2.2 * len(episodes)), sharex=True, squeeze=False)
+    fig, axes = subplots(len(episodes), 1, figsize=(8, 2.2 * len(episodes)), sharex=True, squeeze=False)
     for ax, ep in zip(axes[:, 0], episodes):
         tr = ep.trajectory
         t = tr["t"][1:]
@@ -188,7 +211,7 @@ def plot_learning_curves(evals: list[dict], trials: list[dict], controller_retur
 
     from .rewards import OBJECTIVES
 
-    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
+    fig, axes = subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
     for ax, objective in zip(axes, OBJECTIVES):
         key = f"return_{objective}"
         x = np.array([int(r["trial"]) for r in trials])
@@ -213,7 +236,7 @@ def plot_group_curves(curves: dict, path: str | Path, band: str = "mean ± std o
     """Each group's greedy own-objective return across runs: {group: {objective: (trials, centre, low, high)}}."""
     from .rewards import OBJECTIVES
 
-    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
+    fig, axes = subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
     for ax, objective in zip(axes, OBJECTIVES):
         for i, (group, by_objective) in enumerate(curves.items()):
             t, centre, low, high = by_objective[objective]
@@ -231,7 +254,7 @@ def plot_thresholds(rows: list[tuple[str, str, list]], path: str | Path) -> None
     from .rewards import OBJECTIVES
 
     arms = list(dict.fromkeys(arm for arm, _, _ in rows))
-    fig, axes = plt.subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 0.5 * len(arms) + 1.4), sharey=True)
+    fig, axes = subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 0.5 * len(arms) + 1.4), sharey=True)
     edge = max([v for _, _, vs in rows for v in vs if v is not None] + [1]) * 1.1
     for ax, objective in zip(axes, OBJECTIVES):
         for i, arm in enumerate(arms):

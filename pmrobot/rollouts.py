@@ -36,7 +36,10 @@ class Episode:
     min_danger_distance_m: float = math.inf
     collisions: int = 0
     path_length_m: float = 0.0
+    exposure_m: float = 0.0  # path length weighted by e^(-d / safe_danger_length_m): metres as if at the danger's edge
     trajectory: dict | None = None
+    in_charge_s: dict | None = None  # a selector's episode: seconds each behaviour drove
+    switches: int = 0  # ... and how often the behaviour in charge changed
 
     def row(self, trial: int, with_random: bool = True) -> dict:
         out = {"trial": trial, "behaviour": self.behaviour}
@@ -69,9 +72,15 @@ class _Rollout:
         self.env, self.spec = env, spec
         self.episode = Episode(OBJECTIVES[spec.behaviour] if spec.behaviour is not None else "potential_field", spec.random)
         self.obs, info = env.reset()
+        self.info = info
+        self._exposure_length = env.config.rewards.safe_danger_length_m
         self.episode.min_danger_distance_m = info["danger_distance"]
         self.position = (float(self.obs[8]), float(self.obs[9]))
-        self.track = {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "u_r": [], "u_l": [], "u_cr": [], "u_cl": []} if spec.record else None
+        self.track = (
+            {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "heading": [float(self.obs[12])], "energy": [0.0],
+             "terrain_r": [None], "terrain_l": [None], "u_r": [], "u_l": [], "u_cr": [], "u_cl": [], "rewards": []}
+            if spec.record else None
+        )  # t, x, y, heading, energy so far and terrain per state; torques and reward vectors per step
 
     def add(self, obs: np.ndarray, reward: np.ndarray, info: dict) -> None:
         ep = self.episode
@@ -81,13 +90,20 @@ class _Rollout:
         ep.danger_time_s += self.env.config.dt if info["danger_distance"] == 0.0 else 0.0
         ep.min_danger_distance_m = min(ep.min_danger_distance_m, info["danger_distance"])
         position = (float(obs[8]), float(obs[9]))
-        ep.path_length_m += math.dist(self.position, position)
-        self.position, self.obs = position, obs
+        step = math.dist(self.position, position)
+        ep.path_length_m += step
+        ep.exposure_m += step * math.exp(-info["danger_distance"] / self._exposure_length)
+        self.position, self.obs, self.info = position, obs, info
         if self.track is not None:
             track = self.track
             track["t"].append(info["time_s"])
             track["x"].append(position[0])
             track["y"].append(position[1])
+            track["heading"].append(float(obs[12]))
+            track["energy"].append(ep.energy)
+            track["terrain_r"].append(info["terrain"][0])
+            track["terrain_l"].append(info["terrain"][1])
+            track["rewards"].append(np.asarray(reward, dtype=np.float64))
             for key, value in zip(("u_r", "u_l", "u_cr", "u_cl"), (*info["u"], *info["u_c"])):
                 track[key].append(value)
 
@@ -198,3 +214,38 @@ def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> li
     episodes = [run_episode(env, learner, b, "greedy", record=record) for b in range(len(OBJECTIVES))]
     episodes.append(run_episode(env, None, None, "controller", record=record))
     return episodes
+
+
+def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=None) -> Episode:
+    """One episode of `act(obs, info) -> u_q` (anyone's controller of the Q-net's torques). With
+    `driver() -> name` (the behaviour in charge after each act), the Episode's `in_charge_s` gives the
+    time each drove and `switches` how often it changed; a recorded trajectory has `driving` per step."""
+    rollout = _Rollout(env, EpisodeSpec(None, "policy", record=record))
+    in_charge: dict[str, float] = {}
+    driving: list[str] = []
+    previous, switches = None, 0
+    while True:
+        u_q = act(rollout.obs, rollout.info)
+        if driver is not None:
+            name = driver()
+            in_charge[name] = in_charge.get(name, 0.0) + env.config.dt
+            switches += previous is not None and name != previous
+            previous = name
+            driving.append(name)
+        obs, reward, terminated, truncated, info = env.step(u_q)
+        rollout.add(obs, reward, info)
+        if terminated or truncated:
+            ep = rollout.finish(terminated, info)
+            break
+    ep.behaviour = label
+    if driver is not None:
+        ep.in_charge_s = {k: round(v, 6) for k, v in in_charge.items()}
+        ep.switches = switches
+        if ep.trajectory is not None:
+            ep.trajectory["driving"] = np.asarray(driving)
+    return ep
+
+
+def run_policy(env: WorldEnv, policy, record: bool = False, label: str | None = None) -> Episode:
+    """One greedy episode driven by a `pmrobot.policy.Policy` (a selector over the learned behaviours)."""
+    return run_actions(env, policy, label or policy.selector.name, record, driver=lambda: policy.driving)

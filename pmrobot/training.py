@@ -38,6 +38,7 @@ from .runfolder import (
     save_model,
 )
 from .world import World, load_world
+from .world import world_path as resolve_world_path
 
 TRIAL_FIELDS = ("trial", "behaviour", "random", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
 EVAL_FIELDS = ("trial", "behaviour", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
@@ -147,6 +148,7 @@ class _SeedRun:
     evals: list[dict] = field(default_factory=list)
     start: int = 0
     interrupted: bool = False
+    log: object | None = None  # a livelog.TensorBoardLog, when asked for
 
 
 def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) -> tuple[_SeedRun, World]:
@@ -158,7 +160,8 @@ def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) 
         return _SeedRun(saved if cfg is None else cfg, run_dir, None, True, saved), load_world(run_dir / "world.yaml")
     if run_dir.exists() and any(p.name != LOCK_NAME for p in run_dir.iterdir()):
         raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
-    return _SeedRun(cfg or TrainConfig(), run_dir, Path(world_path), False), load_world(world_path)
+    world_path = resolve_world_path(world_path)  # a path, or a shipped world's name
+    return _SeedRun(cfg or TrainConfig(), run_dir, world_path, False), load_world(world_path)
 
 
 def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
@@ -167,9 +170,14 @@ def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTria
     checkpoints along the way."""
     cfg = run.cfg
     greedy = [EpisodeSpec(b, "greedy") for b in range(len(OBJECTIVES))]
+    def evaluated(count: int, episode: Episode) -> None:
+        run.evals.append(episode.row(count, with_random=False))
+        if run.log is not None:
+            run.log.evaluation(count, episode)
+
     if not run.resume and cfg.eval_every:
         for spec in greedy:
-            run.evals.append((yield spec).row(0, with_random=False))
+            evaluated(0, (yield spec))
     done_here = 0
     saved_at = time.monotonic()
     for trial in range(run.start, cfg.trials):
@@ -182,11 +190,13 @@ def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTria
         learner.set_schedule(trial, cfg.trials, index)
         episode = yield EpisodeSpec(behaviour, "learn", random)
         run.trials.append(episode.row(trial + 1))
+        if run.log is not None:
+            run.log.trial(trial + 1, episode, learner.take_td_error(index))
         done_here += 1
         count = trial + 1
         if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
             for spec in greedy:
-                run.evals.append((yield spec).row(count, with_random=False))
+                evaluated(count, (yield spec))
         if count % cfg.checkpoint_every == 0 or count == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s:
             _save_checkpoint(run.run_dir, count, learner, index, run.trials, run.evals)
             saved_at = time.monotonic()
@@ -202,18 +212,24 @@ def train_seeds(
     resume: bool = False,
     progress: ProgressFn | None = None,
     stop_after: int | None = None,
+    tensorboard: str | Path | None = None,
 ) -> list[Path]:
     """Train several seeds side by side in one process, each into its own run folder (as `train`
     would alone: the same files, the same figures). The configs may differ only in their seed.
 
-    Ctrl-C stops every seed at the end of its running trial, checkpointed.
+    Ctrl-C stops every seed at the end of its running trial, checkpointed. `tensorboard`: also
+    write live curves under that folder, one subfolder per run folder's name (`pmrobot.livelog`).
     """
+    if tensorboard is not None:
+        from .livelog import require_tensorboard
+
+        require_tensorboard()  # before any folder is claimed
     with contextlib.ExitStack() as claims:
         for run_dir in run_dirs:
             if not Path(run_dir).exists():  # a folder this call makes: removed again (after the lock) if nothing was written
                 claims.callback(_remove_if_empty, Path(run_dir))
             claims.enter_context(RunLock(run_dir))
-        return _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after)
+        return _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims)
 
 
 def _remove_if_empty(run_dir: Path) -> None:
@@ -223,7 +239,7 @@ def _remove_if_empty(run_dir: Path) -> None:
         pass
 
 
-def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after) -> list[Path]:
+def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims) -> list[Path]:
     opened = [_open_run(world_path, cfg, run_dir, resume) for cfg, run_dir in zip(cfgs, run_dirs)]
     runs = [run for run, _ in opened]
     world = opened[0][1]
@@ -250,6 +266,12 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after) -> 
             atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
             atomic_write_text(run.run_dir / "world.yaml", run.world_path.read_text(encoding="utf-8"))
 
+    if tensorboard is not None:
+        from .livelog import TensorBoardLog
+
+        for run in runs:
+            run.log = TensorBoardLog(Path(tensorboard) / run.run_dir.resolve().name)
+            claims.callback(run.log.close)
     total = sum(run.cfg.trials - run.start for run in runs)
     began, finished = time.perf_counter(), 0
 
@@ -273,10 +295,11 @@ def train(
     resume: bool = False,
     progress: ProgressFn | None = None,
     stop_after: int | None = None,
+    tensorboard: str | Path | None = None,
 ) -> Path:
     """Train into `run_dir` (new; `cfg` None: the defaults) or continue the run there (`resume`;
     `cfg` None: the run's own config). Returns the run folder.
 
     `stop_after` ends the session after that many trials, as Ctrl-C would (for tests).
     """
-    return train_seeds(world_path, [cfg], [run_dir], resume, progress, stop_after)[0]
+    return train_seeds(world_path, [cfg], [run_dir], resume, progress, stop_after, tensorboard)[0]

@@ -132,8 +132,34 @@ class WorldError(FileProblems):
     """A world file could not be loaded; `problems` lists every reason."""
 
 
+def shipped_worlds() -> dict[str, Path]:
+    """The worlds installed with the package (`pmrobot.worlds`), by name: {"paper": path, ...}."""
+    from importlib.resources import files
+
+    folder = files("pmrobot.worlds")
+    return {Path(f.name).stem: Path(str(f)) for f in sorted(folder.iterdir(), key=lambda f: f.name) if f.name.endswith(".yaml")}
+
+
+def world_path(spec: str | Path) -> Path:
+    """The file a world argument names: a path to a file if one exists there; otherwise a shipped
+    world's name ("paper", "paper.yaml"). Neither: WorldError, naming the shipped worlds."""
+    path = Path(spec)
+    if path.exists() or len(path.parts) > 1:
+        return path
+    shipped = shipped_worlds()
+    name = path.stem if path.suffix in (".yaml", ".yml") else path.name
+    if name in shipped:
+        return shipped[name]
+    guess = difflib.get_close_matches(name, shipped, n=1)
+    hint = f"did you mean '{guess[0]}'? " if guess else ""
+    raise WorldError(
+        [Problem(str(spec), 1, 1, "", f"no such file, and no shipped world of that name ({hint}shipped: {', '.join(shipped)})")]
+    )
+
+
 def load_world(path: str | Path) -> World:
-    """Read and validate a world file."""
+    """Read and validate a world file, given as a path or as a shipped world's name (`shipped_worlds`)."""
+    path = world_path(path)
     return load_world_text(read_text(path, WorldError), str(path))
 
 

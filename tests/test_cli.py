@@ -98,7 +98,8 @@ def test_bench_json_reports_every_rate():
     proc = run("bench", "--repeats", "1", "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
-    for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "seeds8_robot_steps_per_s", "trial_s", "paper_recipe_projected_s"):
+    for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "seeds8_robot_steps_per_s", "trial_s", "paper_recipe_projected_s",
+                "rgb_array_frames_per_s", "rgb_array_full_redraw_frames_per_s"):
         assert out[key] > 0, key
     assert out["ratios"]["env_cost_over_bare_pymunk"] > 1, "an environment step costs more than its bare pymunk steps"
     assert out["learner_step_us"]["1"] > 0 and out["learner_step_us"]["8"] > 0 and out["robot_floor_us"] > 0

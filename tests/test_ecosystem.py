@@ -189,3 +189,19 @@ def test_readme_mo_gymnasium_snippet_runs_as_printed(monkeypatch):
     namespace["env"].reset(seed=0)
     _, reward, _, _, info = namespace["env"].step(np.zeros(2, dtype=np.float32))
     assert reward == pytest.approx(float(info["vector_reward"].sum()))
+
+
+@pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
+def test_readme_render_snippet_runs_as_printed_from_any_folder(monkeypatch, tmp_path, capsys):
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    exec(compile(_readme_snippet("env.unwrapped.driving"), "README.md", "exec"), namespace)
+    frame = namespace["frame"]
+    assert frame.dtype == np.uint8 and frame.shape[2] == 3
+    assert "10 frames/s" in capsys.readouterr().out
+
+
+def test_readme_vector_snippet_runs_as_printed(monkeypatch, tmp_path, capsys):
+    monkeypatch.chdir(tmp_path)
+    exec(compile(_readme_snippet("gymnasium.make_vec"), "README.md", "exec"), {})
+    assert capsys.readouterr().out.split("\n")[:2] == ["(4, 3)", "(4,)"]

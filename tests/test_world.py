@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from pmrobot.world import WorldError, load_world, load_world_text
 
-from .conftest import WORLDS
+from .conftest import ROOT, WORLDS
 
 GOOD = textwrap.dedent(
     """\
@@ -316,3 +316,34 @@ def test_perturbed_good_world_never_crashes_the_loader(data):
         load_world_text("\n".join(lines))
     except WorldError as exc:
         assert exc.problems
+
+
+def test_shipped_worlds_by_name_from_any_folder(tmp_path, monkeypatch, capsys):
+    import gymnasium
+
+    from pmrobot.cli import main
+    from pmrobot.world import shipped_worlds
+
+    monkeypatch.chdir(tmp_path)
+    names = list(shipped_worlds())
+    assert {"paper", "concave", "gap", "narrow", "large", "trap", "many", "crossing", "overlap"} <= set(names)
+    env = gymnasium.make("pmrobot/World-v0")  # the default world, found from an empty folder
+    assert env.unwrapped.world.name == "paper"
+    assert load_world("paper") == load_world("paper.yaml") == load_world(shipped_worlds()["paper"])
+    assert main(["worlds"]) == 0
+    listed = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in listed] == names
+    assert main(["check-world", "papr"]) == 1
+    err = capsys.readouterr().err
+    assert "did you mean 'paper'?" in err and "Traceback" not in err
+    (tmp_path / "paper.yaml").write_text((ROOT / "worlds" / "concave.yaml").read_text())
+    assert load_world("paper.yaml").name == "concave"  # a file of that name here comes first
+    assert load_world("paper").name == "paper"
+
+
+def test_pmrobot_train_takes_a_shipped_worlds_name(tmp_path, monkeypatch):
+    from pmrobot.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["train", "paper", "--trials", "1", "--out", "run", "--quiet"]) == 0
+    assert (tmp_path / "run" / "world.yaml").read_text() == (ROOT / "worlds" / "paper.yaml").read_text()

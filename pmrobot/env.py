@@ -145,11 +145,17 @@ class WorldEnv(gym.Env):
     limit of simulated time has passed first: `time_limit_s`, or by default (0) the larger of
     {min_limit:g} s and {factor:g} x the geodesic time at cruising speed (`self.time_limit_s`).
 
+    ## Rendering
+    `render_mode="rgb_array"`: `render()` returns the frame, (height, width, 3) uint8 (the world
+    drawn once and cached; the robot, its trail, the terrain under its wheels, `driving` if set, the
+    time and the energy so far). `"human"`: the frames in a matplotlib window at `render_fps` = 1/dt;
+    without a display it warns once and draws nothing (`pmrobot.render`).
+
     ## Info
     `energy` (this step's commanded torque-seconds), `u_c`, `u` (torques), `wheel_scales` and
     `terrain` (region name or None under the right and left wheel), `target_distance`,
     `obstacle_clearance`, `danger_distance` [m], `collisions` (contacts begun this episode),
-    `time_s`.
+    `time_s`. A reset's info has all but `energy`, `u_c` and `u`.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": round(1 / EnvConfig.dt)}

@@ -47,7 +47,9 @@ class Learner:
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
         # Which components learn in behaviour p's trials: all of them, or only p (the ablation).
         self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
-        # Sum of |TD error| and count of updates per seed and component, since `take_td_error` (live logs).
+        # Sum of |TD error| and count of updates per seed and component, since `take_td_error`; kept
+        # only when `track_td` is set (live logs), so that a plain run does not pay for it.
+        self.track_td = False
         self._td_sum = np.zeros((len(self.seeds), objectives))
         self._td_count = np.zeros((len(self.seeds), objectives))
 
@@ -103,8 +105,9 @@ class Learner:
             bootstrapped = rewards + self._gammas * q_next.max(axis=2)
             targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
             td = targets - q[:, :, 0]
-            self._td_sum += np.abs(td) * mask
-            self._td_count += mask
+            if self.track_td:
+                self._td_sum += np.abs(td) * mask
+                self._td_count += mask
             step = (self._lr * td * mask).astype(np.float32)
             self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
         return q_next

@@ -272,6 +272,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
         for run in runs:
             run.log = TensorBoardLog(Path(tensorboard) / run.run_dir.resolve().name)
             claims.callback(run.log.close)
+        learner.track_td = True
     total = sum(run.cfg.trials - run.start for run in runs)
     began, finished = time.perf_counter(), 0
 

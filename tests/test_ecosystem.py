@@ -107,7 +107,7 @@ def test_discrete_torques_is_the_q_nets_grid():
 @pytest.mark.filterwarnings("ignore:.*different from the unwrapped version")
 def test_scalar_reward_is_the_weighted_sum_and_passes_check_env():
     env = ScalarReward(DiscreteTorques(WorldEnv(PAPER)), weights=[0.5, 1.0, 2.0])
-    check_env(env, skip_render_check=True)
+    check_env(env)
     env.reset()
     _, reward, _, _, info = env.step(12)
     assert isinstance(reward, float)
@@ -129,7 +129,7 @@ def test_mo_gymnasium_checks_and_wrappers():
     env = mo_gym.make("pmrobot/World-v0", world=PAPER)  # through the passive environment checker
     env.reset(seed=0)
     env.step(env.action_space.sample())
-    check_env(env.unwrapped, skip_render_check=True)
+    check_env(env.unwrapped)
     assert env.unwrapped.reward_dim == 3 and env.unwrapped.reward_space.shape == (3,)
     env.action_space.seed(0)
     for _ in range(50):

@@ -16,7 +16,7 @@ from pmrobot.sensors import OBSERVATION_NAMES
 def test_check_env_passes():
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*reward returned by `step\\(\\)` must be a float.*")
-        check_env(WorldEnv("worlds/paper.yaml"), skip_render_check=True)
+        check_env(WorldEnv("worlds/paper.yaml"))
 
 
 @pytest.mark.filterwarnings("ignore:.*reward returned by")

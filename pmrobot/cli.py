@@ -296,11 +296,12 @@ def _cmd_envelope(args) -> int:
         pairs = [(seed, args.steps) for seed in (args.seeds or (cfg.seed,))]
     seeds, steps = [seed for seed, _ in pairs], [n for _, n in pairs]
 
-    def progress(seed: int, seconds: float) -> None:
-        print(f"envelope seed {seed}: trained in {seconds:.0f} s", file=sys.stderr, flush=True)
+    def progress(result: dict) -> None:  # written after every seed: a stopped run keeps the finished ones
+        atomic_write_text(args.output, json.dumps(result, indent=2) + "\n")
+        last = result["runs"][-1]
+        print(f"envelope seed {last['seed']}: {last['steps']} steps in {last['wall_time_s']:.0f} s -> {args.output}", file=sys.stderr, flush=True)
 
-    result = envelope_peer(world, cfg, seeds, steps, args.weights_grid, progress)
-    atomic_write_text(args.output, json.dumps(result, indent=2) + "\n")
+    envelope_peer(world, cfg, seeds, steps, args.weights_grid, progress)
     print(f"{args.output}: {len(seeds)} seed(s), {sum(steps)} environment steps; next: pmrobot pareto RUN_DIR... --peer {args.output}")
     return 0
 

@@ -135,21 +135,22 @@ def greedy_points(agent, env, divisions: int) -> list[dict]:
 
 def envelope_peer(world, cfg: TrainConfig, seeds: list[int], steps: list[int], divisions: int = 4, progress=None) -> dict:
     """Train one Envelope agent per seed (`steps[i]` environment steps for seeds[i]) and collect its
-    points: the JSON that `pmrobot pareto --peer` reads."""
-    runs = []
-    for seed, n in zip(seeds, steps):
-        agent, env, seconds = train_envelope(world, cfg, seed, n)
-        runs.append({"seed": seed, "steps": n, "wall_time_s": round(seconds, 1), "points": greedy_points(agent, env, divisions)})
-        if progress is not None:
-            progress(seed, seconds)
-    return {
+    points: the JSON that `pmrobot pareto --peer` reads. `progress(result)` is called after each
+    seed with the result so far (the CLI writes it, so that a stopped run keeps its finished seeds)."""
+    result = {
         "method": METHOD,
         "world": world.name,
         "recipe": cfg.recipe,
         "weights_grid": divisions,
         "settings": "see pmrobot/envelope.py: Adam 3e-4, layers [128, 128], batch 64, PER, epsilon 1->0.05 and homotopy 0->1 over half the steps, gamma 0.98",
-        "runs": runs,
+        "runs": [],
     }
+    for seed, n in zip(seeds, steps):
+        agent, env, seconds = train_envelope(world, cfg, seed, n)
+        result["runs"].append({"seed": seed, "steps": n, "wall_time_s": round(seconds, 1), "points": greedy_points(agent, env, divisions)})
+        if progress is not None:
+            progress(result)
+    return result
 
 
 def steps_of(run_dirs: list[str | Path]) -> list[tuple[int, int]]:

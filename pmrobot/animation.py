@@ -59,10 +59,18 @@ def check_output(path: str | Path) -> str:
     return suffix
 
 
-def rollouts(run_dir: str | Path, behaviours: list[str]) -> tuple[object, list[Episode]]:
-    """The world and one recorded greedy rollout of each behaviour ('potential_field': the controller alone)."""
-    _, env, learner = load_learner(Path(run_dir))
+def rollouts(run_dir: str | Path, behaviours: list[str], selector=None) -> tuple[object, list[Episode]]:
+    """The world and one recorded greedy rollout of each behaviour ('potential_field': the controller
+    alone), then of `selector` if given (a rules file or weights: `pmrobot.selection.selector_from`)."""
+    cfg, env, learner = load_learner(Path(run_dir))
     episodes = []
+    if selector is not None:
+        from .policy import Policy
+        from .rollouts import run_policy
+        from .selection import selector_from
+
+        chosen = selector_from(selector)
+        episodes.append(run_policy(env, Policy(learner, chosen, cfg, env.world), record=True))
     for name in behaviours:
         if name == "potential_field":
             episodes.append(run_episode(env, None, None, "controller", record=True))
@@ -91,7 +99,7 @@ class Animator:
         self._robots, self._torques = [], []
         for i, ep in enumerate(episodes):
             ax = fig.add_subplot(grid[0, i])
-            title = f"{BEHAVIOUR_TITLES[ep.behaviour]}: {'reached' if ep.reached else 'NOT reached'} in {ep.time_s:.1f} s"
+            title = f"{BEHAVIOUR_TITLES.get(ep.behaviour, ep.behaviour)}: {'reached' if ep.reached else 'NOT reached'} in {ep.time_s:.1f} s"
             world_axes(ax, world, title)
             self._robots.append(RobotOverlay(ax, world))
             tax = fig.add_subplot(grid[1, i])
@@ -101,7 +109,7 @@ class Animator:
             tax.set_xlabel("time [s]", fontsize=8)
             if i == 0:
                 tax.set_ylabel("torque [N m]", fontsize=8)
-            colour = BEHAVIOUR_COLOURS[ep.behaviour]
+            colour = BEHAVIOUR_COLOURS.get(ep.behaviour, "black")
             right = Line2D([], [], color=colour, linewidth=1.2, animated=True, label="right")
             left = Line2D([], [], color=colour, linewidth=1.2, linestyle="--", animated=True, label="left")
             tax.add_line(right)
@@ -119,10 +127,11 @@ class Animator:
         for ep, robot, (tax, right, left) in zip(self.episodes, self._robots, self._torques):
             tr = ep.trajectory
             j = min(k, len(tr["t"]) - 1)
+            driving = ep.behaviour if "driving" not in tr else str(tr["driving"][min(j, len(tr["driving"]) - 1)])
             robot.draw(
                 RobotState(
                     (float(tr["x"][j]), float(tr["y"][j])), float(tr["heading"][j]), (tr["x"][: j + 1], tr["y"][: j + 1]),
-                    (tr["terrain_r"][j], tr["terrain_l"][j]), ep.behaviour, float(tr["t"][j]), float(tr["energy"][j]),
+                    (tr["terrain_r"][j], tr["terrain_l"][j]), driving, float(tr["t"][j]), float(tr["energy"][j]),
                 )
             )
             right.set_data(tr["t"][1 : j + 1], tr["u_r"][:j])
@@ -162,13 +171,17 @@ def write_mp4(frames, path: Path, fps: float, shape: tuple[int, int]) -> None:
     atomic_write(path, write)
 
 
-def animate(run_dir: str | Path, out: str | Path, behaviours: list[str] | None = None, fps: float | None = None, progress=None) -> dict:
-    """Write the animation; returns {"frames", "fps", "path", "behaviours"}. `progress(done, total)` is
+def animate(
+    run_dir: str | Path, out: str | Path, behaviours: list[str] | None = None, fps: float | None = None, progress=None, selector=None
+) -> dict:
+    """Write the animation; returns {"frames", "fps", "path", "behaviours"}. Default: the three
+    behaviours; with a `selector` and no `behaviours`, its episode alone. `progress(done, total)` is
     called after each frame."""
     out = Path(out)
     suffix = check_output(out)
-    behaviours = behaviours or list(OBJECTIVES)
-    world, episodes = rollouts(run_dir, behaviours)
+    behaviours = behaviours or ([] if selector is not None else list(OBJECTIVES))
+    world, episodes = rollouts(run_dir, behaviours, selector)
+    behaviours = [ep.behaviour for ep in episodes]
     animator = Animator(world, episodes)
     dt = float(episodes[0].trajectory["t"][1] - episodes[0].trajectory["t"][0]) if len(episodes[0].trajectory["t"]) > 1 else 0.1
     fps = fps or 1.0 / dt

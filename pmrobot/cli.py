@@ -235,7 +235,7 @@ def _cmd_animate(args) -> int:
     check_writable(out, args.force)
     try:
         check_output(out)  # before the rollouts: a missing ffmpeg is said at once
-        result = animate(args.run_dir, out, args.behaviour, args.fps, None if args.quiet else _frame_progress())
+        result = animate(args.run_dir, out, args.behaviour, args.fps, None if args.quiet else _frame_progress(), args.selector)
     except AnimationError as exc:
         raise UsageError(f"pmrobot animate: {exc}") from None
     print(f"{result['path']}: {result['frames']} frames at {result['fps']:g} frames/s ({', '.join(result['behaviours'])})")
@@ -483,6 +483,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--behaviour", action="append", choices=("energy", "hasty", "safe", "potential_field"),
         help="a behaviour to show (repeat for several; default: energy, hasty and safe)",
+    )
+    p.add_argument(
+        "--selector", metavar="RULES.yaml",
+        help="drive by a rules file (or a behaviour's name) instead, coloured by the behaviour in charge (with --behaviour: beside them)",
     )
     p.add_argument("-o", "--output", metavar="OUT.gif|OUT.mp4", help="file to write (default: RUN_DIR/animation.gif)")
     p.add_argument("--fps", type=_positive_float, help="playback frames per second (default: 1/dt, simulated time)")

@@ -155,3 +155,12 @@ def test_animate_writes_an_mp4_where_ffmpeg_exists(tiny_run, tmp_path):
     reader = imageio_ffmpeg.read_frames(str(out))
     next(reader)
     assert sum(1 for _ in reader) > 10
+
+
+def test_animate_a_rule_selector(tiny_run, tmp_path, capsys):
+    rules = tmp_path / "near.yaml"
+    rules.write_text("min_dwell_s: 0\nrules:\n  - {when: 'target_distance < 6', use: safe}\n  - {use: hasty}\n")
+    out = tmp_path / "rule.gif"
+    assert main(["animate", str(tiny_run), "--selector", str(rules), "-o", str(out), "--quiet"]) == 0
+    assert "(near)" in capsys.readouterr().out
+    assert out.stat().st_size > 0

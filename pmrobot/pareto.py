@@ -225,11 +225,11 @@ def format_pareto(result: dict) -> str:
     lines = [
         "reference point: " + ", ".join(f"{k} {v:.4g}" for k, v in ref.items()) + f"  ({result['reference_rule']})",
         "",
-        f"{'method':<22}{'seeds':>6}{'hypervolume (mean ± 95% CI)':>30}   front size per seed",
+        f"{'method':<27}{'seeds':>6}{'hypervolume (mean ± 95% CI)':>30}   front size per seed",
     ]
     for method, s in result["methods"].items():
         fronts = " ".join(str(row["front"]) for row in s["per_seed"])
-        lines.append(f"{method:<22}{len(s['seeds']):>6}{s['hypervolume_mean']:>20.4f} ± {s['hypervolume_ci95']:<7.4f}   {fronts}")
+        lines.append(f"{method:<27}{len(s['seeds']):>6}{s['hypervolume_mean']:>20.4f} ± {s['hypervolume_ci95']:<7.4f}   {fronts}")
     lines += ["", "Q_k at the start against the discounted return of objective k collected (mean |error|, relative):"]
     for k, groups in result["q_prediction_gap"].items():
         parts = [f"{g} {v['mean_abs_error']:.3f} ({100 * v['relative']:.0f} %, {v['points']} points)" for g, v in groups.items()]

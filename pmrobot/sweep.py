@@ -351,11 +351,16 @@ def main_sweep(args) -> int:
         for cell in sweep.cells:
             print(f"{cell.name}: {cell_state(cell, out)}")
         return 0
+    # Ctrl-C stops the sweep (the cells checkpoint), also when the command was started with SIGINT
+    # ignored, as a shell does for a background job: `pmrobot train` handles it the same way.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         status = run_sweep(sweep, out, args.backend, args.address, args.workers, log=lambda m: print(m, file=sys.stderr, flush=True))
     except KeyboardInterrupt:
         print("\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGINT, previous)
     failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped", "elsewhere")]
     counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "elsewhere", "failed", "interrupted")}
     print(

@@ -130,15 +130,19 @@ def _progress_printer():
         del history[:-20]
         if not tty and count % 50 and count != total:
             return
-        width = 20
-        filled = int(width * count / total)
         eta = (total - count) / rate if rate > 0 else 0.0
         running = " ".join(f"{name[0].upper()}{'*' if 'random' in name else ''} {sum(v) / len(v):+.0f}" for name, v in sorted(returns.items()))
         name = episode.behaviour + ("*" if episode.random else "")
-        line = f"[{'#' * filled}{'.' * (width - filled)}] {count}/{total} {name:<7} | return {running} | {rate:.0f}/s, {eta:.0f} s left"
-        print(("\r" + line) if tty else line, end="" if tty and count < total else "\n", file=sys.stderr, flush=True)
+        _print_bar(count, total, f"{count}/{total} {name:<7} | return {running} | {rate:.0f}/s, {eta:.0f} s left", tty)
 
     return show
+
+
+def _print_bar(done: int, total: int, text: str, tty: bool) -> None:
+    """One progress line on stderr: redrawn in place on a terminal, a new line otherwise."""
+    filled = int(20 * done / total)
+    line = f"[{'#' * filled}{'.' * (20 - filled)}] {text}"
+    print(("\r" + line) if tty else line, end="" if tty and done < total else "\n", file=sys.stderr, flush=True)
 
 
 def _parse_weights(text: str) -> tuple[float, float, float]:
@@ -246,12 +250,8 @@ def _frame_progress():
     tty = sys.stderr.isatty()
 
     def show(done: int, total: int) -> None:
-        if not tty and done != total:
-            return
-        width = 20
-        filled = int(width * done / total)
-        line = f"[{'#' * filled}{'.' * (width - filled)}] frame {done}/{total}"
-        print(("\r" + line) if tty else line, end="" if tty and done < total else "\n", file=sys.stderr, flush=True)
+        if tty or done == total:
+            _print_bar(done, total, f"frame {done}/{total}", tty)
 
     return show
 

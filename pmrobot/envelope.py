@@ -116,7 +116,7 @@ def greedy_points(agent, env, divisions: int) -> list[dict]:
     from .rollouts import run_actions
 
     base = env.unwrapped
-    grid = env.env.grid if hasattr(env, "env") and hasattr(env.env, "grid") else DiscreteTorques(base).grid
+    grid = env.env.grid  # make_env: TransformObservation over DiscreteTorques
     points = []
     for w in simplex_weights(divisions):
         weights = np.asarray(w, dtype=np.float32)

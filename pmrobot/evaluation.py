@@ -86,19 +86,16 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> di
 def format_evaluation(result: dict) -> str:
     head = f"{'behaviour':<16}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}"
     rows = [head]
-    for name in BEHAVIOURS:
-        m = result["behaviours"][name]
-        rows.append(
+    def row(name: str, m: dict) -> str:
+        return (
             f"{name:<16}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
             f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
         )
-    sel = result.get("selector")
-    if sel is not None:
-        m = sel
-        rows.append(
-            f"{'selector':<16}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
-            f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
-        )
+
+    rows += [row(name, result["behaviours"][name]) for name in BEHAVIOURS]
+    m = result.get("selector")
+    if m is not None:
+        rows.append(row("selector", m))
         charge = ", ".join(f"{name} {seconds:.1f} s" for name, seconds in m["in_charge_s"].items())
         rows.append(f"  {m['name']} ({m['kind']}): in charge {charge}; {m['switches']} switch{'es' if m['switches'] != 1 else ''}")
     rows.append("")

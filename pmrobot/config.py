@@ -23,11 +23,12 @@ from pathlib import Path
 import yaml
 
 from .controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
+from .fields import TERRAIN_AT
 from .env import EnvConfig
 from .rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from .yamlread import FileProblems, Invalid, NodeReader, read_text
 
-CHOICES = {("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
+CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .fields import CostFields
+from .fields import OBJECTIVE_FIELDS, CostFields
 from .sensors import Readout, wrap_angle
 from .world import World
 
@@ -50,6 +50,12 @@ class PotentialFieldConfig:
     """khatib: strength of the repulsion, relative to the unit attraction at 1 m clearance"""
     walls: bool = True
     """khatib: walls repel as obstacles do"""
+    behaviour_fields: bool = False
+    """navigation: each behaviour steers down its own objective's field (energy and hasty: `terrain`,
+    safe: `safe`, the terrain cost plus the danger exposure) while it drives (`WorldEnv.driving`);
+    `field` when no behaviour drives (the controller alone, weighted mixtures, a user's loop that sets
+    no `driving`). Cross-criticism then joins only behaviours that steer down the same field: a
+    Q-net's torque means the same thing only on top of the same controller"""
 
 
 def _repulsion(cfg: PotentialFieldConfig, position, clearance: float, away: tuple[float, float]) -> tuple[float, float]:
@@ -85,10 +91,18 @@ def navigation_direction(fields: CostFields, readout: Readout, name: str = "dist
     return -gx, -gy
 
 
-def potential_field(cfg: PotentialFieldConfig, world: World, readout: Readout, fields: CostFields | None = None) -> tuple[float, float]:
-    """The controller's torques (u_cr, u_cl); `navigation` needs the world's `fields`."""
+def steered_field(cfg: PotentialFieldConfig, behaviour: str | None = None) -> str | None:
+    """The field the navigation controller steers down while `behaviour` drives (None: khatib)."""
+    if cfg.kind != "navigation":
+        return None
+    return OBJECTIVE_FIELDS.get(behaviour, cfg.field) if cfg.behaviour_fields and behaviour else cfg.field
+
+
+def potential_field(cfg: PotentialFieldConfig, world: World, readout: Readout, fields: CostFields | None = None, behaviour: str | None = None) -> tuple[float, float]:
+    """The controller's torques (u_cr, u_cl) while `behaviour` drives (see `behaviour_fields`);
+    `navigation` needs the world's `fields`."""
     if cfg.kind == "navigation":
-        fx, fy = navigation_direction(fields, readout, cfg.field)
+        fx, fy = navigation_direction(fields, readout, steered_field(cfg, behaviour))
     else:
         fx, fy = goal_direction(cfg, world, readout)
     error = wrap_angle(math.atan2(fy, fx) - readout.heading)

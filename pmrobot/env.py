@@ -50,6 +50,9 @@ class EnvConfig:
     """node spacing of the cost-to-go fields (pmrobot.fields) [m]"""
     field_margin_m: float = 0.1
     """the fields inflate the footprint by this margin against obstacles and walls [m]"""
+    field_terrain_at: str = "centre"
+    """the terrain and safe fields price each node's ground at the robot's 'centre' or at its
+    'wheels' (half a track either side, worst heading: see pmrobot.fields.FieldSettings)"""
     qnet_torque_bound: float = 0.004
     """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
     controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
@@ -69,7 +72,7 @@ def needs_fields(cfg: EnvConfig) -> bool:
 def world_fields(cfg: EnvConfig, world: World) -> CostFields:
     """The cost-to-go fields of `world` for this configuration (cached)."""
     rewards = cfg.rewards
-    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m)
+    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at)
     return cost_fields(world, settings)
 
 
@@ -203,7 +206,8 @@ class WorldEnv(gym.Env):
         self._readout: Readout | None = None
         self.metadata = {**type(self).metadata, "render_fps": 1 / cfg.dt}  # frames play at simulated speed
         self.render_mode = render_mode
-        self.driving: str | None = None  # the behaviour in charge, if a caller says (shown by render)
+        self.driving: str | None = None  # the behaviour in charge, if a caller says (render shows it; with
+        # controller.behaviour_fields the controller steers down its objective's field)
         self._renderer = self._window = None
         self._track: dict | None = None  # what render shows: trail, energy so far, wheels' terrain
 
@@ -272,8 +276,8 @@ class WorldEnv(gym.Env):
         return self._observe(), info
 
     def controller_torques(self) -> tuple[float, float]:
-        """u_c at the current state."""
-        return potential_field(self.config.controller, self.world, self._readout, self.fields)
+        """u_c at the current state, for the behaviour `driving` (see PotentialFieldConfig.behaviour_fields)."""
+        return potential_field(self.config.controller, self.world, self._readout, self.fields, self.driving)
 
     def step(self, action):
         if self._readout is None:
@@ -297,7 +301,7 @@ class WorldEnv(gym.Env):
         outcome = StepOutcome(
             u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before,
             potential_before[0], self._potential[0], math.dist(position_before, self._readout.position),
-            potential_before[1], self._potential[1], potential_before[2], self._potential[2],
+            potential_before[1], self._potential[1], potential_before[2], self._potential[2], 0.5 / scales[0] + 0.5 / scales[1],
         )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps

@@ -9,7 +9,6 @@ from .files import atomic_write_text
 from .rewards import OBJECTIVES
 from .rollouts import METRIC_FIELDS, Episode, evaluate_greedy
 from .runfolder import read_csv
-from .statistics import BEHAVIOURS
 from .training import load_learner
 
 
@@ -28,6 +27,7 @@ def episode_metrics(ep: Episode) -> dict:
 def orderings(b: dict[str, dict]) -> dict[str, bool]:
     """The paper's claims (docs/results.md) on one evaluation's metrics."""
     e, h, s, pf = b["energy"], b["hasty"], b["safe"], b["potential_field"]
+    own = b.get("potential_field_safe", pf)  # the controller the safe behaviour drives on
     return {
         "all_reach": e["reached"] and h["reached"] and s["reached"],
         "energy_least_energy": e["energy"] < min(h["energy"], s["energy"]),
@@ -40,6 +40,9 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
         "safe_beats_controller": s["reached"]
         and s["danger_time_s"] <= pf["danger_time_s"]
         and s["min_danger_distance_m"] > pf["min_danger_distance_m"],
+        "safe_beats_its_controller": s["reached"]
+        and s["danger_time_s"] <= own["danger_time_s"]
+        and s["min_danger_distance_m"] > own["min_danger_distance_m"],
     }
 
 
@@ -84,15 +87,16 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> di
 
 
 def format_evaluation(result: dict) -> str:
-    head = f"{'behaviour':<16}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}"
+    width = max(16, *(len(name) + 1 for name in result["behaviours"]))
+    head = f"{'behaviour':<{width}}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}"
     rows = [head]
     def row(name: str, m: dict) -> str:
         return (
-            f"{name:<16}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
+            f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
             f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
         )
 
-    rows += [row(name, result["behaviours"][name]) for name in BEHAVIOURS]
+    rows += [row(name, m) for name, m in result["behaviours"].items()]
     m = result.get("selector")
     if m is not None:
         rows.append(row("selector", m))

@@ -6,7 +6,8 @@ nodes over the bounds, and cached (`cost_fields`):
 - `distance`: the geodesic distance to the target [m] around obstacles and walls; the navigation
   controller steers down its gradient.
 - `terrain`: each metre costs 1/torque_scale (1 on plain ground, 1.25 on slippery, 5 in danger;
-  each node takes the mean over four points of its cell, so a boundary through a node counts half):
+  each node takes the mean over four points of its cell, so a boundary through a node counts half;
+  or, with `terrain_at: wheels`, the price where the wheels are, see `FieldSettings.terrain_at`):
   torque-seconds, or time at a given torque, in metres of plain-ground driving. The energy and hasty
   objectives' cost-to-go; its value at the start over the cruising speed sets the time limit.
 - `safe`: the terrain cost plus the danger exposure, `safe_danger_cost * e^(-d / length)` per
@@ -35,6 +36,7 @@ from .world import World
 from .yamlread import FileProblems, Problem
 
 FIELD_NAMES = ("distance", "terrain", "safe")
+TERRAIN_AT = ("centre", "wheels")
 OBJECTIVE_FIELDS = {"energy": "terrain", "hasty": "terrain", "safe": "safe"}
 """the field each objective's shaping uses"""
 
@@ -61,6 +63,12 @@ class FieldSettings:
     """safe: exposure per metre at the danger boundary and inside"""
     danger_length_m: float = 1.0
     """safe: the exposure decays as e^(-d / danger_length_m) outside"""
+    terrain_at: str = "centre"
+    """where a node's terrain is read: 'centre' (the node's cell) or 'wheels': the wheels, half a
+    track from the centre on either side, for the worst heading, as 2 / (scale_right + scale_left)
+    (the speed of a differential drive follows the mean of its wheels' torque scales). Along a
+    boundary with one wheel over danger that is 1.67 per metre, not 1: routes keep their wheels off
+    costly ground unless crossing it pays"""
 
 
 class CostFields:
@@ -79,8 +87,7 @@ class CostFields:
         points = np.column_stack([gx.ravel(), gy.ravel()])
         shape = (self.ny, self.nx)
         clearance = _clearance(world, points, gx, gy).reshape(shape)
-        quarter = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]]) * (self.hx / 4, self.hy / 4)
-        slowness = np.mean([1.0 / _terrain_scale(world, points + offset) for offset in quarter], axis=0).reshape(shape)
+        slowness = self._slowness(world, points).reshape(shape)
         danger = _danger_distance(world, points).reshape(shape)
         target_phi = np.hypot(gx - world.target_position[0], gy - world.target_position[1]) - world.target_radius
         exposure = settings.danger_cost * np.exp(-danger / settings.danger_length_m)
@@ -97,6 +104,16 @@ class CostFields:
         self.values = {name: self._filled(self._solve(target_phi, cost, free)) for name, cost in costs.items()}
         self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
         self._last: dict[str, tuple] = {}
+
+    def _slowness(self, world: World, points: np.ndarray) -> np.ndarray:
+        """Each node's terrain price per metre (see FieldSettings.terrain_at)."""
+        if self.settings.terrain_at == "wheels":
+            track = world.robot.half_track
+            axes = [(math.cos(a) * track, math.sin(a) * track) for a in np.arange(4) * math.pi / 4]
+            pairs = [2.0 / (_terrain_scale(world, points + axis) + _terrain_scale(world, points - np.asarray(axis))) for axis in axes]
+            return np.max(pairs, axis=0)
+        quarter = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]]) * (self.hx / 4, self.hy / 4)
+        return np.mean([1.0 / _terrain_scale(world, points + offset) for offset in quarter], axis=0)
 
     def _solve(self, phi: np.ndarray, cost: np.ndarray, free: np.ndarray) -> np.ma.MaskedArray:
         import skfmm

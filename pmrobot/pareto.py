@@ -101,7 +101,7 @@ def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> 
         points.append(point)
 
     for ep in evaluate_greedy(env, learner, record=True):
-        add("controller" if ep.behaviour == "potential_field" else "behaviour", ep.behaviour, ep)
+        add("controller" if ep.behaviour.startswith("potential_field") else "behaviour", ep.behaviour, ep)
     for w in simplex_weights(divisions):
         if max(w) < 1.0:  # the vertices are the pure behaviours
             selector = Weights(w)

@@ -144,12 +144,13 @@ def plot_crosscheck(results, path: str | Path) -> None:
     save_figure(fig, path)
 
 
-BEHAVIOUR_COLOURS = {"energy": "tab:green", "hasty": "tab:red", "safe": "tab:blue", "potential_field": "tab:gray"}
+BEHAVIOUR_COLOURS = {"energy": "tab:green", "hasty": "tab:red", "safe": "tab:blue", "potential_field": "tab:gray", "potential_field_safe": "tab:cyan"}
 BEHAVIOUR_TITLES = {
     "energy": "(a) energy minimum",
     "hasty": "(b) hasty",
     "safe": "(c) safe",
     "potential_field": "potential field alone",
+    "potential_field_safe": "potential field alone, safe's field",
 }
 
 
@@ -162,7 +163,7 @@ def plot_trajectories(world: World, episodes, path: str | Path) -> None:
         if "driving" in tr:  # a selector's episode: each step coloured by the behaviour driving it
             _path_by_driver(ax, tr)
         else:
-            ax.plot(tr["x"], tr["y"], color=BEHAVIOUR_COLOURS[ep.behaviour], linewidth=2)
+            ax.plot(tr["x"], tr["y"], color=BEHAVIOUR_COLOURS.get(ep.behaviour, "tab:purple"), linewidth=2)
         ax.set_title(
             f"{BEHAVIOUR_TITLES.get(ep.behaviour, ep.behaviour)}\n{'reached' if ep.reached else 'NOT reached'} in {ep.time_s:.1f} s, "
             f"energy {ep.energy:.3f}, danger {ep.danger_time_s:.1f} s",
@@ -197,7 +198,7 @@ def plot_torques(episodes, path: str | Path) -> None:
         ax.plot(t, tr["u_cr"], color="tab:red", linestyle=":", linewidth=1, label="u_cr (controller)")
         ax.plot(t, tr["u_cl"], color="tab:blue", linestyle=":", linewidth=1, label="u_cl (controller)")
         ax.set_ylabel("torque")
-        ax.set_title(f"{BEHAVIOUR_TITLES[ep.behaviour]}: energy {ep.energy:.3f}", fontsize=9)
+        ax.set_title(f"{BEHAVIOUR_TITLES.get(ep.behaviour, ep.behaviour)}: energy {ep.energy:.3f}", fontsize=9)
     axes[0, 0].legend(fontsize=7, ncol=4, loc="upper right")
     axes[-1, 0].set_xlabel("time [s]")
     fig.tight_layout()

@@ -10,6 +10,10 @@
             break
     policy.driving                     # the behaviour in charge at the last step
 
+A policy sets `driving` on the environments it made (`make_env`): with the navigation controller's
+`behaviour_fields`, the controller steers down the field of the behaviour in charge. In a loop over
+an environment made otherwise, set `env.driving = policy.driving` after each call.
+
 The policy keeps the episode's energy so far (for rules on `energy_used`); it starts again when it is
 given the info of a reset (time 0), or on `reset()`.
 """
@@ -28,6 +32,7 @@ class Policy:
     def __init__(self, learner, selector: Selector, cfg, world):
         self.learner, self.selector, self.config, self.world = learner, selector, cfg, world
         self.energy_used = 0.0
+        self._envs: list[WorldEnv] = []
 
     @property
     def driving(self) -> str:
@@ -43,11 +48,16 @@ class Policy:
         else:
             self.energy_used += info.get("energy", 0.0)
         q = self.learner.q_grid(self.learner.state_inputs(np.asarray(obs)[None]))[0]
-        return self.learner.grid[self.selector.choose(q, situation(obs, info, self.energy_used))]
+        u_q = self.learner.grid[self.selector.choose(q, situation(obs, info, self.energy_used))]
+        for env in self._envs:
+            env.driving = self.driving
+        return u_q
 
     def make_env(self, **kwargs) -> WorldEnv:
         """A WorldEnv of the run's world and environment settings (kwargs: render_mode, overrides)."""
-        return WorldEnv(self.world, self.config.env, **kwargs)
+        env = WorldEnv(self.world, self.config.env, **kwargs)
+        self._envs = [env]  # the last one made is the one driven
+        return env
 
 
 def load_policy(run_dir: str | Path, selector="hasty") -> Policy:

@@ -11,7 +11,7 @@ import numpy as np
 
 from .files import atomic_write_text
 from .rewards import OBJECTIVES
-from .statistics import ci95, compare_runs, format_comparison, mean_curves, median_trials
+from .statistics import ci95, compare_runs, format_comparison, held_count, mean_curves, median_trials
 
 
 class ReportError(Exception):
@@ -50,17 +50,15 @@ def margins(behaviours: dict[str, dict]) -> dict[str, float]:
 def claims_table(families: dict[str, list[dict]]) -> list[str]:
     """One row per arm (world, config and overrides): each claim held in k of n seeds, and the margins
     (mean ± 95 % CI across seeds, see `margins`)."""
-    claims = None
-    rows = []
     arms: dict[str, list[dict]] = {}
     for cells in families.values():
         for cell in cells:
             arms.setdefault(cell["arm"], []).append(cell)
-    for arm, cells in arms.items():
-        results = [json.loads((c["run"] / "evaluation.json").read_text()) for c in cells]
-        claims = claims or list(results[0]["orderings"])
-        cells_out = [arm, str(len(results))]
-        cells_out += [f"{sum(r['orderings'][c] for r in results)}/{len(results)}" for c in claims]
+    loaded = {arm: [json.loads((c["run"] / "evaluation.json").read_text()) for c in cells] for arm, cells in arms.items()}
+    claims = list(dict.fromkeys(c for results in loaded.values() for r in results for c in r["orderings"]))
+    rows = []
+    for arm, results in loaded.items():
+        cells_out = [arm, str(len(results)), *(held_count(results, c) for c in claims)]
         for values in zip(*(margins(r["behaviours"]).values() for r in results)):
             a = np.asarray(values, dtype=float)
             cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")

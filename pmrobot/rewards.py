@@ -56,6 +56,9 @@ class StepOutcome(NamedTuple):
     exposure_ahead: float = 0.0
     """danger exposure along the straight line to the target (sensors.exposure_ahead) [m], before and
     after the step; the safe look-ahead of `progress: straight | terrain` (0 otherwise)"""
+    slowness: float = 1.0
+    """1/torque_scale of the ground under the wheels during the step (mean of the two wheels): the
+    terrain field's price per metre there"""
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,12 @@ class RewardConfig:
     """aligned, `progress: straight | terrain`: safe's potential also counts the danger exposure along the
     straight line to the target, so that the danger ahead is seen before it is near (the `field`
     potential holds the exposure of the whole route already)"""
+    safe_length_cost: bool = False
+    """aligned: safe also pays the terrain price of its path (1/torque_scale per metre), so that its
+    reward is minus the safe field's own cost per step: zero along the safe field's descent at any
+    speed, negative off it, and its return minus the safe field's cost of the path taken (exposure
+    plus priced length). False: safe pays the exposure only, and with gamma < 1 the field's priced
+    length in its progress pays it to hurry"""
     progress: str = "field"
     """aligned: the potentials whose decrease counts as progress (each telescopes to a constant over a
     trial: potential-based shaping). 'field' (default): the cost-to-go fields of `pmrobot.fields`,
@@ -170,7 +179,8 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
 
     - energy: progress - energy spent as metres of plain-ground driving (return: (P0 - E/energy_per_metre)/step)
     - hasty:  progress - 1                  (return: P0/step - steps taken)
-    - safe:   safe progress - danger exposure (return: S0/step - the path integral of safe_danger_cost e^(-d/length)/step)
+    - safe:   safe progress - danger exposure (return: S0/step - the path integral of safe_danger_cost e^(-d/length)/step);
+              with safe_length_cost also - the terrain-priced length (return: S0/step - the safe field's cost of the path)
     with P0, S0 the start's potentials (see RewardConfig.progress); progress is a potential's decrease
     each + arrival_bonus on arrival and - collision_penalty per contact begun.
     """
@@ -178,6 +188,8 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     progress = (o.potential_before - o.potential) / step
     spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * o.travelled / step
+    if cfg.safe_length_cost:
+        exposure += o.slowness * o.travelled / step
     safe_progress = (o.safe_potential_before - o.safe_potential) / step
     if cfg.safe_lookahead:
         safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step

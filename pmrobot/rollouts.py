@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .config import TrainConfig
+from .controller import steered_field
 from .env import FIELD_BEARINGS, WorldEnv
 from .learner import Learner
 from .rewards import OBJECTIVES
@@ -57,7 +58,8 @@ class Episode:
 class EpisodeSpec:
     """What to run: behaviour index (None: the potential field alone) and mode — 'learn': Steps 1-8
     with exploration (`random`: uniform random torques instead); 'greedy': the behaviour's argmax,
-    no noise, no learning; 'controller': the potential field alone (u_q = 0)."""
+    no noise, no learning; 'controller': the potential field alone (u_q = 0), as it steers while
+    `behaviour` drives if one is given (`controller.behaviour_fields`)."""
 
     behaviour: int | None
     mode: str
@@ -65,12 +67,22 @@ class EpisodeSpec:
     record: bool = False
 
 
+def episode_label(spec: EpisodeSpec) -> str:
+    """'energy', 'hasty', 'safe'; 'potential_field' (the controller alone), or 'potential_field_safe'
+    (the controller alone as it steers for the safe behaviour)."""
+    if spec.behaviour is None:
+        return "potential_field"
+    name = OBJECTIVES[spec.behaviour]
+    return f"potential_field_{name}" if spec.mode == "controller" else name
+
+
 class _Rollout:
     """One seed's running episode: its spec, the Episode being filled, and the last observation."""
 
     def __init__(self, env: WorldEnv, spec: EpisodeSpec):
         self.env, self.spec = env, spec
-        self.episode = Episode(OBJECTIVES[spec.behaviour] if spec.behaviour is not None else "potential_field", spec.random)
+        self.episode = Episode(episode_label(spec), spec.random)
+        env.driving = OBJECTIVES[spec.behaviour] if spec.behaviour is not None else None
         self.obs, info = env.reset()
         self.info = info
         self._exposure_length = env.config.rewards.safe_danger_length_m
@@ -206,13 +218,23 @@ def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None 
     offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
     if cfg.env.field_inputs:
         offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
-    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,))
+    learner = Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,))
+    steered = [steered_field(cfg.env.controller, name) for name in OBJECTIVES]
+    same = np.array([[a == b for b in steered] for a in steered], dtype=np.float32)
+    learner.masks = learner.masks * same  # cross-criticism only over one controller (behaviour_fields)
+    return learner
 
 
 def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> list[Episode]:
-    """Greedy rollouts of every behaviour, then of the potential field alone."""
+    """Greedy rollouts of every behaviour, then of the potential field alone; with
+    `controller.behaviour_fields`, also of the controller alone as it steers for each behaviour whose
+    field is not the default one ('potential_field_safe': what the safe behaviour owes its controller)."""
     episodes = [run_episode(env, learner, b, "greedy", record=record) for b in range(len(OBJECTIVES))]
     episodes.append(run_episode(env, None, None, "controller", record=record))
+    controller = env.config.controller
+    for b, name in enumerate(OBJECTIVES):
+        if steered_field(controller, name) != steered_field(controller, None):
+            episodes.append(run_episode(env, None, b, "controller", record=record))
     return episodes
 
 
@@ -227,7 +249,7 @@ def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=Non
     while True:
         u_q = act(rollout.obs, rollout.info)
         if driver is not None:
-            name = driver()
+            name = env.driving = driver()
             in_charge[name] = in_charge.get(name, 0.0) + env.config.dt
             switches += previous is not None and name != previous
             previous = name

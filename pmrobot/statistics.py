@@ -13,9 +13,6 @@ import numpy as np
 from .rewards import OBJECTIVES
 from .runfolder import read_csv
 
-BEHAVIOURS = (*OBJECTIVES, "potential_field")
-
-
 THRESHOLD_FRACTION = 0.8
 """trials to threshold: the first evaluation at which a behaviour's greedy return on its own objective
 has come this fraction of the way from the potential field's return to the final level (the mean over
@@ -93,22 +90,29 @@ def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
     return groups
 
 
+def held_count(results: list[dict], claim: str) -> str:
+    """'k/n': the evaluations where `claim` holds, of those that check it (older evaluation.json files
+    lack the newer claims); 'n/a' if none does."""
+    checked = [r["orderings"][claim] for r in results if claim in r["orderings"]]
+    return f"{sum(checked)}/{len(checked)}" if checked else "n/a"
+
+
 def format_comparison(groups: dict[str, list[dict]]) -> str:
     lines = []
     for key, results in groups.items():
         n = len(results)
         lines += [f"### {key}: {n} run{'s' if n != 1 else ''} (seeds {', '.join(str(r['seed']) for r in results)})", ""]
         lines += ["| behaviour | reached | time [s] | energy | danger time [s] | min danger distance [m] | collisions |", "|---|---|---|---|---|---|---|"]
-        for b in BEHAVIOURS:
-            ms = [r["behaviours"][b] for r in results]
+        for b in dict.fromkeys(b for r in results for b in r["behaviours"]):  # and potential_field_safe where evaluated
+            ms = [r["behaviours"][b] for r in results if b in r["behaviours"]]
             lines.append(
-                f"| {b} | {sum(m['reached'] for m in ms)}/{n} | {_mean_std([m['time_s'] for m in ms])} | {_mean_std([m['energy'] for m in ms])} | "
+                f"| {b} | {sum(m['reached'] for m in ms)}/{len(ms)} | {_mean_std([m['time_s'] for m in ms])} | {_mean_std([m['energy'] for m in ms])} | "
                 f"{_mean_std([m['danger_time_s'] for m in ms])} | {_mean_std([m['min_danger_distance_m'] for m in ms])} | "
                 f"{_mean_std([m['collisions'] for m in ms])} |"
             )
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]
-        for claim in results[0]["orderings"]:
-            lines.append(f"| {claim.replace('_', ' ')} | {sum(r['orderings'][claim] for r in results)}/{n} |")
+        for claim in dict.fromkeys(c for r in results for c in r["orderings"]):
+            lines.append(f"| {claim.replace('_', ' ')} | {held_count(results, claim)} |")
         lines += [
             "",
             "| objective | threshold (return) | trials until the greedy behaviour's own return first reaches it, per seed |",

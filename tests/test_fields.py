@@ -41,6 +41,22 @@ def test_terrain_strip_is_priced_at_one_over_its_torque_scale():
     assert fields.value("terrain", (7, 1)) == pytest.approx(1.7, abs=0.02), "past the strip, plain ground"
 
 
+def test_terrain_priced_at_the_wheels_by_hand():
+    """terrain_at: wheels prices a node by its wheels, half a track (0.165 m) either side, for the
+    worst heading: 2 / (s_right + s_left). Inside a strip both wheels can be in (1/s); within half a
+    track outside it one wheel can be (2 / (1 + s)); farther out, plain ground."""
+    strip = "{name: slush, kind: slippery, torque_scale: 0.5, polygon: [[4, 0], [6, 0], [6, 2], [4, 2]]}"
+    world = corridor(strip)
+    wheels = cost_fields(world, FieldSettings(terrain_at="wheels"))
+    points = np.array([[2.0, 1.0], [3.9, 1.0], [4.1, 1.0], [5.0, 1.0]])
+    np.testing.assert_allclose(wheels._slowness(world, points), [1.0, 2 / 1.5, 2.0, 2.0])
+    # crossing it: the strip at 1/0.5 per metre, and a band of half a track on either side at 2/1.5
+    band = 2 * 0.165 * (2 / 1.5 - 1)
+    # (to within the 5 cm grid: each band's edge falls between two nodes)
+    assert wheels.value("terrain", (1, 1)) == pytest.approx(7.7 + 2 * (1 / 0.5 - 1) + band, abs=0.06)
+    assert wheels.value("terrain", (1, 1)) - cost_fields(world).value("terrain", (1, 1)) == pytest.approx(band, abs=0.06)
+
+
 def test_safe_adds_the_danger_exposure_by_hand():
     pit = "{name: pit, kind: danger, polygon: [[4, 0], [5, 0], [5, 2], [4, 2]]}"
     fields = cost_fields(corridor(pit), FieldSettings(danger_cost=5.0, danger_length_m=1.0))
@@ -150,3 +166,77 @@ def test_automatic_time_limit_scales_with_the_world(paper_path):
     cruise = 94.15 * cfg.controller.forward_torque
     assert limit > 90.0 and limit == pytest.approx(3.5 * world_fields(cfg, large).value("terrain", large.start_position) / cruise, rel=0.01)
     assert time_limit(EnvConfig(time_limit_s=25.0), large, None) == 25.0
+
+
+def test_behaviour_fields_steer_each_behaviour_down_its_objectives_field(paper_path):
+    """With behaviour_fields the controller alone, while the safe behaviour drives, follows the safe
+    field round the mud; energy and hasty (and no behaviour) steer down `field` as before."""
+    from pmrobot.world import load_world
+
+    world = load_world(paper_path)
+
+    def drive(behaviour_fields: bool, driving):
+        env = WorldEnv(world, EnvConfig(controller=PotentialFieldConfig(kind="navigation", behaviour_fields=behaviour_fields)))
+        env.driving = driving
+        env.reset()
+        xs, nearest = [], math.inf
+        while True:
+            _, _, terminated, truncated, info = env.step(np.zeros(2))
+            xs.append(info["u_c"])
+            nearest = min(nearest, info["danger_distance"])
+            if terminated or truncated:
+                return terminated, nearest, xs
+
+    reached, plain_nearest, plain = drive(False, "safe")
+    assert reached and plain_nearest < 0.2, "the terrain field's route passes the mud"
+    reached, safe_nearest, _ = drive(True, "safe")
+    assert reached and safe_nearest > 1.0, safe_nearest
+    for driving in (None, "energy", "hasty", "weights"):
+        assert drive(True, driving)[2] == plain, driving
+
+
+def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
+    import dataclasses
+
+    from pmrobot.config import TrainConfig
+    from pmrobot.rollouts import make_learner
+    from pmrobot.world import load_world
+
+    world = load_world(paper_path)
+    for kind, behaviour_fields, cross, expected in (
+        ("navigation", True, True, [[1, 1, 0], [1, 1, 0], [0, 0, 1]]),
+        ("navigation", False, True, np.ones((3, 3))),
+        ("khatib", True, True, np.ones((3, 3))),  # one controller whatever drives
+        ("navigation", True, False, np.eye(3)),
+    ):
+        base = TrainConfig()
+        cfg = dataclasses.replace(
+            base,
+            env=dataclasses.replace(base.env, controller=PotentialFieldConfig(kind=kind, behaviour_fields=behaviour_fields)),
+            learner=dataclasses.replace(base.learner, cross_criticism=cross),
+        )
+        np.testing.assert_array_equal(make_learner(cfg, WorldEnv(world, cfg.env)).masks, expected)
+
+
+def test_evaluation_adds_the_safe_behaviours_own_controller_alone(paper_path):
+    import dataclasses
+
+    from pmrobot.config import TrainConfig
+    from pmrobot.evaluation import episode_metrics, orderings
+    from pmrobot.rollouts import evaluate_greedy, make_learner
+    from pmrobot.world import load_world
+
+    base = TrainConfig()
+    for behaviour_fields, labels in ((True, ["energy", "hasty", "safe", "potential_field", "potential_field_safe"]),
+                                     (False, ["energy", "hasty", "safe", "potential_field"])):
+        controller = PotentialFieldConfig(kind="navigation", behaviour_fields=behaviour_fields)
+        cfg = dataclasses.replace(base, trials=1, env=dataclasses.replace(base.env, controller=controller))
+        env = WorldEnv(load_world(paper_path), cfg.env)
+        episodes = evaluate_greedy(env, make_learner(cfg, env))
+        assert [ep.behaviour for ep in episodes] == labels
+        b = {ep.behaviour: episode_metrics(ep) for ep in episodes}
+        claims = orderings(b)
+        if behaviour_fields:
+            assert b["potential_field_safe"]["min_danger_distance_m"] > 1.0 > b["potential_field"]["min_danger_distance_m"]
+        else:  # one controller: its own is the one
+            assert claims["safe_beats_its_controller"] == claims["safe_beats_controller"]

@@ -187,3 +187,20 @@ def test_polygon_distances_with_nearest_points():
                 assert np.hypot(*(p - q)) == pytest.approx(d, abs=1e-12)
                 info = pieces[0].point_query(tuple(p))
                 assert (info.point.x, info.point.y) == pytest.approx(tuple(q), abs=1e-9)
+
+
+def test_safe_length_cost_makes_safe_indifferent_to_speed_along_its_field():
+    """With safe_length_cost, a step down the safe field (its potential falls by its own price per metre,
+    slowness + exposure) earns 0 at any speed; without it, the priced length pays the faster step more."""
+    danger, slowness = 0.5, 1.25
+    price = slowness + 5.0 * math.exp(-danger)
+    for length_cost, expect_zero in ((True, True), (False, False)):
+        cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, progress="field", safe_length_cost=length_cost)
+        per_step = []
+        for travelled in (0.05, 0.12):
+            o = outcome(danger_distance=danger, travelled=travelled, slowness=slowness, safe_potential_before=10.0, safe_potential=10.0 - price * travelled)
+            per_step.append(aligned_rewards(cfg, o)[2])
+        if expect_zero:
+            assert per_step == pytest.approx([0.0, 0.0], abs=1e-9)
+        else:
+            assert per_step[1] > per_step[0] > 0.0

@@ -225,6 +225,7 @@ def test_the_policy_api_runs_in_a_users_loop(run, tmp_path):
         u_q = policy(obs, info)
         assert env.action_space.contains(u_q.astype(np.float32))
         drivers.append(policy.driving)
+        assert env.driving == policy.driving  # the controller knows who drives (behaviour_fields)
         distances.append(info["target_distance"])
         obs, reward, terminated, truncated, info = env.step(u_q)
         if terminated or truncated:

@@ -20,11 +20,16 @@ env:
                         # and safe fields' steepest descent (where each objective's route goes next)
   field_resolution_m: 0.05  # node spacing of the cost-to-go fields
   field_margin_m: 0.1   # the fields inflate the footprint by this much against obstacles and walls
+  field_terrain_at: wheels  # the terrain and safe fields price the ground under the wheels (half a
+                        # track either side, worst heading), so routes keep their wheels off costly ground
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
 controller:             # the potential field u_c (pmrobot/controller.py)
   kind: navigation      # down the gradient of a cost-to-go field (no local minima); or khatib
   field: terrain        # navigation: the terrain-priced field (round slippery and danger ground
                         # where that is quicker); or distance (obstacles and walls only)
+  behaviour_fields: true  # navigation: each behaviour steers down its own objective's field while it
+                        # drives (energy, hasty: terrain; safe: safe), `field` otherwise; cross-criticism
+                        # then joins energy and hasty, and safe learns from its own trials
   forward_torque: 0.012 # per wheel when aligned with the field: cruises at 1.13 m/s
   heading_gain: 0.01    # differential torque per rad of heading error
   yaw_damping: 0.006    # differential torque per rad/s of yaw rate
@@ -39,6 +44,8 @@ rewards:
   collision_penalty: 5.0     # subtracted from every objective per contact begun
   safe_danger_cost: 5.0      # safe: cost per step-length of path at the danger edge and inside
   safe_danger_length_m: 1.0  # ... decaying as e^(-d / 1 m) outside
+  safe_length_cost: true     # safe also pays the terrain price of its path: its reward is minus the
+                             # safe field's own cost per step (zero down the field at any speed)
   progress: field            # progress = decrease of each objective's cost-to-go field (energy and
                              # hasty: 1/torque_scale per metre; safe: plus the danger exposure), on
                              # the routes the footprint can take; or terrain, straight (straight line)

@@ -23,8 +23,8 @@ from pathlib import Path
 import yaml
 
 from .controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
-from .fields import TERRAIN_AT
 from .env import EnvConfig
+from .fields import TERRAIN_AT
 from .rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from .yamlread import FileProblems, Invalid, NodeReader, read_text
 

@@ -284,6 +284,31 @@ def test_reference_run_is_unchanged(recipe, tmp_path):
         assert g[1:] == pytest.approx(want[1:], rel=1e-4, abs=1e-4), f"trial {trial}"
 
 
+ONE_CONTROLLER = [  # train/aligned.yaml as it was at 4f529a9, the recipe-steps sweep's behaviour_fields=false arm
+    (136, 2.534655, -25.263915, 29.778639, 0.259683),
+    (99, -0.382795, 11.803732, 28.135486, 0.266848),
+    (140, 3.319281, -29.2198, 35.082037, 0.257906),
+    (110, 0.981686, 0.795029, 33.680294, 0.263552),
+    (111, 1.678918, -0.214684, 36.230638, 0.261855),
+    (111, 0.601467, -0.170737, 37.243596, 0.264547),
+]
+
+
+def test_the_previous_aligned_recipe_computes_as_before(tmp_path):
+    """With this round's three settings off, training is the previous round's, step for step (so its
+    sweep's figures stand for that arm in docs/results.md)."""
+    cfg = load_config(ROOT / "train" / "aligned.yaml")
+    env = dataclasses.replace(
+        cfg.env, field_terrain_at="centre", controller=dataclasses.replace(cfg.env.controller, behaviour_fields=False),
+        rewards=dataclasses.replace(cfg.env.rewards, safe_length_cost=False),
+    )
+    rows = read_csv(train(PAPER, dataclasses.replace(cfg, trials=6, eval_every=3, env=env), tmp_path / "run") / "metrics.csv")
+    got = [(int(r["steps"]), float(r["return_energy"]), float(r["return_hasty"]), float(r["return_safe"]), float(r["energy"])) for r in rows]
+    for trial, (g, want) in enumerate(zip(got, ONE_CONTROLLER), start=1):
+        assert g[0] == want[0], f"trial {trial}: steps"
+        assert g[1:] == pytest.approx(want[1:], rel=1e-4, abs=1e-4), f"trial {trial}"
+
+
 CORRIDOR = """
 name: corridor
 bounds: [[0, 0], [6, 2]]

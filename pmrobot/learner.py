@@ -25,7 +25,7 @@ class Learner:
     update and exploration rules. Each seed has its own weights and random stream: a seed's
     results do not depend on which other seeds share the learner."""
 
-    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,)):
+    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,), controllers: tuple | None = None):
         self.cfg = cfg
         self.bound = bound
         self.objectives = objectives
@@ -45,8 +45,12 @@ class Learner:
         self.sigma_max = cfg.sigma_max_factor * bound
         self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
-        # Which components learn in behaviour p's trials: all of them, or only p (the ablation).
+        # Which components learn in behaviour p's trials: all of them, or only p (the ablation); and of
+        # those only the ones whose behaviour drives on p's controller (`controllers[k]`, one per
+        # behaviour; None: one controller for all): a torque u_q means the same only on the same u_c.
         self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
+        if controllers is not None:
+            self.masks *= np.array([[a == b for b in controllers] for a in controllers], dtype=np.float32)
         # Sum of |TD error| and count of updates per seed and component, since `take_td_error`; kept
         # only when `track_td` is set (live logs), so that a plain run does not pay for it.
         self.track_td = False

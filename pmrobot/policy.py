@@ -32,7 +32,7 @@ class Policy:
     def __init__(self, learner, selector: Selector, cfg, world):
         self.learner, self.selector, self.config, self.world = learner, selector, cfg, world
         self.energy_used = 0.0
-        self._envs: list[WorldEnv] = []
+        self._env: WorldEnv | None = None  # the last environment made, whose `driving` the policy sets
 
     @property
     def driving(self) -> str:
@@ -49,14 +49,14 @@ class Policy:
             self.energy_used += info.get("energy", 0.0)
         q = self.learner.q_grid(self.learner.state_inputs(np.asarray(obs)[None]))[0]
         u_q = self.learner.grid[self.selector.choose(q, situation(obs, info, self.energy_used))]
-        for env in self._envs:
-            env.driving = self.driving
+        if self._env is not None:
+            self._env.driving = self.driving
         return u_q
 
     def make_env(self, **kwargs) -> WorldEnv:
         """A WorldEnv of the run's world and environment settings (kwargs: render_mode, overrides)."""
         env = WorldEnv(self.world, self.config.env, **kwargs)
-        self._envs = [env]  # the last one made is the one driven
+        self._env = env
         return env
 
 

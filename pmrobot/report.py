@@ -49,7 +49,7 @@ def margins(behaviours: dict[str, dict]) -> dict[str, float]:
 
 def claims_table(families: dict[str, list[dict]]) -> list[str]:
     """One row per arm (world, config and overrides): each claim held in k of n seeds, and the margins
-    (mean ± 95 % CI across seeds, see `margins`)."""
+    (mean ± 95 % CI across seeds, see `margins`), and the contacts of the learned behaviours over its seeds."""
     arms: dict[str, list[dict]] = {}
     for cells in families.values():
         for cell in cells:
@@ -62,8 +62,9 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
         for values in zip(*(margins(r["behaviours"]).values() for r in results)):
             a = np.asarray(values, dtype=float)
             cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
+        cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES)))
         rows.append("| " + " | ".join(cells_out) + " |")
-    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]"]
+    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]", "collisions"]
     return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
 
 
@@ -95,7 +96,7 @@ def report(sweep_dir: str | Path) -> Path:
         "",
         "Margins, mean ± 95 % CI across seeds (positive: the claim holds by that much): energy's saving over the "
         "next-best behaviour, hasty's lead over the next-fastest, safe's minimum distance from danger beyond the "
-        "nearer of the other two.",
+        "nearer of the other two. Collisions: contacts begun by the three learned behaviours over the arm's seeds.",
         "",
     ]
     for family, cells in families.items():

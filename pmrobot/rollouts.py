@@ -218,11 +218,8 @@ def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None 
     offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
     if cfg.env.field_inputs:
         offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
-    learner = Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,))
-    steered = [steered_field(cfg.env.controller, name) for name in OBJECTIVES]
-    same = np.array([[a == b for b in steered] for a in steered], dtype=np.float32)
-    learner.masks = learner.masks * same  # cross-criticism only over one controller (behaviour_fields)
-    return learner
+    controllers = tuple(steered_field(cfg.env.controller, name) for name in OBJECTIVES)
+    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,), controllers)
 
 
 def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> list[Episode]:

@@ -131,6 +131,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("env.time_limit_min_s", cfg.env.time_limit_min_s >= 0, "must be 0 or more"),
         ("env.field_resolution_m", cfg.env.field_resolution_m > 0, "must be positive"),
         ("env.field_margin_m", cfg.env.field_margin_m >= 0, "must be 0 or more"),
+        ("env.field_danger_margin_m", cfg.env.field_danger_margin_m >= 0, "must be 0 or more"),
         ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),

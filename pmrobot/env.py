@@ -53,6 +53,9 @@ class EnvConfig:
     field_terrain_at: str = "centre"
     """the terrain and safe fields price each node's ground at the robot's 'centre' or at its
     'wheels' (half a track either side, worst heading: see pmrobot.fields.FieldSettings)"""
+    field_danger_margin_m: float = 0.0
+    """the terrain and safe fields charge danger's price this far outside each danger region as well
+    [m]: the robot tracks its route only so closely, and a route that grazes danger pays for it"""
     qnet_torque_bound: float = 0.004
     """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
     controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
@@ -72,7 +75,7 @@ def needs_fields(cfg: EnvConfig) -> bool:
 def world_fields(cfg: EnvConfig, world: World) -> CostFields:
     """The cost-to-go fields of `world` for this configuration (cached)."""
     rewards = cfg.rewards
-    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at)
+    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
     return cost_fields(world, settings)
 
 

@@ -7,7 +7,8 @@ nodes over the bounds, and cached (`cost_fields`):
   controller steers down its gradient.
 - `terrain`: each metre costs 1/torque_scale (1 on plain ground, 1.25 on slippery, 5 in danger;
   each node takes the mean over four points of its cell, so a boundary through a node counts half;
-  or, with `terrain_at: wheels`, the price where the wheels are, see `FieldSettings.terrain_at`):
+  or, with `terrain_at: wheels`, the price where the wheels are, see `FieldSettings.terrain_at`;
+  `danger_margin_m` widens danger regions for this price):
   torque-seconds, or time at a given torque, in metres of plain-ground driving. The energy and hasty
   objectives' cost-to-go; its value at the start over the cruising speed sets the time limit.
 - `safe`: the terrain cost plus the danger exposure, `safe_danger_cost * e^(-d / length)` per
@@ -69,6 +70,10 @@ class FieldSettings:
     (the speed of a differential drive follows the mean of its wheels' torque scales). Along a
     boundary with one wheel over danger that is 1.67 per metre, not 1: routes keep their wheels off
     costly ground unless crossing it pays"""
+    danger_margin_m: float = 0.0
+    """a point within this distance of a danger region pays danger's price [m]: the robot does not
+    follow its route exactly (it swings wide on bends), and where a route grazes danger a few
+    centimetres of error cost five times the ground's price; 0 reads the regions as drawn"""
 
 
 class CostFields:
@@ -110,10 +115,11 @@ class CostFields:
         if self.settings.terrain_at == "wheels":
             track = world.robot.half_track
             axes = [(math.cos(a) * track, math.sin(a) * track) for a in np.arange(4) * math.pi / 4]
-            pairs = [2.0 / (_terrain_scale(world, points + axis) + _terrain_scale(world, points - np.asarray(axis))) for axis in axes]
+            margin = self.settings.danger_margin_m
+            pairs = [2.0 / (_terrain_scale(world, points + axis, margin) + _terrain_scale(world, points - np.asarray(axis), margin)) for axis in axes]
             return np.max(pairs, axis=0)
         quarter = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]]) * (self.hx / 4, self.hy / 4)
-        return np.mean([1.0 / _terrain_scale(world, points + offset) for offset in quarter], axis=0)
+        return np.mean([1.0 / _terrain_scale(world, points + offset, self.settings.danger_margin_m) for offset in quarter], axis=0)
 
     def _solve(self, phi: np.ndarray, cost: np.ndarray, free: np.ndarray) -> np.ma.MaskedArray:
         import skfmm
@@ -203,12 +209,13 @@ def _clearance(world: World, points: np.ndarray, gx: np.ndarray, gy: np.ndarray)
     return out
 
 
-def _terrain_scale(world: World, points: np.ndarray) -> np.ndarray:
-    """The lowest torque scale of the regions covering each node; 1 on plain ground."""
+def _terrain_scale(world: World, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
+    """The lowest torque scale of the regions covering each point, danger regions read `margin` wider;
+    1 on plain ground."""
     scale = np.ones(len(points))
     for region in world.regions:
         if region.kind != "obstacle":
-            inside = _region_distances(region, points) == 0.0
+            inside = _region_distances(region, points) <= (margin if region.kind == "danger" else 0.0)
             scale[inside] = np.minimum(scale[inside], region.torque_scale)
     return scale
 

@@ -57,6 +57,27 @@ def test_terrain_priced_at_the_wheels_by_hand():
     assert wheels.value("terrain", (1, 1)) - cost_fields(world).value("terrain", (1, 1)) == pytest.approx(band, abs=0.06)
 
 
+def test_danger_margin_widens_danger_only_by_hand():
+    """danger_margin_m: within that distance of a danger region the ground costs danger's price
+    (1/0.2); slippery ground is read as drawn. At the wheels, one wheel reaches the widened danger
+    when the centre is within half a track (0.165 m) plus the margin."""
+    regions = (
+        "{name: pit, kind: danger, polygon: [[4, 0], [5, 0], [5, 2], [4, 2]]}, "
+        "{name: slush, kind: slippery, torque_scale: 0.5, polygon: [[7, 0], [8, 0], [8, 2], [7, 2]]}"
+    )
+    world = corridor(regions)
+    centre = cost_fields(world, FieldSettings(danger_margin_m=0.1))
+    points = np.array([[3.85, 1.0], [3.95, 1.0], [5.05, 1.0], [5.15, 1.0], [6.95, 1.0], [7.05, 1.0]])
+    np.testing.assert_allclose(centre._slowness(world, points), [1.0, 5.0, 5.0, 1.0, 1.0, 2.0])
+    wheels = cost_fields(world, FieldSettings(terrain_at="wheels", danger_margin_m=0.1))
+    points = np.array([[3.7, 1.0], [3.76, 1.0], [4.5, 1.0], [6.9, 1.0]])
+    np.testing.assert_allclose(wheels._slowness(world, points), [1.0, 2 / 1.2, 5.0, 2 / 1.5])
+    # crossing: the pit is 0.2 m longer on the centre line; the slush is unchanged
+    plain = cost_fields(world)
+    assert centre.value("terrain", (1, 1)) - plain.value("terrain", (1, 1)) == pytest.approx(0.2 * (5 - 1), abs=0.03)
+    assert centre.value("terrain", (6, 1)) == pytest.approx(plain.value("terrain", (6, 1)), abs=1e-9)
+
+
 def test_safe_adds_the_danger_exposure_by_hand():
     pit = "{name: pit, kind: danger, polygon: [[4, 0], [5, 0], [5, 2], [4, 2]]}"
     fields = cost_fields(corridor(pit), FieldSettings(danger_cost=5.0, danger_length_m=1.0))

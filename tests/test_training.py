@@ -124,7 +124,7 @@ def test_config_errors_name_line_and_key():
         parse_config("learner: {gamma: 1.0}")
 
 
-SWEEPS = ("ablation.yaml", "worlds.yaml", "inputs.yaml", "recipe-steps.yaml")
+SWEEPS = ("ablation.yaml", "worlds.yaml", "inputs.yaml", "recipe-steps.yaml", "danger-margin.yaml")
 
 
 @pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)
@@ -263,13 +263,13 @@ REFERENCE_RUNS = {
         (158, 55.844768, 40.730955, 125.836738, 0.342927),
         (159, 56.480553, 39.19988, 124.908548, 0.340126),
     ],
-    "aligned": [  # a controller per behaviour, safe's length cost, wheel-priced fields (docs/results.md)
-        (138, 3.199198, -25.835891, -67.164338, 0.261516),
-        (99, 0.599309, 13.194827, -67.397126, 0.267829),
-        (177, -21.029275, -64.804782, 4.637874, 0.319739),
-        (111, 2.036905, 1.195218, -59.224719, 0.26438),
-        (113, 1.666486, -0.804782, -58.566208, 0.265269),
-        (145, -24.894527, -32.819255, 3.120989, 0.328981),
+    "aligned": [  # a controller per behaviour, safe's length cost, wheel-priced fields, danger margin (docs/results.md)
+        (140, 3.43927, -26.428019, -62.567379, 0.264319),
+        (98, -0.222122, 15.571981, -56.323034, 0.273106),
+        (177, -19.886015, -63.428019, 4.740063, 0.320299),
+        (112, 2.443098, 1.528971, -52.82013, 0.266606),
+        (115, 1.26842, -1.428019, -53.369085, 0.269529),
+        (143, -32.554866, -39.428019, -5.928783, 0.326704),
     ],
 }
 
@@ -284,27 +284,48 @@ def test_reference_run_is_unchanged(recipe, tmp_path):
         assert g[1:] == pytest.approx(want[1:], rel=1e-4, abs=1e-4), f"trial {trial}"
 
 
-ONE_CONTROLLER = [  # train/aligned.yaml as it was at 4f529a9, the recipe-steps sweep's behaviour_fields=false arm
-    (136, 2.534655, -25.263915, 29.778639, 0.259683),
-    (99, -0.382795, 11.803732, 28.135486, 0.266848),
-    (140, 3.319281, -29.2198, 35.082037, 0.257906),
-    (110, 0.981686, 0.795029, 33.680294, 0.263552),
-    (111, 1.678918, -0.214684, 36.230638, 0.261855),
-    (111, 0.601467, -0.170737, 37.243596, 0.264547),
-]
+PREVIOUS_ALIGNED = {
+    # train/aligned.yaml as it was at an earlier commit: the settings added since, turned off, and what
+    # trials 1-6 computed then. Training with them off is that recipe step for step, so the sweeps made
+    # with it stand for that arm (docs/results.md).
+    "4f529a9": (  # one controller for all behaviours: the recipe-steps sweep's behaviour_fields=false arm
+        {"field_terrain_at": "centre", "field_danger_margin_m": 0.0, "behaviour_fields": False, "safe_length_cost": False},
+        [
+            (136, 2.534655, -25.263915, 29.778639, 0.259683),
+            (99, -0.382795, 11.803732, 28.135486, 0.266848),
+            (140, 3.319281, -29.2198, 35.082037, 0.257906),
+            (110, 0.981686, 0.795029, 33.680294, 0.263552),
+            (111, 1.678918, -0.214684, 36.230638, 0.261855),
+            (111, 0.601467, -0.170737, 37.243596, 0.264547),
+        ],
+    ),
+    "e735cd0": (  # no danger margin: the previous worlds sweep ("without the danger margin")
+        {"field_danger_margin_m": 0.0},
+        [
+            (138, 3.199198, -25.835891, -67.164338, 0.261516),
+            (99, 0.599309, 13.194827, -67.397126, 0.267829),
+            (177, -21.029275, -64.804782, 4.637874, 0.319739),
+            (111, 2.036905, 1.195218, -59.224719, 0.26438),
+            (113, 1.666486, -0.804782, -58.566208, 0.265269),
+            (145, -24.894527, -32.819255, 3.120989, 0.328981),
+        ],
+    ),
+}
 
 
-def test_the_previous_aligned_recipe_computes_as_before(tmp_path):
-    """With this round's three settings off, training is the previous round's, step for step (so its
-    sweep's figures stand for that arm in docs/results.md)."""
+@pytest.mark.parametrize("commit", sorted(PREVIOUS_ALIGNED))
+def test_a_previous_aligned_recipe_computes_as_before(commit, tmp_path):
+    settings, want_rows = PREVIOUS_ALIGNED[commit]
     cfg = load_config(ROOT / "train" / "aligned.yaml")
+    env, controller, rewards = cfg.env, cfg.env.controller, cfg.env.rewards
+    pick = lambda obj: {k: v for k, v in settings.items() if hasattr(obj, k)}  # noqa: E731
+    assert sum(len(pick(obj)) for obj in (env, controller, rewards)) == len(settings), "a setting no section has"
     env = dataclasses.replace(
-        cfg.env, field_terrain_at="centre", controller=dataclasses.replace(cfg.env.controller, behaviour_fields=False),
-        rewards=dataclasses.replace(cfg.env.rewards, safe_length_cost=False),
+        env, **pick(env), controller=dataclasses.replace(controller, **pick(controller)), rewards=dataclasses.replace(rewards, **pick(rewards))
     )
     rows = read_csv(train(PAPER, dataclasses.replace(cfg, trials=6, eval_every=3, env=env), tmp_path / "run") / "metrics.csv")
     got = [(int(r["steps"]), float(r["return_energy"]), float(r["return_hasty"]), float(r["return_safe"]), float(r["energy"])) for r in rows]
-    for trial, (g, want) in enumerate(zip(got, ONE_CONTROLLER), start=1):
+    for trial, (g, want) in enumerate(zip(got, want_rows), start=1):
         assert g[0] == want[0], f"trial {trial}: steps"
         assert g[1:] == pytest.approx(want[1:], rel=1e-4, abs=1e-4), f"trial {trial}"
 

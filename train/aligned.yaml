@@ -22,6 +22,9 @@ env:
   field_margin_m: 0.1   # the fields inflate the footprint by this much against obstacles and walls
   field_terrain_at: wheels  # the terrain and safe fields price the ground under the wheels (half a
                         # track either side, worst heading), so routes keep their wheels off costly ground
+  field_danger_margin_m: 0.1  # ... and charge danger's price within 0.1 m of danger too (the margin the
+                        # fields keep from obstacles): the robot swings wide on bends, and a route that
+                        # grazes danger pays five times the ground's price for each centimetre of error
   qnet_torque_bound: 0.004   # U_q = [-0.004, 0.004] on each wheel
 controller:             # the potential field u_c (pmrobot/controller.py)
   kind: navigation      # down the gradient of a cost-to-go field (no local minima); or khatib

@@ -500,7 +500,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Greedy rollouts of every run's pure behaviours, the controller alone, a simplex grid of weight "
         "vectors and any rules files, on the objectives' own metrics; the non-dominated set and its hypervolume per "
         "seed (exact, moocore) against one reference point for the call (1.1 x the worst reached value per metric). "
-        "Peers' points (--peer, from benchmarks/envelope.py) join the same figure and reference.",
+        "Peers' points (--peer, from pmrobot envelope) join the same figure and reference.",
     )
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train (e.g. one per seed)")
     p.add_argument("--weights-grid", type=_positive_int, default=4, metavar="N", help="simplex divisions per axis (default 4: 15 vectors, 12 besides the pure behaviours)")

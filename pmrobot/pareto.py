@@ -113,7 +113,7 @@ def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> 
 
 
 def load_peer(path: str | Path) -> dict:
-    """A peer method's points (JSON written by benchmarks/envelope.py): {"method", "runs": [{"seed",
+    """A peer method's points (JSON written by pmrobot envelope): {"method", "runs": [{"seed",
     "points": [{"label", "reached", "time_s", "energy", "exposure_m"}]}], ...}."""
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))

@@ -17,6 +17,8 @@ def episode_metrics(ep: Episode) -> dict:
     out["reached"] = bool(ep.reached)
     out["collisions"] = int(ep.collisions)
     out["exposure_m"] = ep.exposure_m
+    if ep.top_action_share is not None:
+        out["top_action_share"] = ep.top_action_share
     out["returns"] = {o: float(r) for o, r in zip(OBJECTIVES, ep.returns)}
     if ep.in_charge_s is not None:
         out["in_charge_s"] = ep.in_charge_s
@@ -88,12 +90,13 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> di
 
 def format_evaluation(result: dict) -> str:
     width = max(16, *(len(name) + 1 for name in result["behaviours"]))
-    head = f"{'behaviour':<{width}}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}"
+    head = f"{'behaviour':<{width}}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}{'top u_q':>8}"
     rows = [head]
     def row(name: str, m: dict) -> str:
         return (
             f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
             f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
+            + (f"{m['top_action_share']:>8.0%}" if "top_action_share" in m else f"{'-':>8}")
         )
 
     rows += [row(name, m) for name, m in result["behaviours"].items()]

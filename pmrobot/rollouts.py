@@ -7,6 +7,7 @@ controller alone. Training (`pmrobot.training`) and the benchmarks drive episode
 
 from __future__ import annotations
 
+import collections
 import math
 from dataclasses import dataclass, field
 
@@ -39,6 +40,8 @@ class Episode:
     path_length_m: float = 0.0
     exposure_m: float = 0.0  # path length weighted by e^(-d / safe_danger_length_m): metres as if at the danger's edge
     trajectory: dict | None = None
+    top_action_share: float | None = None  # greedy episodes: the share of steps at the Q-net's most
+    # common torque pair (1: one u_q throughout, so the controller does all the steering)
     in_charge_s: dict | None = None  # a selector's episode: seconds each behaviour drove
     switches: int = 0  # ... and how often the behaviour in charge changed
 
@@ -88,15 +91,19 @@ class _Rollout:
         self._exposure_length = env.config.rewards.safe_danger_length_m
         self.episode.min_danger_distance_m = info["danger_distance"]
         self.position = (float(self.obs[8]), float(self.obs[9]))
+        self._actions: collections.Counter | None = collections.Counter() if spec.mode == "greedy" else None
         self.track = (
             {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "heading": [float(self.obs[12])], "energy": [0.0],
              "terrain_r": [None], "terrain_l": [None], "u_r": [], "u_l": [], "u_cr": [], "u_cl": [], "rewards": []}
             if spec.record else None
         )  # t, x, y, heading, energy so far and terrain per state; torques and reward vectors per step
 
-    def add(self, obs: np.ndarray, reward: np.ndarray, info: dict) -> None:
+    def add(self, obs: np.ndarray, reward: np.ndarray, info: dict, u_q: np.ndarray | None = None) -> None:
+        """One step's outcome; `u_q`, the Q-net's torques of the step, is tallied in greedy episodes."""
         ep = self.episode
         ep.steps += 1
+        if self._actions is not None and u_q is not None:
+            self._actions[(float(u_q[0]), float(u_q[1]))] += 1
         ep.returns += reward
         ep.energy += info["energy"]
         ep.danger_time_s += self.env.config.dt if info["danger_distance"] == 0.0 else 0.0
@@ -124,6 +131,8 @@ class _Rollout:
         ep.reached = bool(terminated)
         ep.time_s = info["time_s"]
         ep.collisions = info["collisions"]
+        if self._actions:
+            ep.top_action_share = max(self._actions.values()) / ep.steps
         ep.trajectory = {k: np.asarray(v) for k, v in self.track.items()} if self.track is not None else None
         return ep
 
@@ -179,7 +188,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) 
             if rollout is None:
                 continue
             o, reward, terminated, truncated, info = rollout.env.step(u_q[i])
-            rollout.add(o, reward, info)
+            rollout.add(o, reward, info, u_q[i])
             obs[i], rewards[i], terminal[i] = o, reward, terminated
             if rollout.spec.mode == "learn":
                 mask[i] = learner.masks[rollout.spec.behaviour]

@@ -97,18 +97,31 @@ def held_count(results: list[dict], claim: str) -> str:
     return f"{sum(checked)}/{len(checked)}" if checked else "n/a"
 
 
+def _top_action(ms: list[dict]) -> str:
+    """The share of steps at the Q-net's most common torque pair, in percent: min-max over the runs
+    (evaluations made before it was measured, and the controller alone, have none: '-')."""
+    shares = [100 * m["top_action_share"] for m in ms if "top_action_share" in m]
+    if not shares:
+        return "-"
+    low, high = min(shares), max(shares)
+    return f"{low:.0f}" if round(low) == round(high) else f"{low:.0f}-{high:.0f}"
+
+
 def format_comparison(groups: dict[str, list[dict]]) -> str:
     lines = []
     for key, results in groups.items():
         n = len(results)
         lines += [f"### {key}: {n} run{'s' if n != 1 else ''} (seeds {', '.join(str(r['seed']) for r in results)})", ""]
-        lines += ["| behaviour | reached | time [s] | energy | danger time [s] | min danger distance [m] | collisions |", "|---|---|---|---|---|---|---|"]
+        lines += [
+            "| behaviour | reached | time [s] | energy | danger time [s] | min danger distance [m] | collisions | top u_q [%] |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
         for b in dict.fromkeys(b for r in results for b in r["behaviours"]):  # and potential_field_safe where evaluated
             ms = [r["behaviours"][b] for r in results if b in r["behaviours"]]
             lines.append(
                 f"| {b} | {sum(m['reached'] for m in ms)}/{len(ms)} | {_mean_std([m['time_s'] for m in ms])} | {_mean_std([m['energy'] for m in ms])} | "
                 f"{_mean_std([m['danger_time_s'] for m in ms])} | {_mean_std([m['min_danger_distance_m'] for m in ms])} | "
-                f"{_mean_std([m['collisions'] for m in ms])} |"
+                f"{_mean_std([m['collisions'] for m in ms])} | {_top_action(ms)} |"
             )
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]
         for claim in dict.fromkeys(c for r in results for c in r["orderings"]):

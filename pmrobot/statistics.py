@@ -98,13 +98,15 @@ def held_count(results: list[dict], claim: str) -> str:
 
 
 def _top_action(ms: list[dict]) -> str:
-    """The share of steps at the Q-net's most common torque pair, in percent: min-max over the runs
-    (evaluations made before it was measured, and the controller alone, have none: '-')."""
-    shares = [100 * m["top_action_share"] for m in ms if "top_action_share" in m]
+    """The share of steps at the Q-net's most common torque pair, in percent: min-max over the runs,
+    and how many runs drove one pair throughout (evaluations made before it was measured, and the
+    controller alone, have none: '-')."""
+    shares = [m["top_action_share"] for m in ms if "top_action_share" in m]
     if not shares:
         return "-"
-    low, high = min(shares), max(shares)
-    return f"{low:.0f}" if round(low) == round(high) else f"{low:.0f}-{high:.0f}"
+    low, high, one = 100 * min(shares), 100 * max(shares), sum(share == 1.0 for share in shares)
+    span = f"{low:.0f}" if round(low) == round(high) else f"{low:.0f}-{high:.0f}"
+    return f"{span} ({one}/{len(shares)} one pair)"
 
 
 def format_comparison(groups: dict[str, list[dict]]) -> str:

@@ -98,11 +98,11 @@ class _Rollout:
             if spec.record else None
         )  # t, x, y, heading, energy so far and terrain per state; torques and reward vectors per step
 
-    def add(self, obs: np.ndarray, reward: np.ndarray, info: dict, u_q: np.ndarray | None = None) -> None:
+    def add(self, obs: np.ndarray, reward: np.ndarray, info: dict, u_q: np.ndarray) -> None:
         """One step's outcome; `u_q`, the Q-net's torques of the step, is tallied in greedy episodes."""
         ep = self.episode
         ep.steps += 1
-        if self._actions is not None and u_q is not None:
+        if self._actions is not None:
             self._actions[(float(u_q[0]), float(u_q[1]))] += 1
         ep.returns += reward
         ep.energy += info["energy"]
@@ -261,7 +261,7 @@ def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=Non
             previous = name
             driving.append(name)
         obs, reward, terminated, truncated, info = env.step(u_q)
-        rollout.add(obs, reward, info)
+        rollout.add(obs, reward, info, u_q)
         if terminated or truncated:
             ep = rollout.finish(terminated, info)
             break

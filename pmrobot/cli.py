@@ -10,9 +10,9 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .files import OutputExists, check_writable
-from .world import WorldError, load_world
-from .yamlread import FileProblems
+from pmrobot.files.atomic import OutputExists, check_writable
+from pmrobot.world.worldfile import WorldError, load_world
+from pmrobot.files.yamlread import FileProblems
 
 
 class UsageError(Exception):
@@ -25,7 +25,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_worlds(args) -> int:
-    from .world import shipped_worlds
+    from pmrobot.world.worldfile import shipped_worlds
 
     for name, path in shipped_worlds().items():
         world = load_world(path)
@@ -39,8 +39,8 @@ def _cmd_worlds(args) -> int:
 
 
 def _cmd_check_world(args) -> int:
-    from .env import EnvConfig, world_fields
-    from .fields import NoRoute
+    from pmrobot.env.world_env import EnvConfig, world_fields
+    from pmrobot.env.fields import NoRoute
 
     bad = 0
     for path in args.worlds:
@@ -70,14 +70,14 @@ def _cmd_check_world(args) -> int:
 
 
 def _cmd_show_world(args) -> int:
-    from .plots import plot_field, plot_world
+    from pmrobot.experiments.plots import plot_field, plot_world
 
     world = load_world(args.world)
     check_writable(args.output, args.force)
     if args.field:
-        from .config import load_config
-        from .env import EnvConfig, world_fields
-        from .fields import OBJECTIVE_FIELDS
+        from pmrobot.learn.config import load_config
+        from pmrobot.env.world_env import EnvConfig, world_fields
+        from pmrobot.env.fields import OBJECTIVE_FIELDS
 
         env_cfg = load_config(args.config).env if args.config else EnvConfig()
         plot_field(world, world_fields(env_cfg, world), OBJECTIVE_FIELDS.get(args.field, args.field), args.output, args.field)
@@ -88,14 +88,14 @@ def _cmd_show_world(args) -> int:
 
 
 def _cmd_schema(args) -> int:
-    from .schema import world_schema
+    from pmrobot.world.schema import world_schema
 
     print(json.dumps(world_schema(), indent=2))
     return 0
 
 
 def _cmd_validate_dynamics(args) -> int:
-    from .crosscheck import format_table, report, validate_dynamics
+    from pmrobot.physics.crosscheck import format_table, report, validate_dynamics
 
     world = load_world(args.world) if args.world else None
     if args.plot:
@@ -107,7 +107,7 @@ def _cmd_validate_dynamics(args) -> int:
     else:
         print(format_table(results))
     if args.plot:
-        from .plots import plot_crosscheck
+        from pmrobot.experiments.plots import plot_crosscheck
 
         plot_crosscheck(results, args.plot)
         if not args.json:
@@ -123,7 +123,7 @@ def _progress_printer():
     returns: dict[str, list[float]] = {}
 
     def show(count: int, total: int, episode, rate: float) -> None:
-        from .rewards import OBJECTIVES
+        from pmrobot.env.rewards import OBJECTIVES
 
         history = returns.setdefault(episode.behaviour + (" random" if episode.random else ""), [])
         history.append(float(episode.returns[OBJECTIVES.index(episode.behaviour)]))
@@ -146,7 +146,7 @@ def _print_bar(done: int, total: int, text: str, tty: bool) -> None:
 
 
 def _parse_weights(text: str) -> tuple[float, float, float]:
-    from .selection import Weights
+    from pmrobot.learn.selection import Weights
 
     try:
         values = tuple(float(x) for x in text.split(","))
@@ -157,7 +157,7 @@ def _parse_weights(text: str) -> tuple[float, float, float]:
 
 
 def _parse_seeds(text: str) -> tuple[int, ...]:
-    from .config import parse_seeds
+    from pmrobot.learn.config import parse_seeds
 
     try:
         return parse_seeds(text)
@@ -166,8 +166,8 @@ def _parse_seeds(text: str) -> tuple[int, ...]:
 
 
 def _cmd_train(args) -> int:
-    from .config import TrainConfig, load_config
-    from .training import default_run_dir, train_seeds
+    from pmrobot.learn.config import TrainConfig, load_config
+    from pmrobot.learn.training import default_run_dir, train_seeds
 
     if args.resume:
         if args.world or args.config or args.seed is not None or args.seeds or args.out or args.no_cross_criticism:
@@ -199,7 +199,7 @@ def _cmd_train(args) -> int:
     seeds_text = ", ".join(str(c.seed) for c in cfgs)
     where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
     print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {where}", file=sys.stderr)
-    from .livelog import LiveLogError
+    from pmrobot.learn.livelog import LiveLogError
 
     try:
         train_seeds(
@@ -218,7 +218,7 @@ def _cmd_train(args) -> int:
 
 
 def _cmd_evaluate(args) -> int:
-    from .evaluation import evaluate_run, format_evaluation
+    from pmrobot.experiments.evaluation import evaluate_run, format_evaluation
 
     if args.selector and args.weights:
         raise UsageError("pmrobot evaluate: give --selector or --weights, not both")
@@ -233,7 +233,7 @@ def _cmd_evaluate(args) -> int:
 
 
 def _cmd_animate(args) -> int:
-    from .animation import AnimationError, animate, check_output
+    from pmrobot.experiments.animation import AnimationError, animate, check_output
 
     out = args.output or str(Path(args.run_dir) / "animation.gif")
     check_writable(out, args.force)
@@ -257,7 +257,7 @@ def _frame_progress():
 
 
 def _cmd_pareto(args) -> int:
-    from .pareto import ParetoError, format_pareto, pareto, plot_pareto
+    from pmrobot.experiments.pareto import ParetoError, format_pareto, pareto, plot_pareto
 
     if args.output:
         check_writable(args.output, args.force)
@@ -277,9 +277,9 @@ def _cmd_pareto(args) -> int:
 
 
 def _cmd_envelope(args) -> int:
-    from .config import TrainConfig, load_config
-    from .envelope import PeerError, envelope_peer, require_morl, steps_of
-    from .files import atomic_write_text
+    from pmrobot.learn.config import TrainConfig, load_config
+    from pmrobot.experiments.envelope import PeerError, envelope_peer, require_morl, steps_of
+    from pmrobot.files.atomic import atomic_write_text
 
     check_writable(args.output, args.force)
     if bool(args.steps) == bool(args.steps_of):
@@ -307,7 +307,7 @@ def _cmd_envelope(args) -> int:
 
 
 def _cmd_compare(args) -> int:
-    from .statistics import compare_runs, format_comparison, mean_curves
+    from pmrobot.experiments.runstats import compare_runs, format_comparison, mean_curves
 
     groups = compare_runs(args.run_dirs)
     if args.json:
@@ -315,7 +315,7 @@ def _cmd_compare(args) -> int:
     else:
         print(format_comparison(groups))
     if args.plot:
-        from .plots import plot_group_curves
+        from pmrobot.experiments.plots import plot_group_curves
 
         check_writable(args.plot, args.force)
         plot_group_curves(mean_curves(groups), args.plot)
@@ -323,13 +323,13 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .sweep import main_sweep
+    from pmrobot.experiments.sweep import main_sweep
 
     return main_sweep(args)
 
 
 def _cmd_report(args) -> int:
-    from .report import ReportError, report
+    from pmrobot.experiments.report import ReportError, report
 
     try:
         out = report(args.sweep_dir)
@@ -340,8 +340,8 @@ def _cmd_report(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from .bench import bench, format_bench
-    from .config import TrainConfig, load_config
+    from pmrobot.experiments.bench import bench, format_bench
+    from pmrobot.learn.config import TrainConfig, load_config
 
     world = load_world(args.world)
     cfg = load_config(args.config) if args.config else TrainConfig()
@@ -584,7 +584,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from .runfolder import RunFileError, RunFolderBusy, TrainingRefused
+    from pmrobot.learn.runfolder import RunFileError, RunFolderBusy, TrainingRefused
 
     try:
         args = build_parser().parse_args(argv)

@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from pmrobot.cli import main
-from pmrobot.schema import world_schema
+from pmrobot.world.schema import world_schema
 
 from .conftest import ROOT, WORLDS
 

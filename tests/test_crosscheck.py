@@ -2,10 +2,10 @@
 
 import pytest
 
-from pmrobot import crosscheck
-from pmrobot.crosscheck import TOLERANCES, report, validate_dynamics
-from pmrobot.simulation import Simulation
-from pmrobot.world import load_world
+from pmrobot.physics import crosscheck
+from pmrobot.physics.crosscheck import TOLERANCES, report, validate_dynamics
+from pmrobot.physics.simulation import Simulation
+from pmrobot.world.worldfile import load_world
 
 
 @pytest.fixture(scope="module")

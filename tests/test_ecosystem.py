@@ -13,11 +13,11 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.env_match import check_environments_match
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
-from pmrobot.controller import PotentialFieldConfig
-from pmrobot.env import EnvConfig, WorldEnv
-from pmrobot.learner import Learner, LearnerConfig
-from pmrobot.world import load_world_text
-from pmrobot.wrappers import DiscreteTorques, ScalarReward
+from pmrobot.env.controller import PotentialFieldConfig
+from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.learn.learner import Learner, LearnerConfig
+from pmrobot.world.worldfile import load_world_text
+from pmrobot.env.wrappers import DiscreteTorques, ScalarReward
 
 from .conftest import ROOT
 

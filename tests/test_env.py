@@ -9,8 +9,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
-from pmrobot.env import EnvConfig, WorldEnv
-from pmrobot.sensors import OBSERVATION_NAMES
+from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.env.sensors import OBSERVATION_NAMES
 
 
 def test_check_env_passes():
@@ -91,7 +91,7 @@ def test_same_actions_same_rollout():
 
 def test_the_docstring_spec_states_the_defaults():
     """WorldEnv's docstring is the spec: its numbers are the settings' defaults, read into it."""
-    from pmrobot.rewards import RewardConfig
+    from pmrobot.env.rewards import RewardConfig
 
     doc, r = WorldEnv.__doc__, RewardConfig()
     assert f"{r.safe_danger_cost:g} e^(-d_danger / {r.safe_danger_length_m:g} m)" in doc

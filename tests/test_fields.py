@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from pmrobot.controller import PotentialFieldConfig
-from pmrobot.env import EnvConfig, WorldEnv, needs_fields, time_limit, world_fields
-from pmrobot.fields import FieldSettings, NoRoute, cost_fields
-from pmrobot.rewards import RewardConfig
-from pmrobot.world import load_world_text
+from pmrobot.env.controller import PotentialFieldConfig
+from pmrobot.env.world_env import EnvConfig, WorldEnv, needs_fields, time_limit, world_fields
+from pmrobot.env.fields import FieldSettings, NoRoute, cost_fields
+from pmrobot.env.rewards import RewardConfig
+from pmrobot.world.worldfile import load_world_text
 
 CORRIDOR = """
 name: corridor
@@ -136,7 +136,7 @@ regions:
 
 
 def test_fields_are_cached_per_world_and_settings(paper_path):
-    from pmrobot.world import load_world
+    from pmrobot.world.worldfile import load_world
 
     world = load_world(paper_path)
     first = cost_fields(world, FieldSettings())
@@ -166,7 +166,7 @@ def run_controller(env: WorldEnv, **reset):
 
 @pytest.mark.parametrize("start", [None, {"position": (5.7, 4.0), "heading_deg": 0.0}], ids=["start", "inside-the-cup"])
 def test_navigation_controller_escapes_the_concave_cup(start):
-    from pmrobot.world import load_world
+    from pmrobot.world.worldfile import load_world
 
     world = load_world("worlds/concave.yaml")
     navigation = WorldEnv(world, EnvConfig(controller=PotentialFieldConfig(kind="navigation")))
@@ -178,7 +178,7 @@ def test_navigation_controller_escapes_the_concave_cup(start):
 
 
 def test_automatic_time_limit_scales_with_the_world(paper_path):
-    from pmrobot.world import load_world
+    from pmrobot.world.worldfile import load_world
 
     cfg = EnvConfig()
     paper, large = load_world(paper_path), load_world("worlds/large.yaml")
@@ -192,7 +192,7 @@ def test_automatic_time_limit_scales_with_the_world(paper_path):
 def test_behaviour_fields_steer_each_behaviour_down_its_objectives_field(paper_path):
     """With behaviour_fields the controller alone, while the safe behaviour drives, follows the safe
     field round the mud; energy and hasty (and no behaviour) steer down `field` as before."""
-    from pmrobot.world import load_world
+    from pmrobot.world.worldfile import load_world
 
     world = load_world(paper_path)
 
@@ -219,9 +219,9 @@ def test_behaviour_fields_steer_each_behaviour_down_its_objectives_field(paper_p
 def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
     import dataclasses
 
-    from pmrobot.config import TrainConfig
-    from pmrobot.rollouts import make_learner
-    from pmrobot.world import load_world
+    from pmrobot.learn.config import TrainConfig
+    from pmrobot.learn.rollouts import make_learner
+    from pmrobot.world.worldfile import load_world
 
     world = load_world(paper_path)
     for kind, behaviour_fields, cross, expected in (
@@ -242,10 +242,10 @@ def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
 def test_evaluation_adds_the_safe_behaviours_own_controller_alone(paper_path):
     import dataclasses
 
-    from pmrobot.config import TrainConfig
-    from pmrobot.evaluation import episode_metrics, orderings
-    from pmrobot.rollouts import evaluate_greedy, make_learner
-    from pmrobot.world import load_world
+    from pmrobot.learn.config import TrainConfig
+    from pmrobot.experiments.evaluation import episode_metrics, orderings
+    from pmrobot.learn.rollouts import evaluate_greedy, make_learner
+    from pmrobot.world.worldfile import load_world
 
     base = TrainConfig()
     for behaviour_fields, labels in ((True, ["energy", "hasty", "safe", "potential_field", "potential_field_safe"]),
@@ -269,11 +269,11 @@ def test_greedy_episodes_count_the_q_nets_most_common_torques(paper_path):
     import collections
     import dataclasses
 
-    from pmrobot.config import TrainConfig
-    from pmrobot.evaluation import episode_metrics
-    from pmrobot.rollouts import evaluate_greedy, make_learner
-    from pmrobot.statistics import format_comparison
-    from pmrobot.world import load_world
+    from pmrobot.learn.config import TrainConfig
+    from pmrobot.experiments.evaluation import episode_metrics
+    from pmrobot.learn.rollouts import evaluate_greedy, make_learner
+    from pmrobot.experiments.runstats import format_comparison
+    from pmrobot.world.worldfile import load_world
 
     base = TrainConfig()
     cfg = dataclasses.replace(base, trials=1, env=dataclasses.replace(base.env, controller=PotentialFieldConfig(kind="navigation")))

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from pmrobot.model import ReferenceModel, expm, state_matrices, steady_speed
-from pmrobot.world import RobotParams
+from pmrobot.physics.reference import ReferenceModel, expm, state_matrices, steady_speed
+from pmrobot.world.worldfile import RobotParams
 
 P = RobotParams()
 

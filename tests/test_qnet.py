@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import torch
 
-from pmrobot.learner import Learner, LearnerConfig
-from pmrobot.qnet import VectorQNet
+from pmrobot.learn.learner import Learner, LearnerConfig
+from pmrobot.learn.qnet import VectorQNet
 
 
 def reference_q(params: dict, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:

@@ -9,10 +9,10 @@ from gymnasium.utils.env_checker import check_env
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
 from pmrobot.cli import main
-from pmrobot.config import TrainConfig
-from pmrobot.env import WorldEnv
-from pmrobot.render import NO_DISPLAY
-from pmrobot.training import train
+from pmrobot.learn.config import TrainConfig
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.env.render import NO_DISPLAY
+from pmrobot.learn.training import train
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
 
@@ -119,7 +119,7 @@ def test_animate_writes_a_gif_of_the_three_behaviours(tiny_run, tmp_path, capsys
         gif.seek(count - 1)
         last = np.asarray(gif.convert("RGB"))
         duration = gif.info["duration"]
-    from pmrobot.animation import rollouts
+    from pmrobot.experiments.animation import rollouts
 
     _, episodes = rollouts(tiny_run, ["energy", "hasty", "safe"])
     assert count == max(ep.steps for ep in episodes) + 1  # one frame per state, the longest episode's
@@ -136,7 +136,7 @@ def test_animate_one_behaviour_and_bad_outputs(tiny_run, tmp_path, capsys, monke
     assert "(hasty)" in capsys.readouterr().out
     assert main(["animate", str(tiny_run), "-o", str(tmp_path / "x.avi")]) == 1
     assert ".gif or .mp4" in capsys.readouterr().err
-    monkeypatch.setattr("pmrobot.animation.ffmpeg_executable", lambda: None)
+    monkeypatch.setattr("pmrobot.experiments.animation.ffmpeg_executable", lambda: None)
     assert main(["animate", str(tiny_run), "-o", str(tmp_path / "x.mp4")]) == 1
     err = capsys.readouterr().err
     assert "needs ffmpeg" in err and "Traceback" not in err
@@ -144,7 +144,7 @@ def test_animate_one_behaviour_and_bad_outputs(tiny_run, tmp_path, capsys, monke
 
 
 def test_animate_writes_an_mp4_where_ffmpeg_exists(tiny_run, tmp_path):
-    from pmrobot.animation import ffmpeg_executable
+    from pmrobot.experiments.animation import ffmpeg_executable
 
     if ffmpeg_executable() is None:
         pytest.skip("no ffmpeg on PATH and no imageio-ffmpeg (pip install -e '.[video]')")

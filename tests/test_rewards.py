@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from pmrobot import rewards as R
-from pmrobot.rewards import RewardConfig, StepOutcome, aligned_rewards, paper_rewards, reward_vector
+from pmrobot.env import rewards as R
+from pmrobot.env.rewards import RewardConfig, StepOutcome, aligned_rewards, paper_rewards, reward_vector
 
 
 def outcome(**kw) -> StepOutcome:
@@ -108,8 +108,8 @@ def test_progress_is_the_decrease_of_the_potentials():
 
 def test_environment_potentials_per_progress_mode(paper_path):
     """The environment hands the rewards the potentials of its `progress` mode."""
-    from pmrobot.env import EnvConfig, WorldEnv
-    from pmrobot.sensors import exposure_ahead, terrain_distance
+    from pmrobot.env.world_env import EnvConfig, WorldEnv
+    from pmrobot.env.sensors import exposure_ahead, terrain_distance
 
     point = (2.0, 6.0)
     for progress in R.PROGRESS_POTENTIALS:
@@ -125,8 +125,8 @@ def test_environment_potentials_per_progress_mode(paper_path):
 
 
 def test_terrain_distance_by_hand():
-    from pmrobot.sensors import terrain_distance
-    from pmrobot.world import load_world_text
+    from pmrobot.env.sensors import terrain_distance
+    from pmrobot.world.worldfile import load_world_text
 
     world = load_world_text(
         "name: t\nbounds: [[0, 0], [10, 10]]\nstart: {position: [1, 5]}\ntarget: {position: [9, 5]}\nregions:\n"
@@ -140,8 +140,8 @@ def test_terrain_distance_by_hand():
 
 
 def test_exposure_ahead_by_hand():
-    from pmrobot.sensors import exposure_ahead
-    from pmrobot.world import load_world_text
+    from pmrobot.env.sensors import exposure_ahead
+    from pmrobot.world.worldfile import load_world_text
 
     world = load_world_text(
         "name: t\nbounds: [[0, 0], [10, 10]]\nstart: {position: [1, 5]}\ntarget: {position: [9, 5]}\nregions:\n"
@@ -156,7 +156,7 @@ def test_exposure_ahead_by_hand():
 def test_vectorised_region_distances_equal_the_scalar_ones():
     import numpy as np
 
-    from pmrobot.world import load_world
+    from pmrobot.world.worldfile import load_world
 
     rng = np.random.default_rng(0)
     points = rng.uniform(-1, 13, size=(500, 2))
@@ -170,9 +170,9 @@ def test_polygon_distances_with_nearest_points():
     at that distance (as pymunk's query finds it, for the convex ones)."""
     import numpy as np
 
-    from pmrobot.geometry import PolygonDistances
-    from pmrobot.simulation import Simulation
-    from pmrobot.world import load_world
+    from pmrobot.world.geometry import PolygonDistances
+    from pmrobot.physics.simulation import Simulation
+    from pmrobot.world.worldfile import load_world
 
     rng = np.random.default_rng(2)
     points = rng.uniform(-1, 11, size=(300, 2))

@@ -11,9 +11,9 @@ import time
 import pytest
 import torch
 
-from pmrobot.config import TrainConfig
-from pmrobot.runfolder import LOCK_NAME, RunFileError, RunFolderBusy, RunLock, load_checkpoint, load_model, read_csv
-from pmrobot.training import train
+from pmrobot.learn.config import TrainConfig
+from pmrobot.learn.runfolder import LOCK_NAME, RunFileError, RunFolderBusy, RunLock, load_checkpoint, load_model, read_csv
+from pmrobot.learn.training import train
 
 from .conftest import ROOT
 

@@ -8,8 +8,8 @@ import pytest
 
 import pmrobot
 from pmrobot.cli import main
-from pmrobot.config import TrainConfig
-from pmrobot.selection import (
+from pmrobot.learn.config import TrainConfig
+from pmrobot.learn.selection import (
     SITUATION,
     ConditionError,
     Fixed,
@@ -190,7 +190,7 @@ def test_weights_normalise_each_component_over_the_grid():
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    from pmrobot.training import train
+    from pmrobot.learn.training import train
 
     folder = tmp_path_factory.mktemp("sel") / "run"
     train("paper", TrainConfig(trials=3, eval_every=0), folder)
@@ -198,8 +198,8 @@ def run(tmp_path_factory):
 
 
 def test_one_hot_weights_and_fixed_policies_drive_as_the_behaviours(run):
-    from pmrobot.rollouts import evaluate_greedy, run_policy
-    from pmrobot.training import load_learner
+    from pmrobot.learn.rollouts import evaluate_greedy, run_policy
+    from pmrobot.learn.training import load_learner
 
     _, env, learner = load_learner(run)
     greedy = {ep.behaviour: ep for ep in evaluate_greedy(env, learner, record=True)}
@@ -274,7 +274,7 @@ def test_pareto_writes_the_figure_and_json_with_the_hypervolume(run, tmp_path, c
 
 
 def test_pareto_front_and_hypervolume_against_hand_cases():
-    from pmrobot.pareto import hypervolume, non_dominated, simplex_weights
+    from pmrobot.experiments.pareto import hypervolume, non_dominated, simplex_weights
 
     points = np.array([[1.0, 1.0, 1.0], [0.5, 2.0, 1.0], [1.0, 1.0, 2.0], [2.0, 2.0, 2.0]])
     assert non_dominated(points).tolist() == [True, True, False, False]
@@ -287,7 +287,7 @@ def test_pareto_front_and_hypervolume_against_hand_cases():
 
 def test_hypervolume_agrees_with_pymoo():
     pymoo_hv = pytest.importorskip("pymoo.indicators.hv", reason="pymoo is not installed (pip install -e '.[morl]')")
-    from pmrobot.pareto import hypervolume, non_dominated
+    from pmrobot.experiments.pareto import hypervolume, non_dominated
 
     rng = np.random.default_rng(0)
     for _ in range(5):

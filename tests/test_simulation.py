@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from pmrobot.model import steady_speed
-from pmrobot.simulation import COLLISION_SLOP, Simulation, convex_pieces
-from pmrobot.world import RobotParams, load_world, load_world_text
+from pmrobot.physics.reference import steady_speed
+from pmrobot.physics.simulation import COLLISION_SLOP, Simulation, convex_pieces
+from pmrobot.world.worldfile import RobotParams, load_world, load_world_text
 
 OPEN = """
 name: open
@@ -203,7 +203,7 @@ def test_pymunks_private_api_is_checked_at_import():
     """A pymunk without the C functions or handles the simulation calls is one clear ImportError."""
     import pymunk
 
-    from pmrobot import chipmunk
+    from pmrobot.physics import chipmunk
 
     chipmunk.check(chipmunk.lib, {"Body._body": True})  # the installed pymunk has everything
     with pytest.raises(ImportError) as caught:

@@ -6,7 +6,7 @@ import pytest
 def test_median_trials_counts_never_as_latest_and_ci95_uses_students_t():
     import numpy as np
 
-    from pmrobot.statistics import ci95, median_trials
+    from pmrobot.experiments.runstats import ci95, median_trials
 
     assert median_trials([0, 30, None, 90]) == "60"
     assert median_trials([0, None, None]) == "never"

@@ -8,8 +8,8 @@ import sys
 
 import pytest
 
-from pmrobot.sweep import SweepError, load_sweep, run_sweep
-from pmrobot.training import train
+from pmrobot.experiments.sweep import SweepError, load_sweep, run_sweep
+from pmrobot.learn.training import train
 
 from .conftest import ROOT
 

@@ -8,9 +8,9 @@ import sys
 import pytest
 import torch
 
-from pmrobot.config import ConfigError, TrainConfig, load_config, parse_config
-from pmrobot.runfolder import read_csv
-from pmrobot.training import TrainingRefused, schedule, train, train_seeds
+from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config
+from pmrobot.learn.runfolder import read_csv
+from pmrobot.learn.training import TrainingRefused, schedule, train, train_seeds
 
 from .conftest import ROOT
 
@@ -97,7 +97,7 @@ def test_never_overwrites_a_run(tmp_path):
 
 
 def test_refuses_to_train_when_the_cross_check_fails(tmp_path, monkeypatch):
-    from pmrobot.simulation import Simulation
+    from pmrobot.physics.simulation import Simulation
 
     original = Simulation.__init__
 
@@ -134,7 +134,7 @@ def test_shipped_configs_load(path):
 
 
 def test_the_shipped_ablation_sweep_is_ten_seeds_per_arm():
-    from pmrobot.sweep import load_sweep
+    from pmrobot.experiments.sweep import load_sweep
 
     sweep = load_sweep(ROOT / "train" / "ablation.yaml")
     arms = {c.arm for c in sweep.cells}
@@ -344,7 +344,7 @@ def test_a_short_run_learns_to_beat_the_controller_alone(tmp_path):
     """A learning check that can fail: 30 trials of the aligned recipe on a 6 m corridor. The hasty
     behaviour must be faster than the controller alone and the energy behaviour cheaper, in most of
     three seeds (at this budget seeds 0 and 2 learn it and seed 1 does not: hasty then drives no faster)."""
-    from pmrobot.evaluation import evaluate_run
+    from pmrobot.experiments.evaluation import evaluate_run
 
     world = tmp_path / "corridor.yaml"
     world.write_text(CORRIDOR)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
-from pmrobot.env import WorldEnv
-from pmrobot.vector import WorldVectorEnv
-from pmrobot.wrappers import DiscreteTorques, ScalarReward
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.env.vector_env import WorldVectorEnv
+from pmrobot.env.wrappers import DiscreteTorques, ScalarReward
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
 

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pmrobot.world import WorldError, load_world, load_world_text
+from pmrobot.world.worldfile import WorldError, load_world, load_world_text
 
 from .conftest import ROOT, WORLDS
 
@@ -322,7 +322,7 @@ def test_shipped_worlds_by_name_from_any_folder(tmp_path, monkeypatch, capsys):
     import gymnasium
 
     from pmrobot.cli import main
-    from pmrobot.world import shipped_worlds
+    from pmrobot.world.worldfile import shipped_worlds
 
     monkeypatch.chdir(tmp_path)
     names = list(shipped_worlds())

@@ -1,0 +1,9 @@
+"""The environment layer: `WorldEnv` (`world_env`), its settings (`settings`), what the robot senses
+(`sensors`), the rewards (`rewards`), the cost-to-go fields (`fields`), the controller u_c
+(`controller`), N robots behind Gymnasium's vector interface (`vector_env`), frames and world
+drawings (`render`, `drawing`), and adapters for other libraries' agents (`wrappers`)."""
+
+from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.env.vector_env import WorldVectorEnv
+
+__all__ = ["EnvConfig", "WorldEnv", "WorldVectorEnv"]

@@ -1,0 +1,233 @@
+"""Cost-to-go fields: for every point of a world, what the rest of the way to the target costs.
+
+Three fields, each solved once per world by fast marching (scikit-fmm's `travel_time`) on a grid of
+nodes over the bounds, and cached (`cost_fields`):
+
+- `distance`: the geodesic distance to the target [m] around obstacles and walls; the navigation
+  controller steers down its gradient.
+- `terrain`: each metre costs 1/torque_scale (1 on plain ground, 1.25 on slippery, 5 in danger;
+  each node takes the mean over four points of its cell, so a boundary through a node counts half;
+  or, with `terrain_at: wheels`, the price where the wheels are, see `FieldSettings.terrain_at`;
+  `danger_margin_m` widens danger regions for this price):
+  torque-seconds, or time at a given torque, in metres of plain-ground driving. The energy and hasty
+  objectives' cost-to-go; its value at the start over the cruising speed sets the time limit.
+- `safe`: the terrain cost plus the danger exposure, `safe_danger_cost * e^(-d / length)` per
+  metre, `d` the distance to the nearest danger region (0 inside); the safe objective's cost-to-go.
+
+A node is free when the robot's footprint, inflated by `margin_m`, clears every obstacle and wall;
+the fields are solved over free nodes only, so routes respect the footprint. Nodes that are not free
+(or that no route reaches) take the value of the nearest reached node plus the distance to it, so
+that the field is defined everywhere the robot's centre can be and its gradient leads back out.
+If the start cannot reach the target with the margin, the margin is dropped; if it still cannot,
+`NoRoute` says so.
+
+Reading a field during a step (`CostFields.sample`) is a bilinear interpolation of the node values:
+the value and its gradient from the four nodes around the point.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pmrobot.world.worldfile import World
+from pmrobot.files.yamlread import FileProblems, Problem
+
+FIELD_NAMES = ("distance", "terrain", "safe")
+TERRAIN_AT = ("centre", "wheels")
+OBJECTIVE_FIELDS = {"energy": "terrain", "hasty": "terrain", "safe": "safe"}
+"""the field each objective's shaping uses"""
+
+
+class NoRoute(FileProblems):
+    """The robot's footprint cannot get from the start to the target; `problems` holds the one reason."""
+
+    def __init__(self, world: World):
+        footprint = world.robot.footprint_radius
+        message = (
+            f"no route from the start {list(world.start_position)} to the target {list(world.target_position)} "
+            f"for the robot's footprint (radius {footprint:g} m): obstacles or walls close every way"
+        )
+        super().__init__([Problem(world.source, 1, 1, "regions", message)])
+
+
+@dataclass(frozen=True)
+class FieldSettings:
+    resolution_m: float = 0.05
+    """node spacing [m]"""
+    margin_m: float = 0.1
+    """the footprint is inflated by this much against obstacles and walls [m]"""
+    danger_cost: float = 5.0
+    """safe: exposure per metre at the danger boundary and inside"""
+    danger_length_m: float = 1.0
+    """safe: the exposure decays as e^(-d / danger_length_m) outside"""
+    terrain_at: str = "centre"
+    """where a node's terrain is read: 'centre' (the node's cell) or 'wheels': the wheels, half a
+    track from the centre on either side, for the worst heading, as 2 / (scale_right + scale_left)
+    (the speed of a differential drive follows the mean of its wheels' torque scales). Along a
+    boundary with one wheel over danger that is 1.67 per metre, not 1: routes keep their wheels off
+    costly ground unless crossing it pays"""
+    danger_margin_m: float = 0.0
+    """a point within this distance of a danger region pays danger's price [m]: the robot does not
+    follow its route exactly (it swings wide on bends), and where a route grazes danger a few
+    centimetres of error cost five times the ground's price; 0 reads the regions as drawn"""
+
+
+class CostFields:
+    """The three fields of one world on one grid of nodes; `values[name]` is (ny, nx), row j at
+    y = y0 + j*hy, column i at x = x0 + i*hx."""
+
+    def __init__(self, world: World, settings: FieldSettings):
+        self.settings = settings
+        (x0, y0), (x1, y1) = world.bounds
+        h = settings.resolution_m
+        self.nx, self.ny = max(2, int(round((x1 - x0) / h)) + 1), max(2, int(round((y1 - y0) / h)) + 1)
+        self.x0, self.y0 = x0, y0
+        self.hx, self.hy = (x1 - x0) / (self.nx - 1), (y1 - y0) / (self.ny - 1)
+        xs, ys = x0 + self.hx * np.arange(self.nx), y0 + self.hy * np.arange(self.ny)
+        gx, gy = np.meshgrid(xs, ys)
+        points = np.column_stack([gx.ravel(), gy.ravel()])
+        shape = (self.ny, self.nx)
+        clearance = _clearance(world, points, gx, gy).reshape(shape)
+        slowness = self._slowness(world, points).reshape(shape)
+        danger = _danger_distance(world, points).reshape(shape)
+        target_phi = np.hypot(gx - world.target_position[0], gy - world.target_position[1]) - world.target_radius
+        exposure = settings.danger_cost * np.exp(-danger / settings.danger_length_m)
+        costs = {"distance": np.ones(shape), "terrain": slowness, "safe": slowness + exposure}
+        footprint = world.robot.footprint_radius
+        for margin in (settings.margin_m, 0.0):
+            free = (clearance >= footprint + margin) | ((target_phi <= 0) & (clearance >= footprint))
+            reached = self._solve(target_phi, costs["distance"], free)
+            if self._connected(world, reached, margin):
+                break
+        else:
+            raise NoRoute(world)
+        self.margin_m, self.free = margin, free
+        self.values = {name: self._filled(self._solve(target_phi, cost, free)) for name, cost in costs.items()}
+        self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
+        self._last: dict[str, tuple] = {}
+
+    def _slowness(self, world: World, points: np.ndarray) -> np.ndarray:
+        """Each node's terrain price per metre (see FieldSettings.terrain_at)."""
+        if self.settings.terrain_at == "wheels":
+            track = world.robot.half_track
+            axes = [(math.cos(a) * track, math.sin(a) * track) for a in np.arange(4) * math.pi / 4]
+            margin = self.settings.danger_margin_m
+            pairs = [2.0 / (_terrain_scale(world, points + axis, margin) + _terrain_scale(world, points - np.asarray(axis), margin)) for axis in axes]
+            return np.max(pairs, axis=0)
+        quarter = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]]) * (self.hx / 4, self.hy / 4)
+        return np.mean([1.0 / _terrain_scale(world, points + offset, self.settings.danger_margin_m) for offset in quarter], axis=0)
+
+    def _solve(self, phi: np.ndarray, cost: np.ndarray, free: np.ndarray) -> np.ma.MaskedArray:
+        import skfmm
+
+        masked = np.ma.MaskedArray(phi, mask=~free)
+        t = skfmm.travel_time(masked, 1.0 / cost, dx=(self.hy, self.hx))
+        t = np.ma.MaskedArray(t) if not isinstance(t, np.ma.MaskedArray) else t
+        return np.ma.where(phi <= 0, 0.0, np.ma.maximum(t, 0.0))
+
+    def _connected(self, world: World, reached: np.ma.MaskedArray, margin: float) -> bool:
+        """Whether a reached node lies within the inflation (plus two nodes) of the start."""
+        sx, sy = world.start_position
+        r = margin + 2 * max(self.hx, self.hy)
+        i0, i1 = self._index_range(sx, r, self.x0, self.hx, self.nx)
+        j0, j1 = self._index_range(sy, r, self.y0, self.hy, self.ny)
+        mask = np.ma.getmaskarray(reached)[j0:j1, i0:i1]
+        return bool((~mask).any())
+
+    @staticmethod
+    def _index_range(c: float, r: float, origin: float, h: float, n: int) -> tuple[int, int]:
+        return max(0, int(math.floor((c - r - origin) / h))), min(n, int(math.ceil((c + r - origin) / h)) + 1)
+
+    def _filled(self, t: np.ma.MaskedArray) -> np.ndarray:
+        """Unreached nodes: the nearest reached node's value plus the distance to it."""
+        from scipy.ndimage import distance_transform_edt
+
+        missing = np.ma.getmaskarray(t)
+        values = np.ma.getdata(t).astype(float)
+        if missing.any():
+            distance, (jj, ii) = distance_transform_edt(missing, sampling=(self.hy, self.hx), return_indices=True)
+            values = values[jj, ii] + distance
+        return values
+
+    def sample(self, name: str, point: tuple[float, float]) -> tuple[float, float, float]:
+        """(value, d/dx, d/dy) of field `name` at `point`, bilinear between the four nodes around it
+        (points outside the bounds read the nearest edge). The last sample of each field is kept: in a
+        step the controller, the rewards and the observation all read the same point."""
+        last = self._last.get(name)
+        if last is not None and last[0] == point:
+            return last[1]
+        fx = min(max((point[0] - self.x0) / self.hx, 0.0), self.nx - 1.000001)
+        fy = min(max((point[1] - self.y0) / self.hy, 0.0), self.ny - 1.000001)
+        i, j = int(fx), int(fy)
+        ax, ay = fx - i, fy - j
+        flat, k = self._flat[name], j * self.nx + i
+        v00, v10, v01, v11 = flat[k], flat[k + 1], flat[k + self.nx], flat[k + self.nx + 1]
+        bottom, top = v00 + ax * (v10 - v00), v01 + ax * (v11 - v01)
+        dx = ((1 - ay) * (v10 - v00) + ay * (v11 - v01)) / self.hx
+        result = (bottom + ay * (top - bottom), dx, (top - bottom) / self.hy)
+        self._last[name] = (point, result)
+        return result
+
+    def value(self, name: str, point: tuple[float, float]) -> float:
+        return self.sample(name, point)[0]
+
+    def grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """The nodes' x (nx,) and y (ny,) coordinates."""
+        return self.x0 + self.hx * np.arange(self.nx), self.y0 + self.hy * np.arange(self.ny)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        del state["_flat"], state["_last"]  # rebuilt from the arrays: a pickled environment stays small
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
+        self._last = {}
+
+
+def _chunks(points: np.ndarray, size: int = 20_000):
+    for start in range(0, len(points), size):
+        yield points[start : start + size]
+
+
+def _region_distances(region, points: np.ndarray) -> np.ndarray:
+    return np.concatenate([region.distances(chunk) for chunk in _chunks(points)]) if len(points) else np.zeros(0)
+
+
+def _clearance(world: World, points: np.ndarray, gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
+    """Distance from each node to the nearest obstacle or wall [m] (0 inside an obstacle)."""
+    (x0, y0), (x1, y1) = world.bounds
+    walls = np.minimum.reduce([gx - x0, x1 - gx, gy - y0, y1 - gy]).ravel()
+    out = walls
+    for region in world.of_kind("obstacle"):
+        out = np.minimum(out, _region_distances(region, points))
+    return out
+
+
+def _terrain_scale(world: World, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
+    """The lowest torque scale of the regions covering each point, danger regions read `margin` wider;
+    1 on plain ground."""
+    scale = np.ones(len(points))
+    for region in world.regions:
+        if region.kind != "obstacle":
+            inside = _region_distances(region, points) <= (margin if region.kind == "danger" else 0.0)
+            scale[inside] = np.minimum(scale[inside], region.torque_scale)
+    return scale
+
+
+def _danger_distance(world: World, points: np.ndarray) -> np.ndarray:
+    danger = world.of_kind("danger")
+    if not danger:
+        return np.full(len(points), np.inf)
+    return np.min([_region_distances(region, points) for region in danger], axis=0)
+
+
+@functools.lru_cache(maxsize=16)
+def cost_fields(world: World, settings: FieldSettings = FieldSettings()) -> CostFields:
+    """The fields of `world` (cached per world and settings: environments of one world share them)."""
+    return CostFields(world, settings)

@@ -1,0 +1,400 @@
+"""`WorldEnv`: a Gymnasium environment over a world file, with a vector reward (MO-Gymnasium style)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from pmrobot.env.controller import PotentialFieldConfig, potential_field
+from pmrobot.env.fields import CostFields, FieldSettings, cost_fields
+from pmrobot.physics.reference import steady_speed
+from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
+from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wrap_angle
+from pmrobot.physics.simulation import Simulation
+from pmrobot.world.worldfile import World, load_world
+
+FIELD_BEARINGS = ("terrain", "safe")
+"""the fields whose descent bearings `field_inputs` adds to the observation, in this order"""
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    dt: float = 0.1
+    """control step [s]: the torques are held this long"""
+    substeps: int = 4
+    """pymunk steps per control step when a contact is possible"""
+    adaptive_substeps: bool = True
+    """one pymunk step per control step when no solid is within reach (the wheel model is exact for
+    any step; substeps only matter for contacts); false: always `substeps`"""
+    time_limit_s: float = 0.0
+    """an episode is truncated after this much simulated time [s]; 0: the larger of `time_limit_min_s`
+    and `time_limit_factor` times the geodesic time at cruising speed (`time_limit`)"""
+    time_limit_factor: float = 3.5
+    """the automatic time limit in units of the start's terrain cost-to-go at the cruising speed"""
+    time_limit_min_s: float = 40.0
+    """the automatic time limit is never shorter than this [s] (40 s suits the paper's 10 m world)"""
+    danger_inputs: bool = False
+    """observations 15-16: distance and angle to the nearest danger region (the paper's 14 inputs say
+    nothing of danger but through x and y)"""
+    field_inputs: bool = False
+    """observations after those: the bearing (relative to the heading) of the steepest descent of the
+    terrain and of the safe cost-to-go fields, where each objective's route goes next"""
+    field_resolution_m: float = 0.05
+    """node spacing of the cost-to-go fields (pmrobot.fields) [m]"""
+    field_margin_m: float = 0.1
+    """the fields inflate the footprint by this margin against obstacles and walls [m]"""
+    field_terrain_at: str = "centre"
+    """the terrain and safe fields price each node's ground at the robot's 'centre' or at its
+    'wheels' (half a track either side, worst heading: see pmrobot.fields.FieldSettings)"""
+    field_danger_margin_m: float = 0.0
+    """the terrain and safe fields charge danger's price this far outside each danger region as well
+    [m]: the robot tracks its route only so closely, and a route that grazes danger pays for it"""
+    qnet_torque_bound: float = 0.004
+    """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
+    controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+
+
+def needs_fields(cfg: EnvConfig) -> bool:
+    """Whether this configuration reads the cost-to-go fields (then they are computed, once a world)."""
+    return (
+        cfg.controller.kind == "navigation"
+        or cfg.time_limit_s == 0
+        or cfg.field_inputs
+        or (cfg.rewards.recipe == "aligned" and cfg.rewards.progress == "field")
+    )
+
+
+def world_fields(cfg: EnvConfig, world: World) -> CostFields:
+    """The cost-to-go fields of `world` for this configuration (cached)."""
+    rewards = cfg.rewards
+    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
+    return cost_fields(world, settings)
+
+
+def time_limit(cfg: EnvConfig, world: World, fields: CostFields | None) -> float:
+    """The episode's time limit [s]: `time_limit_s`, or (0) the larger of `time_limit_min_s` and
+    `time_limit_factor` x the start's terrain cost-to-go over the controller's cruising speed."""
+    if cfg.time_limit_s > 0:
+        return cfg.time_limit_s
+    cruise, _ = steady_speed(world.robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
+    return max(cfg.time_limit_min_s, cfg.time_limit_factor * fields.value("terrain", world.start_position) / cruise)
+
+
+def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
+    """The reward config with `reference_speed` and `energy_per_metre` derived where they are 0."""
+    rewards, robot = cfg.rewards, world.robot
+    cruise, _ = steady_speed(robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
+    return dataclasses.replace(
+        rewards,
+        reference_speed=rewards.reference_speed or cruise,
+        energy_per_metre=rewards.energy_per_metre or 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius),
+    )
+
+
+class WorldEnv(gym.Env):
+    """The differential-drive robot of Kiguchi et al. (2003) in a pymunk world.
+
+    ## Action Space
+    `Box(-b, b, (2,), float32)`, `b = qnet_torque_bound` ({bound:g} by default): the Q-net's torques
+    `u_q = [u_qr, u_ql]` (right, left wheel). The environment adds the controller's `u_c` (eq. 9;
+    `controller.kind`: the Khatib potential field, or the navigation function down the terrain
+    cost-to-go field) and applies `u = u_c + u_q`, held for `dt` ({dt:g} s).
+
+    ## Observation Space
+    `Box(14,)`, float32, the paper's Q-net inputs 1-14 in its order; angles relative to the heading:
+
+    | # | observation | unit | range |
+    |---|---|---|---|
+    | 0 | distance to the target | m | [0, diagonal] |
+    | 1 | angle to the target | rad | [-pi, pi) |
+    | 2 | distance to the nearest obstacle (boundary; 0 inside) | m | [0, diagonal] |
+    | 3 | angle to its nearest point | rad | [-pi, pi) |
+    | 4, 5 | distance, angle to the nearest slippery region | m, rad | |
+    | 6, 7 | distance, angle to the second-nearest slippery region | m, rad | |
+    | 8, 9 | x, y | m | the world's bounds |
+    | 10, 11 | vx, vy | m/s | |
+    | 12 | azimuth (heading) | rad | [-pi, pi) |
+    | 13 | azimuth rate | rad/s | |
+
+    A region the world lacks reads as the world's diagonal away, angle 0. Then, if set:
+    `danger_inputs` adds the distance and angle to the nearest danger region; `field_inputs` adds
+    the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
+    safe cost-to-go fields (`pmrobot.fields`).
+
+    ## Rewards
+    A vector `[r_energy, r_hasty, r_safe]` (float32), `reward_space = Box(-inf, inf, (3,))`,
+    `reward_dim = 3`. Recipe `paper`: eqs. (5)-(8) as read; `aligned`: each objective's return is
+    minus its metric plus an arrival bonus of {bonus:g} and minus {collision:g} per collision (see
+    `pmrobot.rewards`); `progress` is the decrease of the objective's cost-to-go field over the step,
+    in steps at the cruising speed, and `|dp|/step` the step's path length in the same unit.
+
+    | # | objective | paper (eqs. 6-8) | aligned (per step) |
+    |---|---|---|---|
+    | 0 | energy | torque term + r_obs + e^-D + P | progress - torque spent (as metres of driving) |
+    | 1 | hasty | {hasty_gain:g} (v_tar + e^-D) + r_obs | progress - 1 |
+    | 2 | safe | -{danger_amp:g} e^(-{danger_decay:g} d_danger) + r_obs + e^-D | safe progress - {safe_cost:g} e^(-d_danger / {safe_length:g} m) |dp|/step |
+
+    ## Starting State
+    The world's start pose, at rest; `reset(options={{"position": (x, y), "heading_deg": a}})`
+    places it elsewhere. Nothing is random: the seed only seeds `np_random` for wrappers.
+
+    ## Episode End
+    `terminated` when the robot's centre is within the target radius; `truncated` when the time
+    limit of simulated time has passed first: `time_limit_s`, or by default (0) the larger of
+    {min_limit:g} s and {factor:g} x the geodesic time at cruising speed (`self.time_limit_s`).
+
+    ## Rendering
+    `render_mode="rgb_array"`: `render()` returns the frame, (height, width, 3) uint8 (the world
+    drawn once and cached; the robot, its trail, the terrain under its wheels, `driving` if set, the
+    time and the energy so far). `"human"`: the frames in a matplotlib window at `render_fps` = 1/dt;
+    without a display it warns once and draws nothing (`pmrobot.render`).
+
+    ## Info
+    `energy` (this step's commanded torque-seconds), `u_c`, `u` (torques), `wheel_scales` and
+    `terrain` (region name or None under the right and left wheel), `target_distance`,
+    `obstacle_clearance`, `danger_distance` [m], `collisions` (contacts begun this episode),
+    `time_s`. A reset's info has all but `energy`, `u_c` and `u`.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": round(1 / EnvConfig.dt)}
+    reward_dim = len(OBJECTIVES)
+    __doc__ = __doc__.format(  # the defaults, so that the spec cannot go stale
+        bound=EnvConfig.qnet_torque_bound,
+        dt=EnvConfig.dt,
+        bonus=RewardConfig.arrival_bonus,
+        collision=RewardConfig.collision_penalty,
+        hasty_gain=RewardConfig.hasty_gain,
+        danger_amp=RewardConfig.danger_amplitude,
+        danger_decay=RewardConfig.danger_decay,
+        safe_cost=RewardConfig.safe_danger_cost,
+        safe_length=RewardConfig.safe_danger_length_m,
+        min_limit=EnvConfig.time_limit_min_s,
+        factor=EnvConfig.time_limit_factor,
+    )
+
+    def __init__(
+        self, world: str | Path | World = "paper", config: EnvConfig | None = None, render_mode: str | None = None, **overrides
+    ):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.world = world if isinstance(world, World) else load_world(world)
+        config = config or EnvConfig()
+        config = dataclasses.replace(config, **overrides) if overrides else config
+        self.config = cfg = dataclasses.replace(config, rewards=resolve_reward_units(config, self.world))
+        self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
+        b = cfg.qnet_torque_bound
+        self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
+        low, high = observation_bounds(self.world, danger=cfg.danger_inputs)
+        if cfg.field_inputs:
+            pi = np.full(len(FIELD_BEARINGS), np.pi, dtype=np.float32)
+            low, high = np.append(low, -pi), np.append(high, pi)
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
+        self.fields = world_fields(cfg, self.world) if needs_fields(cfg) else None
+        self.time_limit_s = time_limit(cfg, self.world, self.fields)
+        self._max_steps = int(round(self.time_limit_s / cfg.dt))
+        self._danger_inputs = cfg.danger_inputs
+        self._progress = cfg.rewards.progress if cfg.rewards.recipe == "aligned" else None
+        self._danger = self.world.indices_of("danger")
+        self._obstacles = self.world.indices_of("obstacle")
+        self._far = far_distance(self.world)
+        self._readout: Readout | None = None
+        self.metadata = {**type(self).metadata, "render_fps": 1 / cfg.dt}  # frames play at simulated speed
+        self.render_mode = render_mode
+        self.driving: str | None = None  # the behaviour in charge, if a caller says (render shows it; with
+        # controller.behaviour_fields the controller steers down its objective's field)
+        self._renderer = self._window = None
+        self._track: dict | None = None  # what render shows: trail, energy so far, wheels' terrain
+
+    # -- read-outs ------------------------------------------------------------------------------
+
+    def _read(self) -> Readout:
+        sim = self.sim
+        position = sim.position
+        return Readout(position, sim.heading, sim.velocity, sim.yaw_rate, tuple(sim.region_distances(position)))
+
+    def _distances(self, readout: Readout) -> tuple[float, float, float]:
+        """(target distance, obstacle clearance, danger distance) [m]."""
+        d = readout.region_distances
+        clearance = min([d[i][0] for i in self._obstacles], default=self._far) - self.world.robot.footprint_radius
+        danger = min([d[i][0] for i in self._danger], default=self._far)
+        return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
+
+    def _potentials(self, readout: Readout) -> tuple[float, float, float]:
+        """(energy and hasty's potential, safe's potential, danger exposure ahead) for the aligned
+        recipe's progress terms (see RewardConfig.progress)."""
+        progress, rewards, position = self._progress, self.config.rewards, readout.position
+        if progress is None:
+            return 0.0, 0.0, 0.0
+        if progress == "field":
+            return self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0], 0.0
+        target = math.dist(position, self.world.target_position)
+        potential = terrain_distance(self.world, position) if progress == "terrain" else target
+        ahead = exposure_ahead(self.world, position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
+        return potential, target, ahead
+
+    def _observe(self) -> np.ndarray:
+        obs = observe(self.world, self._readout, self._danger_inputs)
+        if not self.config.field_inputs:
+            return obs
+        readout = self._readout
+        bearings = []
+        for name in FIELD_BEARINGS:
+            _, gx, gy = self.fields.sample(name, readout.position)
+            bearings.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
+        return np.append(obs, np.asarray(bearings, dtype=np.float32))
+
+    # -- gymnasium API ---------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        refuse_scalar_vector(self)
+        options = options or {}
+        heading = options.get("heading_deg")
+        self.sim.reset(position=options.get("position"), heading=None if heading is None else math.radians(heading))
+        self._steps = 0
+        self._readout = self._read()
+        self._potential = self._potentials(self._readout)
+        target, clearance, danger = self._distances(self._readout)
+        self._target_distance = target
+        terrain = self.sim.last_terrain
+        info = {
+            "wheel_scales": tuple(1.0 if r is None else r.torque_scale for r in terrain),
+            "terrain": tuple(None if r is None else r.name for r in terrain),
+            "target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0,
+        }
+        if self.render_mode is not None:
+            x, y = self._readout.position
+            self._track = {"x": [x], "y": [y], "energy": 0.0, "terrain": info["terrain"]}
+            if self.render_mode == "human":
+                self.render()
+        return self._observe(), info
+
+    def controller_torques(self) -> tuple[float, float]:
+        """u_c at the current state, for the behaviour `driving` (see PotentialFieldConfig.behaviour_fields)."""
+        return potential_field(self.config.controller, self.world, self._readout, self.fields, self.driving)
+
+    def step(self, action):
+        if self._readout is None:
+            raise RuntimeError("call reset() before step()")
+        cfg = self.config
+        b = cfg.qnet_torque_bound
+        u_qr = min(max(float(action[0]), -b), b)
+        u_ql = min(max(float(action[1]), -b), b)
+        u_cr, u_cl = self.controller_torques()
+        u_r, u_l = u_cr + u_qr, u_cl + u_ql
+        position_before, target_before = self._readout.position, self._target_distance
+        potential_before = self._potential
+        collisions_before = self.sim.collisions
+        scales = self.sim.step(u_r, u_l)
+        self._steps += 1
+        self._readout = self._read()
+        target, clearance, danger = self._distances(self._readout)
+        self._target_distance = target
+        reached = target <= self.world.target_radius
+        self._potential = self._potentials(self._readout)
+        outcome = StepOutcome(
+            u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before,
+            potential_before[0], self._potential[0], math.dist(position_before, self._readout.position),
+            potential_before[1], self._potential[1], potential_before[2], self._potential[2], 0.5 / scales[0] + 0.5 / scales[1],
+        )
+        reward = reward_vector(cfg.rewards, outcome)
+        truncated = not reached and self._steps >= self._max_steps
+        info = {
+            "energy": energy(u_r, u_l, cfg.dt),
+            "u_c": (u_cr, u_cl),
+            "u": (u_r, u_l),
+            "wheel_scales": scales,
+            "terrain": tuple(None if r is None else r.name for r in self.sim.last_terrain),
+            "target_distance": target,
+            "obstacle_clearance": clearance,
+            "danger_distance": danger,
+            "collisions": self.sim.collisions,
+            "time_s": self._steps * cfg.dt,
+        }
+        if self._track is not None:
+            track = self._track
+            track["x"].append(self._readout.position[0])
+            track["y"].append(self._readout.position[1])
+            track["energy"] += info["energy"]
+            track["terrain"] = info["terrain"]
+            if self.render_mode == "human":
+                self.render()
+        return self._observe(), reward, reached, truncated, info
+
+    def render(self):
+        """rgb_array: the current frame, (height, width, 3) uint8. human: shows it in a window (called
+        by reset and step). None without a render_mode. Set `driving` to name the behaviour shown."""
+        if self.render_mode is None:
+            gym.logger.warn("render() without a render_mode: make the environment with render_mode='rgb_array' or 'human'")
+            return None
+        if self._track is None:
+            raise RuntimeError("call reset() before render()")
+        from pmrobot.env.render import FrameRenderer, HumanWindow, RobotState
+
+        if self._renderer is None:
+            self._renderer = FrameRenderer(self.world)
+        track = self._track
+        frame = self._renderer.frame(
+            RobotState(
+                self._readout.position, self._readout.heading, (track["x"], track["y"]), track["terrain"], self.driving,
+                self._steps * self.config.dt, track["energy"],
+            )
+        )
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._window is None:
+            self._window = HumanWindow(self.metadata["render_fps"])
+        self._window.show(frame)
+        return None
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_renderer"] = state["_window"] = None  # a canvas is not data; the next render() draws anew
+        return state
+
+    def close(self):
+        if self._window is not None:
+            self._window.close()
+        self._renderer = self._window = None
+
+
+_PASS_THROUGH = {"OrderEnforcing", "PassiveEnvChecker", "TimeLimit", "EnvChecker"}
+_SCALAR_VECTORS = {
+    "gymnasium.vector.sync_vector_env": "Gymnasium's SyncVectorEnv",
+    "gymnasium.vector.async_vector_env": "Gymnasium's AsyncVectorEnv",
+    "stable_baselines3.common.vec_env.dummy_vec_env": "Stable-Baselines3's DummyVecEnv",
+    "stable_baselines3.common.vec_env.subproc_vec_env": "Stable-Baselines3's SubprocVecEnv",
+}
+
+
+def refuse_scalar_vector(env: WorldEnv) -> None:
+    """Called by `WorldEnv.reset`: if the caller is a vector environment that stores one float of
+    reward per environment (Gymnasium's sync and async, SB3's), reached through nothing but
+    Gymnasium's bookkeeping wrappers, raise a TypeError that says what to do. Any other wrapper in
+    between (`ScalarReward`, a user's own) is trusted to make the reward a scalar."""
+    frame = sys._getframe(2)
+    for _ in range(16):
+        if frame is None:
+            return
+        owner = frame.f_locals.get("self")
+        if isinstance(owner, gym.Wrapper) and type(owner).__name__ not in _PASS_THROUGH:
+            return
+        module = frame.f_globals.get("__name__", "")
+        vector = _SCALAR_VECTORS.get(module)
+        if vector is not None and (owner is None or type(owner).__module__ == module):  # not a subclass elsewhere (MO-Gymnasium's)
+            raise TypeError(
+                f"pmrobot's WorldEnv returns a reward vector of shape ({env.reward_dim},), and {vector} stores one float "
+                "per environment. Use gymnasium.make_vec('pmrobot/World-v0', num_envs=N) (vector rewards (N, 3)), or "
+                "MO-Gymnasium's MOSyncVectorEnv, or scalarise each environment first: "
+                "make_vec(..., vectorization_mode='sync', wrappers=[pmrobot.wrappers.ScalarReward])"
+            )
+        frame = frame.f_back

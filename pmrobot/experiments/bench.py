@@ -1,0 +1,225 @@
+"""`pmrobot bench`: what one step costs, from bare pymunk up to a training step, measured in one run.
+
+Each figure is the median of several repeats, and the ratios between them are reported too: on a
+noisy machine a ratio measured in one run holds better than any absolute rate. One seed and many
+seeds side by side are measured in alternation and their ratio is the median of the pairs' ratios.
+
+The ceiling of seeds side by side: a training step is a learner step (batched over seeds) plus each
+robot's environment step and bookkeeping. Of a robot's step, its pymunk step with the wheel model,
+its terrain, contact and region queries (the "floor") remain however sensors, controller and rewards
+are written; so N seeds can reach at most N (l1 + floor) / (lN + N floor) times one seed's rate,
+l1 and lN the learner step of one and of N seeds.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+import pymunk
+import torch
+
+from pmrobot.learn.config import TrainConfig
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.learn.rollouts import EpisodeSpec, evaluate_greedy, make_learner, run_programs
+from pmrobot.learn.training import schedule
+from pmrobot.world.worldfile import World
+
+
+def _median_rate(measure, repeats: int) -> float:
+    """Median over repeats of (count / seconds) from `measure() -> (count, seconds)`."""
+    return statistics.median(count / seconds for count, seconds in (measure() for _ in range(repeats)))
+
+
+def _trials_side_by_side(world: World, cfg: TrainConfig, seeds: int, trials: int, trial_times: list[float] | None = None) -> tuple[int, float]:
+    """(robot steps, seconds) of `trials` learning trials of each of `seeds` seeds in one process,
+    after one untimed trial each (torch's first calls on new tensor shapes cost milliseconds)."""
+    envs = [WorldEnv(world, cfg.env) for _ in range(seeds)]
+    learner = make_learner(cfg, envs[0], tuple(range(cfg.seed, cfg.seed + seeds)))
+    def warm_up():
+        yield EpisodeSpec(0, "learn")
+
+    run_programs(envs, learner, [warm_up() for _ in range(seeds)])
+    count = 0
+
+    def program():
+        nonlocal count
+        for trial in range(trials):
+            behaviour, random = schedule(trial)
+            began = time.perf_counter()
+            episode = yield EpisodeSpec(behaviour, "learn", random)
+            count += episode.steps
+            if trial_times is not None:
+                trial_times.append(time.perf_counter() - began)
+
+    start = time.perf_counter()
+    run_programs(envs, learner, [program() for _ in range(seeds)])
+    return count, time.perf_counter() - start
+
+
+def _learner_step_us(env: WorldEnv, cfg: TrainConfig, seeds: int, calls: int = 1000) -> float:
+    """Microseconds of one `Learner.step` (Steps 6-7 and the grid at s') for `seeds` seeds, on a real
+    observation, every component learning."""
+    learner = make_learner(cfg, env, tuple(range(cfg.seed, cfg.seed + seeds)))
+    obs, _ = env.reset()
+    states = np.repeat(learner.state_inputs(obs[None]), seeds, axis=0)
+    u_q, rewards = np.zeros((seeds, 2)), np.zeros((seeds, learner.objectives), dtype=np.float32)
+    terminal, mask = np.zeros(seeds, dtype=bool), np.ones((seeds, learner.objectives), dtype=np.float32)
+    for _ in range(50):  # torch's first calls on new shapes
+        learner.step(states, u_q, rewards, states, terminal, mask)
+    start = time.perf_counter()
+    for _ in range(calls):
+        learner.step(states, u_q, rewards, states, terminal, mask)
+    return (time.perf_counter() - start) / calls * 1e6
+
+
+def _robot_floor_us(env: WorldEnv, calls: int = 5000) -> float:
+    """Microseconds a robot's control step costs however sensors, controller and rewards are written:
+    `Simulation.step` at the world's start pose (wheel terrain, the contact check, pymunk's step with
+    the wheel model's callbacks: one step unless a solid is within reach) and the region distances
+    that sensors and controller read."""
+    env.reset()
+    sim = env.sim
+    position = sim.position
+    start = time.perf_counter()
+    for _ in range(calls):  # at rest with no torque: the robot stays where it is
+        sim.step(0.0, 0.0)
+        sim.region_distances(position)
+    return (time.perf_counter() - start) / calls * 1e6
+
+
+def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6, seeds: int = 8) -> dict:
+    """Measure pymunk, environment and training step rates and the time of a full run, single core."""
+    torch.set_num_threads(1)
+    env = WorldEnv(world, cfg.env)
+    sim = env.sim
+    h = cfg.env.dt / cfg.env.substeps
+
+    def bare_pymunk():
+        # The same space with pymunk's own integrators in place of the robot's wheel model.
+        body = sim.body
+        body.velocity_func, body.position_func = pymunk.Body.update_velocity, pymunk.Body.update_position
+        try:
+            sim.reset()
+            start = time.perf_counter()
+            for _ in range(steps * cfg.env.substeps):
+                sim.space.step(h)
+            return steps * cfg.env.substeps, time.perf_counter() - start
+        finally:
+            body.velocity_func, body.position_func = sim._update_velocity, sim._update_position
+            sim.reset()
+
+    def env_steps():
+        env.reset()
+        zero = np.zeros(2)
+        start = time.perf_counter()
+        for _ in range(steps):
+            _, _, terminated, truncated, _ = env.step(zero)
+            if terminated or truncated:
+                env.reset()
+        return steps, time.perf_counter() - start
+
+    trial_times: list[float] = []
+
+    def train_steps():
+        return _trials_side_by_side(world, cfg, 1, trials, trial_times)
+
+    def seeds_steps():
+        return _trials_side_by_side(world, cfg, seeds, trials)
+
+    learner = make_learner(cfg, env)
+
+    def evaluation():
+        start = time.perf_counter()
+        evaluate_greedy(env, learner)
+        return 1, time.perf_counter() - start  # evaluations per second
+
+    render_env = WorldEnv(world, cfg.env, render_mode="rgb_array")
+
+    def frames(redraw_world: bool):
+        def measure():
+            render_env.reset()
+            render_env.render()  # the first frame draws the world once
+            zero, count = np.zeros(2), 60
+            start = time.perf_counter()
+            for _ in range(count):
+                render_env.step(zero)
+                if redraw_world:  # the baseline: no cached background, the whole figure every frame
+                    render_env._renderer.canvas.draw()
+                render_env.render()
+            return count, time.perf_counter() - start
+
+        return measure
+
+    render_rate = _median_rate(frames(False), repeats)
+    redraw_rate = _median_rate(frames(True), repeats)
+    pymunk_rate = _median_rate(bare_pymunk, repeats)
+    env_rate = _median_rate(env_steps, repeats)
+    # One seed and many seeds in alternation, so that each ratio compares two runs of the same moment.
+    pairs = [(train_steps(), seeds_steps()) for _ in range(repeats)]
+    train_rate = statistics.median(c / t for (c, t), _ in pairs)
+    seeds_rate = statistics.median(c / t for _, (c, t) in pairs)
+    seeds_ratio = statistics.median((c8 / t8) / (c1 / t1) for (c1, t1), (c8, t8) in pairs)
+    learner_one = statistics.median(_learner_step_us(env, cfg, 1) for _ in range(repeats))
+    learner_many = statistics.median(_learner_step_us(env, cfg, seeds) for _ in range(repeats))
+    floor = statistics.median(_robot_floor_us(env) for _ in range(repeats))
+    eval_seconds = 1.0 / _median_rate(evaluation, repeats)
+    trial_seconds = statistics.median(trial_times)
+    evaluations = cfg.trials // cfg.eval_every + 1 if cfg.eval_every else 0
+    projected = trial_seconds * cfg.trials + eval_seconds * evaluations
+    control_step_pymunk_rate = pymunk_rate / cfg.env.substeps  # bare pymunk per control step
+    return {
+        "world": world.name,
+        "recipe": cfg.recipe,
+        "substeps": cfg.env.substeps,
+        "pymunk_steps_per_s": pymunk_rate,
+        "env_steps_per_s": env_rate,
+        "train_steps_per_s": train_rate,
+        "seeds": seeds,
+        f"seeds{seeds}_robot_steps_per_s": seeds_rate,
+        "trial_s": trial_seconds,
+        "evaluation_s": eval_seconds,
+        "paper_recipe_projected_s": projected,
+        "learner_step_us": {"1": learner_one, str(seeds): learner_many},
+        "robot_floor_us": floor,
+        "rgb_array_frames_per_s": render_rate,
+        "rgb_array_full_redraw_frames_per_s": redraw_rate,
+        "ratios": {
+            "rgb_array_cached_over_full_redraw": render_rate / redraw_rate,
+            "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
+            "env_cost_over_one_bare_step": pymunk_rate / env_rate,
+            "train_cost_over_env": env_rate / train_rate,
+            f"seeds{seeds}_over_one_seed": seeds_ratio,
+            # What seeds side by side could reach over one seed if everything else a step does
+            # (sensors, controller, rewards, bookkeeping) cost nothing, for one seed and for many.
+            f"seeds{seeds}_ceiling": seeds * (learner_one + floor) / (learner_many + seeds * floor),
+        },
+    }
+
+
+def format_bench(result: dict) -> str:
+    r, n = result["ratios"], result["seeds"]
+    return "\n".join(
+        [
+            f"world {result['world']}, recipe {result['recipe']}, one core (medians of repeats)",
+            f"  bare pymunk space.step   {result['pymunk_steps_per_s']:>12,.0f} /s",
+            f"  environment step         {result['env_steps_per_s']:>12,.0f} /s   "
+            f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a substepped control step, "
+            f"{r['env_cost_over_one_bare_step']:.0f}x one)",
+            f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",
+            f"  {result['seeds']} seeds side by side   {result[f'seeds{n}_robot_steps_per_s']:>12,.0f} robot steps/s   "
+            f"({r[f'seeds{n}_over_one_seed']:.1f}x one seed, in alternating runs)",
+            f"  learner step             {result['learner_step_us']['1']:>12.0f} us for one seed, "
+            f"{result['learner_step_us'][str(n)]:.0f} us for {n}",
+            f"  a robot's floor          {result['robot_floor_us']:>12.1f} us   (pymunk step with the wheel model, terrain, "
+            f"contact check, region distances)",
+            f"  ceiling for {n} seeds     {r[f'seeds{n}_ceiling']:>12.1f}x  one seed, if sensors, controller, rewards and "
+            f"bookkeeping cost nothing",
+            f"  rgb_array frame          {result['rgb_array_frames_per_s']:>12.1f} /s   (step + render; "
+            f"{r['rgb_array_cached_over_full_redraw']:.1f}x redrawing the whole figure each frame)",
+            f"  one trial                {result['trial_s']:>12.3f} s",
+            f"  one greedy evaluation    {result['evaluation_s']:>12.3f} s",
+            f"  projected 1000-trial run {result['paper_recipe_projected_s']:>12.1f} s",
+        ]
+    )

@@ -1,0 +1,110 @@
+"""`pmrobot evaluate`: greedy rollouts of a trained run, the paper's orderings, figures (needs torch)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from pmrobot.files.atomic import atomic_write_text
+from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
+from pmrobot.learn.runfolder import read_csv
+from pmrobot.learn.training import load_learner
+
+
+def episode_metrics(ep: Episode) -> dict:
+    out = {name: getattr(ep, name) for name in METRIC_FIELDS}
+    out["reached"] = bool(ep.reached)
+    out["collisions"] = int(ep.collisions)
+    out["exposure_m"] = ep.exposure_m
+    if ep.top_action_share is not None:
+        out["top_action_share"] = ep.top_action_share
+    out["returns"] = {o: float(r) for o, r in zip(OBJECTIVES, ep.returns)}
+    if ep.in_charge_s is not None:
+        out["in_charge_s"] = ep.in_charge_s
+        out["switches"] = ep.switches
+    return {k: (round(v, 6) if isinstance(v, float) else v) for k, v in out.items()}
+
+
+def orderings(b: dict[str, dict]) -> dict[str, bool]:
+    """The paper's claims (docs/results.md) on one evaluation's metrics."""
+    e, h, s, pf = b["energy"], b["hasty"], b["safe"], b["potential_field"]
+    own = b.get("potential_field_safe", pf)  # the controller the safe behaviour drives on
+    return {
+        "all_reach": e["reached"] and h["reached"] and s["reached"],
+        "energy_least_energy": e["energy"] < min(h["energy"], s["energy"]),
+        "hasty_fastest": h["time_s"] < min(e["time_s"], s["time_s"]),
+        "safe_least_danger": s["danger_time_s"] <= min(e["danger_time_s"], h["danger_time_s"])
+        and s["min_danger_distance_m"] > max(e["min_danger_distance_m"], h["min_danger_distance_m"]),
+        "safe_slower_than_hasty": s["time_s"] > h["time_s"],
+        "energy_beats_controller": e["reached"] and e["energy"] < pf["energy"],
+        "hasty_beats_controller": h["reached"] and h["time_s"] < pf["time_s"],
+        "safe_beats_controller": s["reached"]
+        and s["danger_time_s"] <= pf["danger_time_s"]
+        and s["min_danger_distance_m"] > pf["min_danger_distance_m"],
+        "safe_beats_its_controller": s["reached"]
+        and s["danger_time_s"] <= own["danger_time_s"]
+        and s["min_danger_distance_m"] > own["min_danger_distance_m"],
+    }
+
+
+def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> dict:
+    """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
+    `selector` (see `pmrobot.selection.selector_from`): also one episode driven by it, reported under
+    "selector" with the time each behaviour was in charge, and drawn beside the behaviours."""
+    run_dir = Path(run_dir)
+    cfg, env, learner = load_learner(run_dir)
+    episodes = evaluate_greedy(env, learner, record=figures)
+    behaviours = {ep.behaviour: episode_metrics(ep) for ep in episodes}
+    selected = None
+    if selector is not None:
+        from pmrobot.learn.policy import Policy
+        from pmrobot.learn.rollouts import run_policy
+        from pmrobot.learn.selection import selector_from
+
+        chosen = selector_from(selector)
+        selected = run_policy(env, Policy(learner, chosen, cfg, env.world), record=figures)
+    result = {
+        "world": env.world.name,
+        "run": str(run_dir),
+        "recipe": cfg.recipe,
+        "seed": cfg.seed,
+        "cross_criticism": cfg.learner.cross_criticism,
+        "trials": cfg.trials,
+        "behaviours": behaviours,
+        "orderings": orderings(behaviours),
+    }
+    if selected is not None:
+        result["selector"] = {"name": selected.behaviour, "kind": type(chosen).__name__.lower(), **episode_metrics(selected)}
+    atomic_write_text(run_dir / "evaluation.json", json.dumps(result, indent=2) + "\n")
+    if figures:
+        from pmrobot.experiments.plots import plot_learning_curves, plot_torques, plot_trajectories
+
+        plot_trajectories(env.world, episodes + ([selected] if selected is not None else []), run_dir / "trajectories.png")
+        plot_torques(episodes, run_dir / "torques.png")
+        if (run_dir / "evals.csv").exists():
+            pf_returns = behaviours["potential_field"]["returns"]
+            plot_learning_curves(read_csv(run_dir / "evals.csv"), read_csv(run_dir / "metrics.csv"), pf_returns, run_dir / "learning_curves.png")
+    return result
+
+
+def format_evaluation(result: dict) -> str:
+    width = max(16, *(len(name) + 1 for name in result["behaviours"]))
+    head = f"{'behaviour':<{width}}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}{'top u_q':>8}"
+    rows = [head]
+    def row(name: str, m: dict) -> str:
+        return (
+            f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
+            f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
+            + (f"{m['top_action_share']:>8.0%}" if "top_action_share" in m else f"{'-':>8}")
+        )
+
+    rows += [row(name, m) for name, m in result["behaviours"].items()]
+    m = result.get("selector")
+    if m is not None:
+        rows.append(row("selector", m))
+        charge = ", ".join(f"{name} {seconds:.1f} s" for name, seconds in m["in_charge_s"].items())
+        rows.append(f"  {m['name']} ({m['kind']}): in charge {charge}; {m['switches']} switch{'es' if m['switches'] != 1 else ''}")
+    rows.append("")
+    rows += [f"{'yes' if ok else 'NO ':>3}  {claim.replace('_', ' ')}" for claim, ok in result["orderings"].items()]
+    return "\n".join(rows)

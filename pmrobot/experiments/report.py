@@ -1,0 +1,117 @@
+"""`pmrobot report SWEEP_DIR`: a sweep's cells aggregated per arm — learning curves with 95 %
+confidence bands across seeds, the paper's orderings per seed, and the ablation table (trials to
+threshold, final returns) — as PNGs and one Markdown file, written into the sweep folder."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from pmrobot.files.atomic import atomic_write_text
+from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.experiments.runstats import ci95, compare_runs, format_comparison, held_count, mean_curves, median_trials
+
+
+class ReportError(Exception):
+    pass
+
+
+def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
+    """Per arm and objective: trials to threshold (median over seeds, never counting as latest; seeds
+    that reach it) and the final greedy return (mean ± 95 % CI of each seed's mean over the last 200 trials)."""
+    head = "| arm | seeds | " + " | ".join(f"{o}: trials to threshold | {o}: final return" for o in OBJECTIVES) + " |"
+    lines = [head, "|" + "---|" * (2 + 2 * len(OBJECTIVES))]
+    for arm, results in groups.items():
+        cells = [arm, str(len(results))]
+        for o in OBJECTIVES:
+            values = [r["trials_to_threshold"][o] for r in results]
+            reached = [v for v in values if v is not None]
+            cells.append(f"{median_trials(values)} ({len(reached)}/{len(values)} reach it)")
+            f = np.array([r["final_levels"][o] for r in results if r["final_levels"][o] is not None])
+            cells.append(f"{f.mean():.1f} ± {float(ci95(f)):.1f}" if len(f) else "n/a")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def margins(behaviours: dict[str, dict]) -> dict[str, float]:
+    """How far each ordering claim holds (positive) or fails (negative) in one evaluation: energy's
+    saving over the next-best behaviour [%], hasty's lead over the next-fastest [s], safe's extra
+    distance from danger over the nearer of the other two [m]."""
+    e, h, s = behaviours["energy"], behaviours["hasty"], behaviours["safe"]
+    return {
+        "energy_saving_pct": 100 * (min(h["energy"], s["energy"]) - e["energy"]) / min(h["energy"], s["energy"]),
+        "hasty_lead_s": min(e["time_s"], s["time_s"]) - h["time_s"],
+        "safe_extra_distance_m": s["min_danger_distance_m"] - max(e["min_danger_distance_m"], h["min_danger_distance_m"]),
+    }
+
+
+def claims_table(families: dict[str, list[dict]]) -> list[str]:
+    """One row per arm (world, config and overrides): each claim held in k of n seeds, and the margins
+    (mean ± 95 % CI across seeds, see `margins`), and the contacts of the learned behaviours over its seeds."""
+    arms: dict[str, list[dict]] = {}
+    for cells in families.values():
+        for cell in cells:
+            arms.setdefault(cell["arm"], []).append(cell)
+    loaded = {arm: [json.loads((c["run"] / "evaluation.json").read_text()) for c in cells] for arm, cells in arms.items()}
+    claims = list(dict.fromkeys(c for results in loaded.values() for r in results for c in r["orderings"]))
+    rows = []
+    for arm, results in loaded.items():
+        cells_out = [arm, str(len(results)), *(held_count(results, c) for c in claims)]
+        for values in zip(*(margins(r["behaviours"]).values() for r in results)):
+            a = np.asarray(values, dtype=float)
+            cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
+        cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES)))
+        rows.append("| " + " | ".join(cells_out) + " |")
+    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]", "collisions"]
+    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
+
+
+def report(sweep_dir: str | Path) -> Path:
+    """Write report.md, curves-<family>.png and thresholds-<family>.png into the sweep folder; returns report.md."""
+    from pmrobot.experiments.plots import plot_group_curves, plot_thresholds
+
+    sweep_dir = Path(sweep_dir)
+    manifest_path = sweep_dir / "sweep.json"
+    if not manifest_path.exists():
+        raise ReportError(f"{sweep_dir} is not a sweep folder (no sweep.json); run pmrobot sweep first")
+    manifest = json.loads(manifest_path.read_text())
+    families: dict[str, list[dict]] = {}
+    missing = []
+    for cell in manifest["cells"]:
+        run = sweep_dir / "cells" / cell["name"]
+        if (run / "evaluation.json").exists() and (run / "evals.csv").exists():
+            families.setdefault(cell["family"], []).append({**cell, "run": run})
+        else:
+            missing.append(cell["name"])
+    if not families:
+        raise ReportError(f"{sweep_dir}: no cell is complete yet")
+    lines = [f"# Sweep {manifest['name']}", ""]
+    if missing:
+        lines += [f"Not complete, left out: {', '.join(missing)}.", ""]
+    lines += ["## The paper's claims per arm (seeds where each holds) and their margins", ""]
+    lines += claims_table(families)
+    lines += [
+        "",
+        "Margins, mean ± 95 % CI across seeds (positive: the claim holds by that much): energy's saving over the "
+        "next-best behaviour, hasty's lead over the next-fastest, safe's minimum distance from danger beyond the "
+        "nearer of the other two. Collisions: contacts begun by the three learned behaviours over the arm's seeds.",
+        "",
+    ]
+    for family, cells in families.items():
+        arm_of = {str(c["run"]): c["arm"] for c in cells}
+        groups = compare_runs([c["run"] for c in cells], group_of=lambda r, arm_of=arm_of: arm_of[r["run"]])
+        lines += [f"## {family}", "", "### Ablation: trials to threshold and final greedy returns", ""]
+        lines += ablation_table(groups)
+        lines += ["", f"![learning curves](curves-{family}.png)", "", f"![trials to threshold](thresholds-{family}.png)", ""]
+        lines += [format_comparison(groups), ""]
+        plot_group_curves(mean_curves(groups, "ci95"), sweep_dir / f"curves-{family}.png", band="mean, 95 % CI over seeds")
+        plot_thresholds([(arm, o, [r["trials_to_threshold"][o] for r in rs]) for arm, rs in groups.items() for o in OBJECTIVES], sweep_dir / f"thresholds-{family}.png")
+    lines += [
+        "Final return: each seed's mean greedy own-objective return over the evaluations of its last 200 trials; "
+        "mean ± half-width of the 95 % confidence interval (Student's t) across seeds.",
+    ]
+    out = sweep_dir / "report.md"
+    atomic_write_text(out, "\n".join(lines) + "\n")
+    return out

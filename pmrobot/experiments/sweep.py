@@ -1,0 +1,373 @@
+"""`pmrobot sweep`: many training runs (worlds x configs x overrides x seeds), each a cell with its own
+run folder, on a local process pool or on Ray.
+
+A sweep file:
+
+    name: ablation                  # the sweep folder is runs/<name> unless --out says otherwise
+    worlds: [worlds/paper.yaml]     # one or more world files
+    configs: [train/aligned.yaml]   # one or more training configs (default: the built-in defaults)
+    seeds: 0-9                      # a range, or a list [0, 3, 5]
+    trials: 1000                    # optional: overrides every config's trials
+    grid:                           # optional: config keys and the values to try, crossed
+      learner.cross_criticism: [true, false]
+
+Paths are relative to the sweep file. Every combination is an arm; every arm runs every seed; a cell
+is one arm and one seed, trained as `pmrobot train` would and then evaluated (evaluation.json).
+A cell whose run folder holds model.pt and evaluation.json is complete and skipped; one with a
+checkpoint resumes from it; so a stopped sweep, started again, finishes only what is missing. A
+failed cell is reported with its error and does not stop the others.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import os
+import signal
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
+from pmrobot.files.atomic import atomic_write_text
+from pmrobot.learn.runfolder import LOCK_NAME, RunFolderBusy, RunLock, trials_done
+from pmrobot.world.worldfile import WorldError, load_world
+from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
+
+SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
+RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
+"""what a cell that never reached its first checkpoint may hold: removed when it starts again"""
+
+
+class SweepError(FileProblems):
+    """A sweep file could not be loaded, or a sweep cannot run; `problems` lists every reason."""
+
+
+@dataclass(frozen=True)
+class Cell:
+    name: str
+    """folder name under the sweep folder's cells/: <world>-<config>[-key=value...]-seed<S>"""
+    arm: str
+    """the cell's name without its seed: cells of one arm differ only in the seed"""
+    family: str
+    """<world>-<config>: arms of one family differ only in the grid's overrides"""
+    world: str
+    config: TrainConfig
+    overrides: tuple[tuple[str, object], ...]
+
+
+@dataclass(frozen=True)
+class Sweep:
+    name: str
+    source: Path
+    cells: tuple[Cell, ...]
+
+
+def _value_text(value) -> str:
+    return "true" if value is True else "false" if value is False else str(value)
+
+
+def _override(base: TrainConfig, key: str, value) -> TrainConfig:
+    """`base` with config key 'section.key' (or a top-level key) set to `value`, checked as a config file would be."""
+    section, _, name = key.rpartition(".")
+    doc = {section: {name: value}} if section else {name: value}
+    return parse_config(yaml.safe_dump(doc), "<override>", base)
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    path = Path(path)
+    reader = NodeReader(str(path))
+    text = read_text(path, SweepError)
+    root = reader.compose(text, "the sweep file is empty")
+    if root is None:
+        raise SweepError(reader.problems)
+    try:
+        top = reader.keys(root, "", SWEEP_KEYS, required=("name", "worlds", "seeds"))
+    except Invalid:
+        raise SweepError(reader.sorted_problems()) from None
+    here = path.parent
+
+    def files(key: str, loader) -> list[tuple[str, object]]:
+        if key not in top:
+            return []
+        node = top[key]
+        items = node.value if isinstance(node, yaml.SequenceNode) else [node]
+        out = []
+        for i, item in enumerate(items):
+            where = f"{key}[{i}]" if isinstance(node, yaml.SequenceNode) else key
+            try:
+                name = reader.text(item, where)
+            except Invalid:
+                continue
+            file = here / name
+            try:
+                out.append((str(file), loader(file)))
+            except (WorldError, ConfigError) as exc:
+                reader.report(item, where, f"{name}: " + "; ".join(
+                    p.message if p.message.startswith("cannot read") else f"line {p.line}: {p.path + ': ' if p.path else ''}{p.message}"
+                    for p in exc.problems
+                ))
+        if not items:
+            reader.report(node, key, "must name at least one file")
+        return out
+
+    name = reader.optional(reader.text, top, "name", "")
+    worlds = files("worlds", load_world)
+    configs = files("configs", load_config) or [("defaults", TrainConfig())]
+    seeds: tuple[int, ...] = ()
+    if "seeds" in top:
+        node = top["seeds"]
+        try:
+            if isinstance(node, yaml.SequenceNode):
+                seeds = tuple(reader.each(reader.integer, node.value, "seeds"))
+                if len(set(seeds)) != len(seeds) or any(s < 0 for s in seeds):
+                    reader.report(node, "seeds", "seeds must be distinct and not negative")
+            else:
+                seeds = parse_seeds(str(yaml.SafeLoader("").construct_object(node)))
+        except Invalid:
+            pass
+        except ValueError as exc:
+            reader.report(node, "seeds", str(exc))
+    trials = reader.optional(reader.integer, top, "trials", "")
+    if trials is not None and trials < 1:
+        reader.report(top["trials"], "trials", "must be at least 1")
+    grid: list[tuple[str, list]] = []
+    if "grid" in top:
+        node = top["grid"]
+        named = tuple(k.value for k, _ in node.value if isinstance(k, yaml.ScalarNode)) if isinstance(node, yaml.MappingNode) else ()
+        try:
+            entries = reader.keys(node, "grid", named)  # any config key; checked value by value below
+        except Invalid:
+            entries = {}
+        for key, node in entries.items():
+            try:
+                items = reader.sequence(node, f"grid.{key}")
+            except Invalid:
+                continue
+            values = []
+            for i, item in enumerate(items):
+                value = yaml.SafeLoader("").construct_object(item) if isinstance(item, yaml.ScalarNode) else None
+                try:
+                    _override(TrainConfig(), key, value)
+                    values.append(value)
+                except ConfigError as exc:
+                    reader.report(item, f"grid.{key}[{i}]", "; ".join(p.message for p in exc.problems))
+            if key in ("seed", "trials"):
+                own = "seeds" if key == "seed" else "trials"
+                reader.report(node, f"grid.{key}", f"give {own} with the sweep file's own '{own}' key, not in the grid")
+            elif not values and not reader.problems:
+                reader.report(node, f"grid.{key}", "must list at least one value")
+            grid.append((key, values))
+    if reader.problems:
+        raise SweepError(reader.sorted_problems())
+
+    cells = []
+    for (world_file, world), (config_file, base) in itertools.product(worlds, configs):
+        if trials is not None:
+            base = dataclasses.replace(base, trials=trials)
+        for combo in itertools.product(*[[(key, v) for v in values] for key, values in grid]):
+            cfg = base
+            for key, value in combo:
+                cfg = _override(cfg, key, value)
+            family = f"{world.name}-{Path(config_file).stem}"
+            arm = "-".join([family] + [f"{key.rpartition('.')[2]}={_value_text(v)}" for key, v in combo])
+            for seed in seeds:
+                cells.append(Cell(f"{arm}-seed{seed}", arm, family, world_file, dataclasses.replace(cfg, seed=seed), tuple(combo)))
+    return Sweep(name, path, tuple(cells))
+
+
+# -- running cells ------------------------------------------------------------------------------
+
+
+def cell_complete(run_dir: Path) -> bool:
+    return (run_dir / "model.pt").exists() and (run_dir / "evaluation.json").exists()
+
+
+def _saved_config(run_dir: Path) -> TrainConfig | None:
+    try:
+        return load_config(run_dir / "config.yaml")
+    except ConfigError:
+        return None
+
+
+ANOTHER_CONFIGURATION = "another configuration (will fail)"
+
+
+def cell_state(cell: Cell, out: Path) -> str:
+    """'complete', 'stopped at trial N of M', 'not started', or ANOTHER_CONFIGURATION."""
+    run_dir = out / "cells" / cell.name
+    if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
+        return ANOTHER_CONFIGURATION
+    if cell_complete(run_dir):
+        return "complete"
+    if (run_dir / "checkpoint.pt").exists():
+        return f"stopped at trial {trials_done(run_dir)} of {cell.config.trials}"
+    return "not started"
+
+
+def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
+    """Train (or resume) and evaluate one cell; never raises: {'status': 'done'|'failed', 'error', 'seconds'}."""
+    from pmrobot.experiments.evaluation import evaluate_run
+    from pmrobot.learn.training import train
+
+    began = time.perf_counter()
+    run_dir = Path(run_dir)
+    try:
+        lock = RunLock(run_dir).acquire()  # two sweeps on one folder split the cells between them
+    except RunFolderBusy as exc:
+        return {"status": "elsewhere", "error": str(exc), "seconds": 0.0}
+    try:
+        if cell_complete(run_dir):  # finished by another sweep process meanwhile
+            return {"status": "skipped", "error": None, "seconds": 0.0}
+        if not (run_dir / "model.pt").exists():
+            if (run_dir / "checkpoint.pt").exists():
+                train(None, cfg, run_dir, resume=True)
+            else:
+                stray = {p.name for p in run_dir.iterdir()} - RUN_FILES - {LOCK_NAME}
+                if stray:
+                    raise RuntimeError(f"{run_dir} holds files a run does not write ({', '.join(sorted(stray))}); move them away")
+                for name in RUN_FILES:
+                    (run_dir / name).unlink(missing_ok=True)
+                train(world, cfg, run_dir)
+        evaluate_run(run_dir, figures=False)
+        return {"status": "done", "error": None, "seconds": time.perf_counter() - began}
+    except KeyboardInterrupt:
+        return {"status": "interrupted", "error": "interrupted", "seconds": time.perf_counter() - began}
+    except Exception as exc:  # a failed cell is reported, not fatal
+        message = "; ".join(map(str, exc.problems)) if isinstance(exc, FileProblems) else f"{type(exc).__name__}: {exc}"
+        return {"status": "failed", "error": message, "seconds": time.perf_counter() - began}
+    finally:
+        lock.release()
+
+
+def _manifest(sweep: Sweep, out: Path) -> dict:
+    return {
+        "name": sweep.name,
+        "sweep_file": str(sweep.source),
+        "cells": [
+            {"name": c.name, "arm": c.arm, "family": c.family, "seed": c.config.seed, "world": c.world, "overrides": {k: v for k, v in c.overrides}}
+            for c in sweep.cells
+        ],
+    }
+
+
+def prepare(sweep: Sweep, out: Path) -> None:
+    """Create the sweep folder and write the sweep file's copy and the manifest (a sweep file may
+    grow — more seeds, more values — and run again into the same folder)."""
+    (out / "cells").mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / "sweep.yaml", sweep.source.read_text(encoding="utf-8"))
+    atomic_write_text(out / "sweep.json", json.dumps(_manifest(sweep, out), indent=2) + "\n")
+
+
+def _ray_tasks(address: str | None):
+    try:
+        import ray
+    except ImportError:
+        raise SweepError([Problem("--backend", 1, 1, "", "ray is not installed: pip install 'pmrobot[ray]'")]) from None
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    remote = ray.remote(num_cpus=1)(run_cell)
+
+    def submit(cells_and_dirs):
+        futures = {remote.remote(c.world, c.config, str(d)): c for c, d in cells_and_dirs}
+        pending = list(futures)
+        try:
+            while pending:
+                ready, pending = ray.wait(pending, num_returns=1)
+                yield futures[ready[0]], ray.get(ready[0])
+        except KeyboardInterrupt:
+            for future in pending:  # running cells keep their last checkpoint
+                ray.cancel(future)
+            raise
+
+    return submit
+
+
+def _ignore_interrupts() -> None:
+    """Pool workers ignore Ctrl-C while idle; a training cell installs its own handler (it stops at
+    the end of its trial and checkpoints)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _local_tasks(workers: int):
+    def submit(cells_and_dirs):
+        pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
+        try:
+            futures = {pool.submit(run_cell, c.world, c.config, str(d)): c for c, d in cells_and_dirs}
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+        except KeyboardInterrupt:
+            # The workers got the Ctrl-C too: each running cell ends its trial and checkpoints.
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
+
+    return submit
+
+
+def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | None = None, workers: int | None = None, log=print) -> dict:
+    """Run every incomplete cell; returns {cell name: result}. Complete cells are 'skipped'."""
+    prepare(sweep, out)
+    results: dict[str, dict] = {}
+    todo = []
+    for cell in sweep.cells:
+        run_dir = out / "cells" / cell.name
+        state = cell_state(cell, out)
+        if state == ANOTHER_CONFIGURATION:
+            error = f"{run_dir} holds a run of another configuration (the sweep file changed?); remove it or choose another --out"
+            results[cell.name] = {"status": "failed", "error": error, "seconds": 0.0}
+        elif state == "complete":
+            results[cell.name] = {"status": "skipped", "error": None, "seconds": 0.0}
+        else:
+            todo.append((cell, run_dir))
+    log(f"sweep {sweep.name}: {len(sweep.cells)} cells, {len(results)} complete, {len(todo)} to run ({backend}) -> {out}")
+    submit = _ray_tasks(address) if backend == "ray" else _local_tasks(workers or os.cpu_count() or 1)
+    for done, (cell, result) in enumerate(submit(todo), 1):
+        results[cell.name] = result
+        if result["status"] == "done":
+            what = f"done in {result['seconds']:.0f} s"
+        elif result["status"] in ("skipped", "elsewhere"):
+            what = "complete (another sweep process ran it)" if result["status"] == "skipped" else "running in another process"
+        else:
+            what = f"{result['status'].upper()}: {result['error']}"
+        log(f"[{done}/{len(todo)}] {cell.name}: {what}")
+    status = {name: results[name] for name in (c.name for c in sweep.cells)}
+    atomic_write_text(out / "status.json", json.dumps(status, indent=2) + "\n")
+    return status
+
+
+def main_sweep(args) -> int:
+    sweep = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else Path("runs") / sweep.name
+    if args.list:
+        for cell in sweep.cells:
+            print(f"{cell.name}: {cell_state(cell, out)}")
+        return 0
+    # Ctrl-C stops the sweep (the cells checkpoint), also when the command was started with SIGINT
+    # ignored, as a shell does for a background job: `pmrobot train` handles it the same way.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        status = run_sweep(sweep, out, args.backend, args.address, args.workers, log=lambda m: print(m, file=sys.stderr, flush=True))
+    except KeyboardInterrupt:
+        print("\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped", "elsewhere")]
+    counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "elsewhere", "failed", "interrupted")}
+    print(
+        f"{out}: {counts['done']} run, {counts['skipped']} already complete, {counts['failed']} failed"
+        + (f", {counts['elsewhere']} running in another process" if counts["elsewhere"] else "")
+        + (f", {counts['interrupted']} interrupted" if counts["interrupted"] else "")
+    )
+    for name in failed:
+        print(f"  {name}: {status[name]['error']}", file=sys.stderr)
+    return 1 if failed else 0

@@ -1,0 +1,236 @@
+"""Training configurations: `train/*.yaml` -> `TrainConfig`, every key checked like a world file.
+
+A config file has the top-level keys of `TrainConfig` and one section per settings class:
+
+    seed: 0
+    trials: 1000
+    env:        {dt: 0.1, substeps: 4, time_limit_s: 0, qnet_torque_bound: 0.004}
+    controller: {forward_torque: 0.012, ...}     # PotentialFieldConfig
+    rewards:    {recipe: aligned, ...}           # RewardConfig
+    learner:    {gamma: 0.7, lr: 0.001, ...}     # LearnerConfig
+
+Omitted keys take the defaults documented on the dataclasses. The resolved config (every key) is
+written beside each run as `config.yaml`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import yaml
+
+from pmrobot.env.controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
+from pmrobot.env.world_env import EnvConfig
+from pmrobot.env.fields import TERRAIN_AT
+from pmrobot.env.rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
+from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
+
+CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    gamma: float = 0.7
+    """discount per control step"""
+    gamma_energy: float = 0.0
+    """the energy component's own discount; 0: gamma"""
+    gamma_hasty: float = 0.0
+    """the hasty component's own discount; 0: gamma"""
+    gamma_safe: float = 0.0
+    """the safe component's own discount; 0: gamma"""
+
+    def gammas(self) -> tuple[float, float, float]:
+        """Discount per objective, in OBJECTIVES order."""
+        return tuple(g or self.gamma for g in (self.gamma_energy, self.gamma_hasty, self.gamma_safe))
+    lr: float = 0.001
+    """SGD step size on 0.5 * TD error^2"""
+    lr_final_factor: float = 1.0
+    """the step size falls linearly over the trials to this fraction of `lr` (1: constant), so that
+    the greedy behaviours settle instead of flipping between late snapshots"""
+    grid_size: int = 5
+    """the max over U_q searches a grid_size x grid_size grid of (u_qr, u_ql)"""
+    hidden: int = 50
+    """hidden sigmoid units per objective (paper: 50)"""
+    init_scale: float = 0.5
+    """initial weights uniform in [-init_scale, init_scale]"""
+    sigma_max_factor: float = 2.0
+    """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""
+    cross_criticism: bool = True
+    """every component learns at every step; false: component k learns only in behaviour k's trials"""
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    seed: int = 0
+    """seeds the Q-net's initial weights and all exploration noise"""
+    trials: int = 1000
+    """trials (episodes) in all; the behaviours take turns (paper Fig. 3)"""
+    eval_every: int = 30
+    """greedy rollouts of every behaviour after every this many trials (learning curves); 0: never"""
+    checkpoint_every: int = 50
+    """write a checkpoint after every this many trials"""
+    checkpoint_every_s: float = 60.0
+    """and after the first trial to end this many seconds after the last checkpoint"""
+    env: EnvConfig = field(default_factory=EnvConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+
+    @property
+    def recipe(self) -> str:
+        return self.env.rewards.recipe
+
+
+class ConfigError(FileProblems):
+    """A training config could not be loaded; `problems` lists every reason."""
+
+
+_ENV_FIELDS = tuple(f.name for f in fields(EnvConfig) if f.name not in ("controller", "rewards"))
+_TOP_FIELDS = tuple(f.name for f in fields(TrainConfig) if f.name not in ("env", "learner"))
+SECTIONS = {"env": EnvConfig, "controller": PotentialFieldConfig, "rewards": RewardConfig, "learner": LearnerConfig}
+
+
+def _read_fields(reader: NodeReader, cls, node: yaml.Node, section: str, names: tuple[str, ...]) -> dict:
+    given = reader.keys(node, section, names)
+    defaults = {f.name: f.default for f in fields(cls)}
+    values = {}
+    for name, value_node in given.items():
+        path = f"{section}.{name}" if section else name
+        default = defaults[name]
+        try:
+            if isinstance(default, bool):
+                values[name] = reader.boolean(value_node, path)
+            elif isinstance(default, int):
+                values[name] = reader.integer(value_node, path)
+            elif isinstance(default, float):
+                values[name] = reader.number(value_node, path)
+            else:
+                text = reader.text(value_node, path)
+                choices = CHOICES.get((section, name))
+                if choices and text not in choices:
+                    guess = difflib.get_close_matches(text, choices, n=1)
+                    hint = f"; did you mean '{guess[0]}'?" if guess else ""
+                    raise reader.fail(value_node, path, f"'{text}' is not one of {', '.join(choices)}{hint}")
+                values[name] = text
+        except Invalid:
+            continue
+    return values
+
+
+def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
+    checks = [
+        ("trials", cfg.trials >= 1, "must be at least 1"),
+        ("eval_every", cfg.eval_every >= 0, "must be 0 (never) or more"),
+        ("checkpoint_every", cfg.checkpoint_every >= 1, "must be at least 1"),
+        ("checkpoint_every_s", cfg.checkpoint_every_s > 0, "must be positive"),
+        ("env.dt", cfg.env.dt > 0, "must be positive"),
+        ("env.substeps", cfg.env.substeps >= 1, "must be at least 1"),
+        ("env.time_limit_s", cfg.env.time_limit_s >= 0, "must be 0 (automatic) or more"),
+        ("env.time_limit_factor", cfg.env.time_limit_factor > 0, "must be positive"),
+        ("env.time_limit_min_s", cfg.env.time_limit_min_s >= 0, "must be 0 or more"),
+        ("env.field_resolution_m", cfg.env.field_resolution_m > 0, "must be positive"),
+        ("env.field_margin_m", cfg.env.field_margin_m >= 0, "must be 0 or more"),
+        ("env.field_danger_margin_m", cfg.env.field_danger_margin_m >= 0, "must be 0 or more"),
+        ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
+        ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
+        *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
+        ("learner.lr", cfg.learner.lr > 0, "must be positive"),
+        ("learner.lr_final_factor", 0 <= cfg.learner.lr_final_factor <= 1, "must be in [0, 1] (1: constant)"),
+        ("learner.grid_size", cfg.learner.grid_size >= 2, "must be at least 2"),
+        ("learner.hidden", cfg.learner.hidden >= 1, "must be at least 1"),
+        ("learner.sigma_max_factor", cfg.learner.sigma_max_factor >= 0, "must be 0 or more"),
+    ]
+    for path, ok, message in checks:
+        if not ok:
+            reader.report(nodes.get(path), path, message)
+
+
+def _nodes_by_path(root: yaml.Node) -> dict[str, yaml.Node]:
+    """'section.key' -> value node, for range messages."""
+    out = {}
+    if isinstance(root, yaml.MappingNode):
+        for k, v in root.value:
+            out[k.value] = v
+            if isinstance(v, yaml.MappingNode):
+                for k2, v2 in v.value:
+                    out[f"{k.value}.{k2.value}"] = v2
+    return out
+
+
+def parse_config(text: str, filename: str = "<string>", base: TrainConfig | None = None) -> TrainConfig:
+    """A TrainConfig from YAML text: `base` (default: the defaults) with the file's keys replaced."""
+    reader = NodeReader(filename)
+    base = base or TrainConfig()
+    root = reader.compose(text, "the file is empty")
+    if root is None and reader.problems and "empty" in reader.problems[0].message:
+        reader.problems.clear()
+        return base
+    if root is None:
+        raise ConfigError(reader.problems)
+    try:
+        top = reader.keys(root, "", _TOP_FIELDS + tuple(SECTIONS))
+    except Invalid:
+        raise ConfigError(reader.sorted_problems()) from None
+    top_values = {}
+    for name in _TOP_FIELDS:
+        if name in top:
+            try:
+                read = reader.number if isinstance(getattr(base, name), float) else reader.integer
+                top_values[name] = read(top[name], name)
+            except Invalid:
+                pass
+    section_values = {}
+    for section, cls in SECTIONS.items():
+        if section in top:
+            names = _ENV_FIELDS if section == "env" else tuple(f.name for f in fields(cls))
+            try:
+                section_values[section] = _read_fields(reader, cls, top[section], section, names)
+            except Invalid:
+                section_values[section] = {}
+    env = dataclasses.replace(
+        base.env,
+        **section_values.get("env", {}),
+        controller=dataclasses.replace(base.env.controller, **section_values.get("controller", {})),
+        rewards=dataclasses.replace(base.env.rewards, **section_values.get("rewards", {})),
+    )
+    cfg = dataclasses.replace(base, **top_values, env=env, learner=dataclasses.replace(base.learner, **section_values.get("learner", {})))
+    _check_ranges(reader, cfg, _nodes_by_path(root))
+    if reader.problems:
+        raise ConfigError(reader.sorted_problems())
+    return cfg
+
+
+def load_config(path: str | Path) -> TrainConfig:
+    return parse_config(read_text(path, ConfigError), str(path))
+
+
+def config_to_dict(cfg: TrainConfig) -> dict:
+    """The file form of a config: top-level keys and the four sections, every key present."""
+    out = {name: getattr(cfg, name) for name in _TOP_FIELDS}
+    out["env"] = {name: getattr(cfg.env, name) for name in _ENV_FIELDS}
+    out["controller"] = dataclasses.asdict(cfg.env.controller)
+    out["rewards"] = dataclasses.asdict(cfg.env.rewards)
+    out["learner"] = dataclasses.asdict(cfg.learner)
+    return out
+
+
+def config_to_yaml(cfg: TrainConfig) -> str:
+    return yaml.safe_dump(config_to_dict(cfg), sort_keys=False)
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """'0-7', '0,3,5' or '2-4,9': distinct non-negative seeds in the order given (ValueError if not)."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        lo, _, hi = part.strip().partition("-")
+        try:
+            first, last = int(lo), int(hi) if hi else int(lo)
+        except ValueError:
+            raise ValueError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5") from None
+        if first < 0 or last < first:
+            raise ValueError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5")
+        seeds += range(first, last + 1)
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"{text!r} names a seed twice")
+    return tuple(seeds)

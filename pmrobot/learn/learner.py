@@ -1,0 +1,137 @@
+"""Multi-dimensional Q-learning with cross-criticism (paper §3.4, Steps 1-8).
+
+At every step every component k of the vector Q-net is moved towards its own target
+`r_k(t+1) + gamma * max_a Q_k(s', a)` (no bootstrap from a terminal state): each component is an
+off-policy Q-learner of its own objective, whatever behaviour drives the robot. The executing
+behaviour p picks the next control as its own argmax over the action grid, plus Gaussian noise of
+`sigma = sigma_max / (1 + e^(r_p(t+1)))` (Step 8), clipped to the box. With cross-criticism off,
+only component p learns (the ablation).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+
+from pmrobot.learn.config import LearnerConfig
+from pmrobot.learn.qnet import VectorQNet
+from pmrobot.env.wrappers import torque_grid
+
+
+class Learner:
+    """The vector Q-nets of one or more seeds (a leading seed axis), their action grid, and the
+    update and exploration rules. Each seed has its own weights and random stream: a seed's
+    results do not depend on which other seeds share the learner."""
+
+    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,), controllers: tuple | None = None):
+        self.cfg = cfg
+        self.bound = bound
+        self.objectives = objectives
+        self.seeds = tuple(seeds)
+        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds, state_inputs=len(input_offset))
+        self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
+        self._offset = np.asarray(input_offset, dtype=np.float32)
+        self._scale = np.asarray(input_scale, dtype=np.float32)
+        self.grid = torque_grid(bound, cfg.grid_size)  # (candidates, 2) as [u_qr, u_ql]
+        # Input columns of the batched forward pass: 0 is a transition's (s, a); 1..C are s' with each
+        # candidate of the grid (rows 14-15 hold the grid for good); the rest pad (see VectorQNet.columns).
+        candidates = len(self.grid)
+        self._states = self.net.state_inputs
+        self._inputs = np.zeros((len(self.seeds), self.net.inputs, self.net.columns(1 + candidates)), dtype=np.float32)
+        self._inputs[:, self._states :, 1 : 1 + candidates] = self.action_inputs(self.grid).T
+        self._candidates = slice(1, 1 + candidates)
+        self.sigma_max = cfg.sigma_max_factor * bound
+        self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
+        self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
+        # Which components learn in behaviour p's trials: all of them, or only p (the ablation); and of
+        # those only the ones whose behaviour drives on p's controller (`controllers[k]`, one per
+        # behaviour; None: one controller for all): a torque u_q means the same only on the same u_c.
+        self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
+        if controllers is not None:
+            self.masks *= np.array([[a == b for b in controllers] for a in controllers], dtype=np.float32)
+        # Sum of |TD error| and count of updates per seed and component, since `take_td_error`; kept
+        # only when `track_td` is set (live logs), so that a plain run does not pay for it.
+        self.track_td = False
+        self._td_sum = np.zeros((len(self.seeds), objectives))
+        self._td_count = np.zeros((len(self.seeds), objectives))
+
+    def state_inputs(self, observations: np.ndarray) -> np.ndarray:
+        """Q-net inputs 1-14 per seed: the observations (seeds, 14) normalised to O(1), float32."""
+        return (np.asarray(observations, dtype=np.float32) - self._offset) / self._scale
+
+    def action_inputs(self, u_q: np.ndarray) -> np.ndarray:
+        """Q-net inputs 15-16 in the paper's order (left, right), over the bound: [-1, 1], float32."""
+        u_q = np.asarray(u_q, dtype=np.float32)
+        return u_q[..., ::-1] / self.bound
+
+    def _forward(self, states: np.ndarray) -> tuple[torch.Tensor, np.ndarray]:
+        """The forward pass over the input columns, with `states` (seeds, 14) beside every grid torque."""
+        self._inputs[:, : self._states, self._candidates] = states[:, :, None]
+        hidden, q = self.net.forward(torch.from_numpy(self._inputs))
+        return hidden, q.numpy()
+
+    def q_grid(self, states: np.ndarray) -> np.ndarray:
+        """(seeds, objectives, candidates) Q values over the action grid at states (seeds, 14)."""
+        return self._forward(states)[1][:, :, self._candidates]
+
+    def greedy(self, q_grid: np.ndarray, behaviour: int) -> np.ndarray:
+        """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
+        return self.grid[int(np.argmax(q_grid[behaviour]))]
+
+    def set_schedule(self, trial: int, trials: int, seed: int = 0) -> None:
+        """Seed `seed`'s step size for its 0-based `trial` of `trials` (see `lr_final_factor`)."""
+        cfg = self.cfg
+        self._lr[seed] = cfg.lr if cfg.lr_final_factor == 1.0 else cfg.lr * (1.0 - (1.0 - cfg.lr_final_factor) * trial / max(trials - 1, 1))
+
+    def explore(self, u_opt: np.ndarray, reward: float, seed: int = 0) -> np.ndarray:
+        """Step 8: u_opt + N(0, sigma_max / (1 + e^r)), clipped to the box (`seed`: index into the seeds)."""
+        sigma = self.sigma_max / (1.0 + math.exp(min(reward, 50.0)))
+        return np.clip(u_opt + self.rngs[seed].normal(0.0, sigma, size=2), -self.bound, self.bound)
+
+    def random_action(self, seed: int = 0) -> np.ndarray:
+        """A random-behaviour trial's torque: uniform over the box."""
+        return self.rngs[seed].uniform(-self.bound, self.bound, size=2)
+
+    def step(self, states: np.ndarray, u_q: np.ndarray, rewards: np.ndarray, next_states: np.ndarray, terminal: np.ndarray, mask: np.ndarray) -> np.ndarray:
+        """Steps 6-7 for every seed's last transition (s, u_q, r, s') and every component where `mask`
+        (seeds, objectives) is 1; the target bootstraps from max_a Q_k(s', a) unless `terminal`.
+
+        One forward pass gives Q(s, u_q) and the grid at s'; returns the grid Q at s' (seeds,
+        objectives, candidates), as it was before the update.
+        """
+        transition = np.concatenate([states, self.action_inputs(u_q)], axis=1)  # (seeds, 16)
+        self._inputs[:, :, 0] = transition
+        hidden, q = self._forward(next_states)
+        q_next = q[:, :, self._candidates]
+        if mask.any():
+            bootstrapped = rewards + self._gammas * q_next.max(axis=2)
+            targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
+            td = targets - q[:, :, 0]
+            if self.track_td:
+                self._td_sum += np.abs(td) * mask
+                self._td_count += mask
+            step = (self._lr * td * mask).astype(np.float32)
+            self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
+        return q_next
+
+    def take_td_error(self, seed: int = 0) -> np.ndarray:
+        """Seed `seed`'s mean |TD error| per component over the updates since the last call (NaN where
+        none), and start counting again."""
+        count = self._td_count[seed]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean = np.where(count > 0, self._td_sum[seed] / count, np.nan)
+        self._td_sum[seed] = 0.0
+        self._td_count[seed] = 0.0
+        return mean
+
+    # -- checkpoints ------------------------------------------------------------------------
+
+    def state_dict(self, seed: int = 0) -> dict:
+        """One seed's weights and random stream (`seed`: index into the seeds)."""
+        return {"net": self.net.parameters(seed), "rng": self.rngs[seed].bit_generator.state}
+
+    def load_state_dict(self, state: dict, seed: int = 0) -> None:
+        self.net.load_parameters(state["net"], seed)
+        self.rngs[seed].bit_generator.state = state["rng"]

@@ -1,0 +1,306 @@
+"""Training: the paper's trial schedule over the rollout engine, into run folders, with checkpoints,
+resume and signals.
+
+`train_seeds` (`train` for one seed) claims each run folder, cross-checks the dynamics, builds the
+environments and the learner, then runs each seed's trials in the paper's schedule (Fig. 3:
+energy, hasty, safe in turn; every other trial of each behaviour is a random-action trial) as an
+episode program of `pmrobot.rollouts`, with greedy evaluations for the learning curves and atomic
+checkpoints (`pmrobot.runfolder`) along the way. Ctrl-C and SIGTERM stop at the end of a trial.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import signal
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import torch
+
+from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.files.atomic import atomic_write_text
+from pmrobot.learn.learner import Learner
+from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, make_learner, run_programs
+from pmrobot.learn.runfolder import (
+    LOCK_NAME,
+    RunFileError,
+    RunLock,
+    TrainingRefused,
+    csv_text,
+    load_checkpoint,
+    load_model,
+    save_checkpoint,
+    save_model,
+)
+from pmrobot.world.worldfile import World, load_world
+from pmrobot.world.worldfile import world_path as resolve_world_path
+
+TRIAL_FIELDS = ("trial", "behaviour", "random", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
+EVAL_FIELDS = ("trial", "behaviour", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
+
+
+def schedule(trial: int) -> tuple[int, bool]:
+    """(behaviour index, random-action trial?) of a 0-based trial: E, H, S, E*, H*, S*, E, ..."""
+    return trial % len(OBJECTIVES), (trial // len(OBJECTIVES)) % 2 == 1
+
+
+# -- run folders ------------------------------------------------------------------------------
+
+
+def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -> Path:
+    """runs/<world>-<recipe>-seed<S>, with -2, -3, ... appended if taken."""
+    base = root / f"{world.name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}"
+    candidate, n = base, 1
+    while candidate.exists():
+        n += 1
+        candidate = base.with_name(f"{base.name}-{n}")
+    return candidate
+
+
+def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, index: int, trials: list[dict], evals: list[dict]) -> None:
+    atomic_write_text(run_dir / "metrics.csv", csv_text(trials, TRIAL_FIELDS))
+    atomic_write_text(run_dir / "evals.csv", csv_text(evals, EVAL_FIELDS))
+    save_checkpoint(run_dir / "checkpoint.pt", trial, learner.state_dict(index), trials, evals)
+
+
+class _StopAtTrialEnd:
+    """Ctrl-C (SIGINT) or SIGTERM (what Slurm, Ray, systemd and `timeout` send) during training asks
+    to stop at the end of the running trial.
+
+    A KeyboardInterrupt raised where it falls could land inside pymunk's position or velocity
+    callback, where cffi swallows it after the step is half done. So the signals only set a flag, and
+    the loop stops at a trial boundary, where the state is whole and can be checkpointed.
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        self.asked = False
+        self._previous: dict = {}
+
+    def __enter__(self):
+        try:
+            self._previous = {s: signal.signal(s, self._ask) for s in self.SIGNALS}
+        except ValueError:  # not the main thread: no signal handling, the signals are the caller's
+            self._previous = {}
+        return self
+
+    def _ask(self, signum, frame) -> None:
+        self.asked = True
+
+    def __exit__(self, *exc) -> None:
+        for s, previous in self._previous.items():
+            signal.signal(s, previous)
+
+
+def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
+    """The config, environment and trained learner of a run folder (final model, else last checkpoint);
+    RunFileError if a file is unusable."""
+    run_dir = Path(run_dir)
+    cfg = load_config(run_dir / "config.yaml")
+    env = WorldEnv(load_world(run_dir / "world.yaml"), cfg.env)
+    learner = make_learner(cfg, env)
+    model, checkpoint = run_dir / "model.pt", run_dir / "checkpoint.pt"
+    try:
+        if model.exists():
+            learner.net.load_parameters(load_model(model))
+        elif checkpoint.exists():
+            learner.load_state_dict(load_checkpoint(checkpoint)["learner"])
+        else:
+            raise TrainingRefused(f"{run_dir} holds no model.pt or checkpoint.pt: not a training run folder")
+    except (RuntimeError, KeyError, TypeError, ValueError) as exc:  # tensors of other shapes than config.yaml's
+        raise RunFileError(f"{model if model.exists() else checkpoint}: does not fit {run_dir / 'config.yaml'} ({exc})") from None
+    return cfg, env, learner
+
+
+# -- the loop ---------------------------------------------------------------------------------
+
+ProgressFn = Callable[[int, int, Episode, float], None]
+"""progress(trials finished, trials in all, the finished trial, trials per second)"""
+
+
+def check_dynamics(world: World, cfg: TrainConfig) -> None:
+    """Refuse to train if pymunk and the paper's model disagree on this world's robot and terrain."""
+    from pmrobot.physics.crosscheck import format_table, validate_dynamics
+
+    results = validate_dynamics(world, dt=cfg.env.dt, substeps=cfg.env.substeps, adaptive=cfg.env.adaptive_substeps)
+    if not all(r.passed for r in results):
+        raise TrainingRefused(
+            "the dynamics cross-check failed, so training would not learn the paper's robot:\n" + format_table(results)
+        )
+
+
+@dataclass
+class _SeedRun:
+    """One seed's run folder and what it has written so far."""
+
+    cfg: TrainConfig
+    run_dir: Path
+    world_path: Path | None
+    resume: bool
+    saved: TrainConfig | None = None
+    trials: list[dict] = field(default_factory=list)
+    evals: list[dict] = field(default_factory=list)
+    start: int = 0
+    interrupted: bool = False
+    log: object | None = None  # a livelog.TensorBoardLog, when asked for
+
+
+def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) -> tuple[_SeedRun, World]:
+    run_dir = Path(run_dir)
+    if resume:
+        if not (run_dir / "checkpoint.pt").exists():
+            raise TrainingRefused(f"{run_dir} has no checkpoint.pt to resume from")
+        saved = load_config(run_dir / "config.yaml")
+        return _SeedRun(saved if cfg is None else cfg, run_dir, None, True, saved), load_world(run_dir / "world.yaml")
+    if run_dir.exists() and any(p.name != LOCK_NAME for p in run_dir.iterdir()):
+        raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
+    world_path = resolve_world_path(world_path)  # a path, or a shipped world's name
+    return _SeedRun(cfg or TrainConfig(), run_dir, world_path, False), load_world(world_path)
+
+
+def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
+    """One seed's training as a sequence of episodes (see `run_programs`): the initial greedy
+    evaluation of a new run, then trials in the paper's schedule, with greedy evaluations and
+    checkpoints along the way."""
+    cfg = run.cfg
+    greedy = [EpisodeSpec(b, "greedy") for b in range(len(OBJECTIVES))]
+    def evaluated(count: int, episode: Episode) -> None:
+        run.evals.append(episode.row(count, with_random=False))
+        if run.log is not None:
+            run.log.evaluation(count, episode)
+
+    if not run.resume and cfg.eval_every:
+        for spec in greedy:
+            evaluated(0, (yield spec))
+    done_here = 0
+    saved_at = time.monotonic()
+    for trial in range(run.start, cfg.trials):
+        stopping = stop_after is not None and done_here >= stop_after
+        if interrupt.asked or stopping:  # Ctrl-C: keep every finished trial, then stop
+            _save_checkpoint(run.run_dir, trial, learner, index, run.trials, run.evals)
+            run.interrupted = not stopping
+            return
+        behaviour, random = schedule(trial)
+        learner.set_schedule(trial, cfg.trials, index)
+        episode = yield EpisodeSpec(behaviour, "learn", random)
+        run.trials.append(episode.row(trial + 1))
+        if run.log is not None:
+            run.log.trial(trial + 1, episode, learner.take_td_error(index))
+        done_here += 1
+        count = trial + 1
+        if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
+            for spec in greedy:
+                evaluated(count, (yield spec))
+        if count % cfg.checkpoint_every == 0 or count == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s:
+            _save_checkpoint(run.run_dir, count, learner, index, run.trials, run.evals)
+            saved_at = time.monotonic()
+        if progress is not None:
+            progress(episode)
+    save_model(run.run_dir / "model.pt", learner.net.parameters(index))
+
+
+def train_seeds(
+    world_path: str | Path | None,
+    cfgs: list[TrainConfig | None],
+    run_dirs: list[str | Path],
+    resume: bool = False,
+    progress: ProgressFn | None = None,
+    stop_after: int | None = None,
+    tensorboard: str | Path | None = None,
+) -> list[Path]:
+    """Train several seeds side by side in one process, each into its own run folder (as `train`
+    would alone: the same files, the same figures). The configs may differ only in their seed.
+
+    Ctrl-C stops every seed at the end of its running trial, checkpointed. `tensorboard`: also
+    write live curves under that folder, one subfolder per run folder's name (`pmrobot.livelog`).
+    """
+    if tensorboard is not None:
+        from pmrobot.learn.livelog import require_tensorboard
+
+        require_tensorboard()  # before any folder is claimed
+    with contextlib.ExitStack() as claims:
+        for run_dir in run_dirs:
+            if not Path(run_dir).exists():  # a folder this call makes: removed again (after the lock) if nothing was written
+                claims.callback(_remove_if_empty, Path(run_dir))
+            claims.enter_context(RunLock(run_dir))
+        return _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims)
+
+
+def _remove_if_empty(run_dir: Path) -> None:
+    try:
+        run_dir.rmdir()
+    except OSError:
+        pass
+
+
+def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims) -> list[Path]:
+    opened = [_open_run(world_path, cfg, run_dir, resume) for cfg, run_dir in zip(cfgs, run_dirs)]
+    runs = [run for run, _ in opened]
+    world = opened[0][1]
+    first = runs[0].cfg
+    for run, run_world in opened[1:]:
+        if dataclasses.replace(run.cfg, seed=first.seed) != first or dataclasses.replace(run_world, source=world.source) != world:
+            raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world and every setting but the seed")
+    check_dynamics(world, first)
+    torch.set_num_threads(1)
+    envs = [WorldEnv(world, run.cfg.env) for run in runs]
+    learner = make_learner(first, envs[0], tuple(run.cfg.seed for run in runs))
+    for index, run in enumerate(runs):
+        if run.resume:
+            state = load_checkpoint(run.run_dir / "checkpoint.pt")
+            try:
+                learner.load_state_dict(state["learner"], index)
+            except (RuntimeError, KeyError, TypeError, ValueError) as exc:
+                raise RunFileError(f"{run.run_dir / 'checkpoint.pt'}: does not fit {run.run_dir / 'config.yaml'} ({exc})") from None
+            run.start, run.trials, run.evals = state["trial"], state["trials"], state["evals"]
+            if run.cfg.trials != run.saved.trials:
+                atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
+        else:
+            run.run_dir.mkdir(parents=True, exist_ok=True)
+            atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
+            atomic_write_text(run.run_dir / "world.yaml", run.world_path.read_text(encoding="utf-8"))
+
+    if tensorboard is not None:
+        from pmrobot.learn.livelog import TensorBoardLog
+
+        for run in runs:
+            run.log = TensorBoardLog(Path(tensorboard) / run.run_dir.resolve().name)
+            claims.callback(run.log.close)
+        learner.track_td = True
+    total = sum(run.cfg.trials - run.start for run in runs)
+    began, finished = time.perf_counter(), 0
+
+    def tick(episode: Episode) -> None:
+        nonlocal finished
+        finished += 1
+        progress(finished, total, episode, finished / max(time.perf_counter() - began, 1e-9))
+
+    with _StopAtTrialEnd() as interrupt:
+        programs = [_program(run, learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
+        run_programs(envs, learner, programs)
+    if any(run.interrupted for run in runs):
+        raise KeyboardInterrupt
+    return [run.run_dir for run in runs]
+
+
+def train(
+    world_path: str | Path | None,
+    cfg: TrainConfig | None,
+    run_dir: str | Path,
+    resume: bool = False,
+    progress: ProgressFn | None = None,
+    stop_after: int | None = None,
+    tensorboard: str | Path | None = None,
+) -> Path:
+    """Train into `run_dir` (new; `cfg` None: the defaults) or continue the run there (`resume`;
+    `cfg` None: the run's own config). Returns the run folder.
+
+    `stop_after` ends the session after that many trials, as Ctrl-C would (for tests).
+    """
+    return train_seeds(world_path, [cfg], [run_dir], resume, progress, stop_after, tensorboard)[0]

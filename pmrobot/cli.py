@@ -11,8 +11,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pmrobot.files.atomic import OutputExists, check_writable
-from pmrobot.world.worldfile import WorldError, load_world
 from pmrobot.files.yamlread import FileProblems
+from pmrobot.world.worldfile import WorldError, load_world
 
 
 class UsageError(Exception):
@@ -39,8 +39,8 @@ def _cmd_worlds(args) -> int:
 
 
 def _cmd_check_world(args) -> int:
-    from pmrobot.env.world_env import EnvConfig, world_fields
     from pmrobot.env.fields import NoRoute
+    from pmrobot.env.world_env import EnvConfig, world_fields
 
     bad = 0
     for path in args.worlds:
@@ -75,9 +75,9 @@ def _cmd_show_world(args) -> int:
     world = load_world(args.world)
     check_writable(args.output, args.force)
     if args.field:
-        from pmrobot.learn.config import load_config
-        from pmrobot.env.world_env import EnvConfig, world_fields
         from pmrobot.env.fields import OBJECTIVE_FIELDS
+        from pmrobot.env.world_env import EnvConfig, world_fields
+        from pmrobot.learn.config import load_config
 
         env_cfg = load_config(args.config).env if args.config else EnvConfig()
         plot_field(world, world_fields(env_cfg, world), OBJECTIVE_FIELDS.get(args.field, args.field), args.output, args.field)
@@ -277,9 +277,9 @@ def _cmd_pareto(args) -> int:
 
 
 def _cmd_envelope(args) -> int:
-    from pmrobot.learn.config import TrainConfig, load_config
     from pmrobot.experiments.envelope import PeerError, envelope_peer, require_morl, steps_of
     from pmrobot.files.atomic import atomic_write_text
+    from pmrobot.learn.config import TrainConfig, load_config
 
     check_writable(args.output, args.force)
     if bool(args.steps) == bool(args.steps_of):

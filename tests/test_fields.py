@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from pmrobot.env.controller import PotentialFieldConfig
-from pmrobot.env.world_env import EnvConfig, WorldEnv, needs_fields, time_limit, world_fields
 from pmrobot.env.fields import FieldSettings, NoRoute, cost_fields
 from pmrobot.env.rewards import RewardConfig
+from pmrobot.env.world_env import EnvConfig, WorldEnv, needs_fields, time_limit, world_fields
 from pmrobot.world.worldfile import load_world_text
 
 CORRIDOR = """
@@ -219,8 +219,8 @@ def test_behaviour_fields_steer_each_behaviour_down_its_objectives_field(paper_p
 def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
     import dataclasses
 
+    from pmrobot.learn.build import make_learner
     from pmrobot.learn.config import TrainConfig
-    from pmrobot.learn.rollouts import make_learner
     from pmrobot.world.worldfile import load_world
 
     world = load_world(paper_path)
@@ -242,9 +242,10 @@ def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
 def test_evaluation_adds_the_safe_behaviours_own_controller_alone(paper_path):
     import dataclasses
 
-    from pmrobot.learn.config import TrainConfig
     from pmrobot.experiments.evaluation import episode_metrics, orderings
-    from pmrobot.learn.rollouts import evaluate_greedy, make_learner
+    from pmrobot.learn.build import make_learner
+    from pmrobot.learn.config import TrainConfig
+    from pmrobot.learn.rollouts import evaluate_greedy
     from pmrobot.world.worldfile import load_world
 
     base = TrainConfig()
@@ -269,10 +270,11 @@ def test_greedy_episodes_count_the_q_nets_most_common_torques(paper_path):
     import collections
     import dataclasses
 
-    from pmrobot.learn.config import TrainConfig
     from pmrobot.experiments.evaluation import episode_metrics
-    from pmrobot.learn.rollouts import evaluate_greedy, make_learner
     from pmrobot.experiments.runstats import format_comparison
+    from pmrobot.learn.build import make_learner
+    from pmrobot.learn.config import TrainConfig
+    from pmrobot.learn.rollouts import evaluate_greedy
     from pmrobot.world.worldfile import load_world
 
     base = TrainConfig()

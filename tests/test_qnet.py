@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 import torch
 
-from pmrobot.learn.learner import Learner, LearnerConfig
+from pmrobot.learn.learner import Learner
+from pmrobot.learn.learner_config import LearnerConfig
 from pmrobot.learn.qnet import VectorQNet
 
 

@@ -9,9 +9,9 @@ from gymnasium.utils.env_checker import check_env
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
 from pmrobot.cli import main
-from pmrobot.learn.config import TrainConfig
-from pmrobot.env.world_env import WorldEnv
 from pmrobot.env.render import NO_DISPLAY
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.learn.config import TrainConfig
 from pmrobot.learn.training import train
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")

@@ -108,8 +108,8 @@ def test_progress_is_the_decrease_of_the_potentials():
 
 def test_environment_potentials_per_progress_mode(paper_path):
     """The environment hands the rewards the potentials of its `progress` mode."""
-    from pmrobot.env.world_env import EnvConfig, WorldEnv
     from pmrobot.env.sensors import exposure_ahead, terrain_distance
+    from pmrobot.env.world_env import EnvConfig, WorldEnv
 
     point = (2.0, 6.0)
     for progress in R.PROGRESS_POTENTIALS:
@@ -170,8 +170,8 @@ def test_polygon_distances_with_nearest_points():
     at that distance (as pymunk's query finds it, for the convex ones)."""
     import numpy as np
 
-    from pmrobot.world.geometry import PolygonDistances
     from pmrobot.physics.simulation import Simulation
+    from pmrobot.world.geometry import PolygonDistances
     from pmrobot.world.worldfile import load_world
 
     rng = np.random.default_rng(2)

@@ -198,8 +198,8 @@ def run(tmp_path_factory):
 
 
 def test_one_hot_weights_and_fixed_policies_drive_as_the_behaviours(run):
+    from pmrobot.learn.build import load_learner
     from pmrobot.learn.rollouts import evaluate_greedy, run_policy
-    from pmrobot.learn.training import load_learner
 
     _, env, learner = load_learner(run)
     greedy = {ep.behaviour: ep for ep in evaluate_greedy(env, learner, record=True)}

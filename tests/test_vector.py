@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
-from pmrobot.env.world_env import WorldEnv
 from pmrobot.env.vector_env import WorldVectorEnv
+from pmrobot.env.world_env import WorldEnv
 from pmrobot.env.wrappers import DiscreteTorques, ScalarReward
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
@@ -67,11 +67,14 @@ def test_gymnasium_sync_and_async_modes_through_scalar_reward():
         envs.close()
 
 
-def test_gymnasium_sync_mode_without_scalar_reward_says_what_to_do():
+def test_gymnasium_sync_mode_without_scalar_reward_cannot_store_the_vector():
+    """The environment does not guess who calls it: the weighting is the caller's explicit choice
+    (`wrappers=[ScalarReward]`), and without it Gymnasium's one float per environment cannot hold
+    the reward vector."""
     envs = gymnasium.make_vec("pmrobot/World-v0", num_envs=2, vectorization_mode="sync")
-    with pytest.raises(TypeError, match="ScalarReward") as caught:
-        envs.reset(seed=0)
-    assert "stores one float per environment" in str(caught.value)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError):
+        envs.step(np.zeros((2, 2), dtype=np.float32))
 
 
 def test_mo_gymnasium_vector_wrappers_carry_the_reward_vector():

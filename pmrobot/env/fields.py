@@ -33,8 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pmrobot.world.worldfile import World
 from pmrobot.files.yamlread import FileProblems, Problem
+from pmrobot.world.worldfile import World
 
 FIELD_NAMES = ("distance", "terrain", "safe")
 TERRAIN_AT = ("centre", "wheels")

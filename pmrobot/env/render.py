@@ -101,6 +101,11 @@ class FrameRenderer:
         self.canvas.draw()  # the static world, once
         self._background = self.canvas.copy_from_bbox(fig.bbox)
 
+    def redraw(self) -> None:
+        """Draw the whole figure anew, the world included: what each frame would cost without the
+        cached background (the baseline of `pmrobot bench`)."""
+        self.canvas.draw()
+
     def frame(self, state: RobotState) -> np.ndarray:
         self.canvas.restore_region(self._background)
         self._robot.draw(state)

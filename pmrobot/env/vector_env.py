@@ -4,8 +4,8 @@ vector kept: rewards of shape (N, 3) and a `reward_space` to match.
 Gymnasium's own `SyncVectorEnv` and `AsyncVectorEnv` hold one float of reward per environment, so
 they cannot carry a reward vector; `gymnasium.make_vec("pmrobot/World-v0", num_envs=N)` therefore
 returns this class (the registered `vector_entry_point`). Their `sync` and `async` modes work through
-`pmrobot.wrappers.ScalarReward`; without it the environment says so (`env.refuse_scalar_vector`) rather
-than letting numpy fail to broadcast.
+`pmrobot.wrappers.ScalarReward` (`wrappers=[ScalarReward]`, the explicit choice of a weighting); without
+it their first step fails, as numpy cannot store a vector in one float.
 
 The interface is arrays in, arrays out: nothing outside this class sees the sub-environments. Today
 its inside is a loop over `WorldEnv`; an engine batched over robots can replace `_step_all` and

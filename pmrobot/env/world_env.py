@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import gymnasium as gym
 import numpy as np
@@ -14,11 +14,14 @@ from gymnasium import spaces
 
 from pmrobot.env.controller import PotentialFieldConfig, potential_field
 from pmrobot.env.fields import CostFields, FieldSettings, cost_fields
-from pmrobot.physics.reference import steady_speed
 from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
 from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wrap_angle
+from pmrobot.physics.reference import steady_speed
 from pmrobot.physics.simulation import Simulation
 from pmrobot.world.worldfile import World, load_world
+
+if TYPE_CHECKING:  # rendering loads matplotlib only when asked for
+    from pmrobot.env.render import FrameRenderer
 
 FIELD_BEARINGS = ("terrain", "safe")
 """the fields whose descent bearings `field_inputs` adds to the observation, in this order"""
@@ -256,7 +259,6 @@ class WorldEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        refuse_scalar_vector(self)
         options = options or {}
         heading = options.get("heading_deg")
         self.sim.reset(position=options.get("position"), heading=None if heading is None else math.radians(heading))
@@ -356,6 +358,11 @@ class WorldEnv(gym.Env):
         self._window.show(frame)
         return None
 
+    @property
+    def renderer(self) -> FrameRenderer | None:
+        """The frame renderer of `render_mode="rgb_array"` or `"human"`, once `render()` has drawn."""
+        return self._renderer
+
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
         state["_renderer"] = state["_window"] = None  # a canvas is not data; the next render() draws anew
@@ -365,36 +372,3 @@ class WorldEnv(gym.Env):
         if self._window is not None:
             self._window.close()
         self._renderer = self._window = None
-
-
-_PASS_THROUGH = {"OrderEnforcing", "PassiveEnvChecker", "TimeLimit", "EnvChecker"}
-_SCALAR_VECTORS = {
-    "gymnasium.vector.sync_vector_env": "Gymnasium's SyncVectorEnv",
-    "gymnasium.vector.async_vector_env": "Gymnasium's AsyncVectorEnv",
-    "stable_baselines3.common.vec_env.dummy_vec_env": "Stable-Baselines3's DummyVecEnv",
-    "stable_baselines3.common.vec_env.subproc_vec_env": "Stable-Baselines3's SubprocVecEnv",
-}
-
-
-def refuse_scalar_vector(env: WorldEnv) -> None:
-    """Called by `WorldEnv.reset`: if the caller is a vector environment that stores one float of
-    reward per environment (Gymnasium's sync and async, SB3's), reached through nothing but
-    Gymnasium's bookkeeping wrappers, raise a TypeError that says what to do. Any other wrapper in
-    between (`ScalarReward`, a user's own) is trusted to make the reward a scalar."""
-    frame = sys._getframe(2)
-    for _ in range(16):
-        if frame is None:
-            return
-        owner = frame.f_locals.get("self")
-        if isinstance(owner, gym.Wrapper) and type(owner).__name__ not in _PASS_THROUGH:
-            return
-        module = frame.f_globals.get("__name__", "")
-        vector = _SCALAR_VECTORS.get(module)
-        if vector is not None and (owner is None or type(owner).__module__ == module):  # not a subclass elsewhere (MO-Gymnasium's)
-            raise TypeError(
-                f"pmrobot's WorldEnv returns a reward vector of shape ({env.reward_dim},), and {vector} stores one float "
-                "per environment. Use gymnasium.make_vec('pmrobot/World-v0', num_envs=N) (vector rewards (N, 3)), or "
-                "MO-Gymnasium's MOSyncVectorEnv, or scalarise each environment first: "
-                "make_vec(..., vectorization_mode='sync', wrappers=[pmrobot.wrappers.ScalarReward])"
-            )
-        frame = frame.f_back

@@ -14,13 +14,7 @@ import numpy as np
 from gymnasium import spaces
 
 from pmrobot.env.rewards import OBJECTIVES
-
-
-def torque_grid(bound: float, size: int) -> np.ndarray:
-    """The (size x size, 2) grid of [u_qr, u_ql] over [-bound, bound]^2, u_qr varying slowest."""
-    levels = np.linspace(-bound, bound, size)
-    u_r, u_l = np.meshgrid(levels, levels, indexing="ij")
-    return np.stack([u_r.ravel(), u_l.ravel()], axis=1)
+from pmrobot.physics.torques import torque_grid
 
 
 class DiscreteTorques(gym.ActionWrapper):

@@ -17,12 +17,12 @@ import statistics
 import time
 
 import numpy as np
-import pymunk
 import torch
 
-from pmrobot.learn.config import TrainConfig
 from pmrobot.env.world_env import WorldEnv
-from pmrobot.learn.rollouts import EpisodeSpec, evaluate_greedy, make_learner, run_programs
+from pmrobot.learn.build import make_learner
+from pmrobot.learn.config import TrainConfig
+from pmrobot.learn.rollouts import EpisodeSpec, evaluate_greedy, run_programs
 from pmrobot.learn.training import schedule
 from pmrobot.world.worldfile import World
 
@@ -96,19 +96,12 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
     sim = env.sim
     h = cfg.env.dt / cfg.env.substeps
 
-    def bare_pymunk():
-        # The same space with pymunk's own integrators in place of the robot's wheel model.
-        body = sim.body
-        body.velocity_func, body.position_func = pymunk.Body.update_velocity, pymunk.Body.update_position
-        try:
-            sim.reset()
+    def bare_pymunk():  # the same space with pymunk's own integrators in place of the robot's wheel model
+        with sim.pymunk_integrators() as space:
             start = time.perf_counter()
             for _ in range(steps * cfg.env.substeps):
-                sim.space.step(h)
+                space.step(h)
             return steps * cfg.env.substeps, time.perf_counter() - start
-        finally:
-            body.velocity_func, body.position_func = sim._update_velocity, sim._update_position
-            sim.reset()
 
     def env_steps():
         env.reset()
@@ -146,7 +139,7 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
             for _ in range(count):
                 render_env.step(zero)
                 if redraw_world:  # the baseline: no cached background, the whole figure every frame
-                    render_env._renderer.canvas.draw()
+                    render_env.renderer.redraw()
                 render_env.render()
             return count, time.perf_counter() - start
 

@@ -32,10 +32,10 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from pmrobot.learn.config import TrainConfig
 from pmrobot.env.world_env import WorldEnv
-from pmrobot.experiments.pareto import METRICS, simplex_weights
 from pmrobot.env.wrappers import DiscreteTorques
+from pmrobot.experiments.pareto import METRICS, simplex_weights
+from pmrobot.learn.config import TrainConfig
 
 EXTRA = "pip install -e '.[morl]'"
 METHOD = "Envelope (MORL-Baselines)"
@@ -55,11 +55,11 @@ def require_morl():
 
 def make_env(world, cfg: TrainConfig) -> gym.Env:
     """WorldEnv with the torque grid as discrete actions and the learner's observation scaling."""
-    from pmrobot.learn.rollouts import make_learner
+    from pmrobot.learn.build import make_learner
 
     base = WorldEnv(world, cfg.env)
     learner = make_learner(cfg, base)
-    offset, scale = learner._offset, learner._scale
+    offset, scale = learner.input_offset, learner.input_scale
     env = DiscreteTorques(base, size=cfg.learner.grid_size)
     low = (base.observation_space.low - offset) / scale
     high = (base.observation_space.high - offset) / scale

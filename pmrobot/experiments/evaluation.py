@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from pmrobot.files.atomic import atomic_write_text
 from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.files.atomic import atomic_write_text
+from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
 from pmrobot.learn.runfolder import read_csv
-from pmrobot.learn.training import load_learner
 
 
 def episode_metrics(ep: Episode) -> dict:

@@ -72,10 +72,10 @@ def hypervolume(points: np.ndarray, reference: np.ndarray) -> float:
 def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> dict:
     """The points of one trained run: {"seed", "world", "points": [{"method", "label", "kind", ...metrics}]}."""
     from pmrobot.experiments.evaluation import episode_metrics
+    from pmrobot.learn.build import load_learner
     from pmrobot.learn.policy import Policy
     from pmrobot.learn.rollouts import evaluate_greedy, run_policy
     from pmrobot.learn.selection import Weights, load_rules
-    from pmrobot.learn.training import load_learner
 
     cfg, env, learner = load_learner(Path(run_dir))
     points = []

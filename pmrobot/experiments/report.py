@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pmrobot.files.atomic import atomic_write_text
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.runstats import ci95, compare_runs, format_comparison, held_count, mean_curves, median_trials
+from pmrobot.files.atomic import atomic_write_text
 
 
 class ReportError(Exception):

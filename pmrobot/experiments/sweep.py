@@ -33,11 +33,11 @@ from pathlib import Path
 
 import yaml
 
-from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
 from pmrobot.files.atomic import atomic_write_text
+from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
+from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
 from pmrobot.learn.runfolder import LOCK_NAME, RunFolderBusy, RunLock, trials_done
 from pmrobot.world.worldfile import WorldError, load_world
-from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 
 SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
 RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}

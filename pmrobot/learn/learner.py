@@ -15,9 +15,9 @@ import math
 import numpy as np
 import torch
 
-from pmrobot.learn.config import LearnerConfig
+from pmrobot.learn.learner_config import LearnerConfig
 from pmrobot.learn.qnet import VectorQNet
-from pmrobot.env.wrappers import torque_grid
+from pmrobot.physics.torques import torque_grid
 
 
 class Learner:
@@ -56,6 +56,16 @@ class Learner:
         self.track_td = False
         self._td_sum = np.zeros((len(self.seeds), objectives))
         self._td_count = np.zeros((len(self.seeds), objectives))
+
+    @property
+    def input_offset(self) -> np.ndarray:
+        """Subtracted from an observation before the net sees it (see `state_inputs`)."""
+        return self._offset
+
+    @property
+    def input_scale(self) -> np.ndarray:
+        """An observation's divisor after the offset (see `state_inputs`)."""
+        return self._scale
 
     def state_inputs(self, observations: np.ndarray) -> np.ndarray:
         """Q-net inputs 1-14 per seed: the observations (seeds, 14) normalised to O(1), float32."""

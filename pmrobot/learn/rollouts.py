@@ -13,12 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pmrobot.learn.config import TrainConfig
 from pmrobot.env.controller import steered_field
-from pmrobot.env.world_env import FIELD_BEARINGS, WorldEnv
-from pmrobot.learn.learner import Learner
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.env.sensors import input_scale
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.learn.learner import Learner
 
 METRIC_FIELDS = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m")
 
@@ -222,13 +220,6 @@ def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, m
     return done[0]
 
 
-def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> Learner:
-    """The learner of `cfg` (its seed, or each of `seeds` side by side)."""
-    offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
-    if cfg.env.field_inputs:
-        offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
-    controllers = tuple(steered_field(cfg.env.controller, name) for name in OBJECTIVES)
-    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,), controllers)
 
 
 def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> list[Episode]:

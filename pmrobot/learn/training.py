@@ -20,12 +20,13 @@ from pathlib import Path
 
 import torch
 
-from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
+from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.world_env import WorldEnv
 from pmrobot.files.atomic import atomic_write_text
+from pmrobot.learn.build import make_learner
+from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
 from pmrobot.learn.learner import Learner
-from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, make_learner, run_programs
+from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, run_programs
 from pmrobot.learn.runfolder import (
     LOCK_NAME,
     RunFileError,
@@ -33,7 +34,6 @@ from pmrobot.learn.runfolder import (
     TrainingRefused,
     csv_text,
     load_checkpoint,
-    load_model,
     save_checkpoint,
     save_model,
 )
@@ -98,24 +98,6 @@ class _StopAtTrialEnd:
             signal.signal(s, previous)
 
 
-def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
-    """The config, environment and trained learner of a run folder (final model, else last checkpoint);
-    RunFileError if a file is unusable."""
-    run_dir = Path(run_dir)
-    cfg = load_config(run_dir / "config.yaml")
-    env = WorldEnv(load_world(run_dir / "world.yaml"), cfg.env)
-    learner = make_learner(cfg, env)
-    model, checkpoint = run_dir / "model.pt", run_dir / "checkpoint.pt"
-    try:
-        if model.exists():
-            learner.net.load_parameters(load_model(model))
-        elif checkpoint.exists():
-            learner.load_state_dict(load_checkpoint(checkpoint)["learner"])
-        else:
-            raise TrainingRefused(f"{run_dir} holds no model.pt or checkpoint.pt: not a training run folder")
-    except (RuntimeError, KeyError, TypeError, ValueError) as exc:  # tensors of other shapes than config.yaml's
-        raise RunFileError(f"{model if model.exists() else checkpoint}: does not fit {run_dir / 'config.yaml'} ({exc})") from None
-    return cfg, env, learner
 
 
 # -- the loop ---------------------------------------------------------------------------------

@@ -20,6 +20,7 @@ the distance the robot can travel in it (plus `CONTACT_MARGIN`), and `substeps` 
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -229,6 +230,20 @@ class Simulation:
         lib.cpBodySetAngularVelocity(b, w)
 
     # -- public API -----------------------------------------------------------------------------
+
+    @contextlib.contextmanager
+    def pymunk_integrators(self):
+        """Within the block, the robot's body moves by pymunk's own integrators instead of the wheel
+        model (no wheel forces): the bare cost of a pymunk step of this space, for `pmrobot bench`.
+        The wheel model is back, and the robot reset, when the block ends."""
+        body = self.body
+        body.velocity_func, body.position_func = pymunk.Body.update_velocity, pymunk.Body.update_position
+        try:
+            self.reset()
+            yield self.space
+        finally:
+            body.velocity_func, body.position_func = self._update_velocity, self._update_position
+            self.reset()
 
     def reset(
         self,

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import yaml
 
+from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 from pmrobot.world import geometry
 from pmrobot.world.schema import REGION_KINDS, keys_of
-from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 
 Point = tuple[float, float]
 

@@ -1,0 +1,37 @@
+"""`LearnerConfig`: the learner's settings (the `learner:` section of a training config). Plain data,
+no torch and nothing of the environment: configs and sweeps read it without loading either."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    gamma: float = 0.7
+    """discount per control step"""
+    gamma_energy: float = 0.0
+    """the energy component's own discount; 0: gamma"""
+    gamma_hasty: float = 0.0
+    """the hasty component's own discount; 0: gamma"""
+    gamma_safe: float = 0.0
+    """the safe component's own discount; 0: gamma"""
+
+    def gammas(self) -> tuple[float, float, float]:
+        """Discount per objective, in OBJECTIVES order."""
+        return tuple(g or self.gamma for g in (self.gamma_energy, self.gamma_hasty, self.gamma_safe))
+    lr: float = 0.001
+    """SGD step size on 0.5 * TD error^2"""
+    lr_final_factor: float = 1.0
+    """the step size falls linearly over the trials to this fraction of `lr` (1: constant), so that
+    the greedy behaviours settle instead of flipping between late snapshots"""
+    grid_size: int = 5
+    """the max over U_q searches a grid_size x grid_size grid of (u_qr, u_ql)"""
+    hidden: int = 50
+    """hidden sigmoid units per objective (paper: 50)"""
+    init_scale: float = 0.5
+    """initial weights uniform in [-init_scale, init_scale]"""
+    sigma_max_factor: float = 2.0
+    """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""
+    cross_criticism: bool = True
+    """every component learns at every step; false: component k learns only in behaviour k's trials"""

@@ -14,7 +14,8 @@ from gymnasium.utils.env_match import check_environments_match
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
 from pmrobot.env.controller import PotentialFieldConfig
-from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.env.settings import EnvConfig
+from pmrobot.env.world_env import WorldEnv
 from pmrobot.env.wrappers import DiscreteTorques, ScalarReward
 from pmrobot.learn.learner import Learner
 from pmrobot.learn.learner_config import LearnerConfig

@@ -10,7 +10,8 @@ from gymnasium.utils.env_checker import check_env
 
 import pmrobot  # noqa: F401  (registers pmrobot/World-v0)
 from pmrobot.env.sensors import OBSERVATION_NAMES
-from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.env.settings import EnvConfig
+from pmrobot.env.world_env import WorldEnv
 
 
 def test_check_env_passes():

@@ -8,7 +8,8 @@ import pytest
 from pmrobot.env.controller import PotentialFieldConfig
 from pmrobot.env.fields import FieldSettings, NoRoute, cost_fields
 from pmrobot.env.rewards import RewardConfig
-from pmrobot.env.world_env import EnvConfig, WorldEnv, needs_fields, time_limit, world_fields
+from pmrobot.env.settings import EnvConfig, needs_fields, time_limit, world_fields
+from pmrobot.env.world_env import WorldEnv
 from pmrobot.world.worldfile import load_world_text
 
 CORRIDOR = """

@@ -109,7 +109,8 @@ def test_progress_is_the_decrease_of_the_potentials():
 def test_environment_potentials_per_progress_mode(paper_path):
     """The environment hands the rewards the potentials of its `progress` mode."""
     from pmrobot.env.sensors import exposure_ahead, terrain_distance
-    from pmrobot.env.world_env import EnvConfig, WorldEnv
+    from pmrobot.env.settings import EnvConfig
+    from pmrobot.env.world_env import WorldEnv
 
     point = (2.0, 6.0)
     for progress in R.PROGRESS_POTENTIALS:

@@ -3,7 +3,8 @@
 (`controller`), N robots behind Gymnasium's vector interface (`vector_env`), frames and world
 drawings (`render`, `drawing`), and adapters for other libraries' agents (`wrappers`)."""
 
+from pmrobot.env.settings import EnvConfig
 from pmrobot.env.vector_env import WorldVectorEnv
-from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.env.world_env import WorldEnv
 
 __all__ = ["EnvConfig", "WorldEnv", "WorldVectorEnv"]

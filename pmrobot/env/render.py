@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-from pmrobot.experiments.plots import BEHAVIOUR_COLOURS, draw_world
+from pmrobot.env.drawing import BEHAVIOUR_COLOURS, draw_world
 from pmrobot.world.worldfile import World
 
 DEFAULT_WIDTH_PX = 480

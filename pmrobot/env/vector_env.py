@@ -21,7 +21,8 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from pmrobot.env.world_env import EnvConfig, WorldEnv
+from pmrobot.env.settings import EnvConfig
+from pmrobot.env.world_env import WorldEnv
 from pmrobot.world.worldfile import World, load_world
 
 

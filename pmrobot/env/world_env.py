@@ -4,102 +4,33 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from pmrobot.env.controller import PotentialFieldConfig, potential_field
-from pmrobot.env.fields import CostFields, FieldSettings, cost_fields
+from pmrobot.env.controller import potential_field
 from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
 from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wrap_angle
-from pmrobot.physics.reference import steady_speed
+from pmrobot.env.settings import FIELD_BEARINGS, EnvConfig, needs_fields, resolve_reward_units, time_limit, world_fields
 from pmrobot.physics.simulation import Simulation
 from pmrobot.world.worldfile import World, load_world
 
 if TYPE_CHECKING:  # rendering loads matplotlib only when asked for
     from pmrobot.env.render import FrameRenderer
 
-FIELD_BEARINGS = ("terrain", "safe")
-"""the fields whose descent bearings `field_inputs` adds to the observation, in this order"""
 
+class Potentials(NamedTuple):
+    """The progress potentials at one state [m] (see RewardConfig.progress)."""
 
-@dataclass(frozen=True)
-class EnvConfig:
-    dt: float = 0.1
-    """control step [s]: the torques are held this long"""
-    substeps: int = 4
-    """pymunk steps per control step when a contact is possible"""
-    adaptive_substeps: bool = True
-    """one pymunk step per control step when no solid is within reach (the wheel model is exact for
-    any step; substeps only matter for contacts); false: always `substeps`"""
-    time_limit_s: float = 0.0
-    """an episode is truncated after this much simulated time [s]; 0: the larger of `time_limit_min_s`
-    and `time_limit_factor` times the geodesic time at cruising speed (`time_limit`)"""
-    time_limit_factor: float = 3.5
-    """the automatic time limit in units of the start's terrain cost-to-go at the cruising speed"""
-    time_limit_min_s: float = 40.0
-    """the automatic time limit is never shorter than this [s] (40 s suits the paper's 10 m world)"""
-    danger_inputs: bool = False
-    """observations 15-16: distance and angle to the nearest danger region (the paper's 14 inputs say
-    nothing of danger but through x and y)"""
-    field_inputs: bool = False
-    """observations after those: the bearing (relative to the heading) of the steepest descent of the
-    terrain and of the safe cost-to-go fields, where each objective's route goes next"""
-    field_resolution_m: float = 0.05
-    """node spacing of the cost-to-go fields (pmrobot.fields) [m]"""
-    field_margin_m: float = 0.1
-    """the fields inflate the footprint by this margin against obstacles and walls [m]"""
-    field_terrain_at: str = "centre"
-    """the terrain and safe fields price each node's ground at the robot's 'centre' or at its
-    'wheels' (half a track either side, worst heading: see pmrobot.fields.FieldSettings)"""
-    field_danger_margin_m: float = 0.0
-    """the terrain and safe fields charge danger's price this far outside each danger region as well
-    [m]: the robot tracks its route only so closely, and a route that grazes danger pays for it"""
-    qnet_torque_bound: float = 0.004
-    """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
-    controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
-    rewards: RewardConfig = field(default_factory=RewardConfig)
-
-
-def needs_fields(cfg: EnvConfig) -> bool:
-    """Whether this configuration reads the cost-to-go fields (then they are computed, once a world)."""
-    return (
-        cfg.controller.kind == "navigation"
-        or cfg.time_limit_s == 0
-        or cfg.field_inputs
-        or (cfg.rewards.recipe == "aligned" and cfg.rewards.progress == "field")
-    )
-
-
-def world_fields(cfg: EnvConfig, world: World) -> CostFields:
-    """The cost-to-go fields of `world` for this configuration (cached)."""
-    rewards = cfg.rewards
-    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
-    return cost_fields(world, settings)
-
-
-def time_limit(cfg: EnvConfig, world: World, fields: CostFields | None) -> float:
-    """The episode's time limit [s]: `time_limit_s`, or (0) the larger of `time_limit_min_s` and
-    `time_limit_factor` x the start's terrain cost-to-go over the controller's cruising speed."""
-    if cfg.time_limit_s > 0:
-        return cfg.time_limit_s
-    cruise, _ = steady_speed(world.robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
-    return max(cfg.time_limit_min_s, cfg.time_limit_factor * fields.value("terrain", world.start_position) / cruise)
-
-
-def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
-    """The reward config with `reference_speed` and `energy_per_metre` derived where they are 0."""
-    rewards, robot = cfg.rewards, world.robot
-    cruise, _ = steady_speed(robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
-    return dataclasses.replace(
-        rewards,
-        reference_speed=rewards.reference_speed or cruise,
-        energy_per_metre=rewards.energy_per_metre or 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius),
-    )
+    progress: float
+    """the energy and hasty objectives' potential"""
+    safe: float
+    """the safe objective's potential"""
+    exposure_ahead: float
+    """danger exposure along the straight line to the target (0 unless the safe look-ahead is on)"""
 
 
 class WorldEnv(gym.Env):
@@ -231,18 +162,17 @@ class WorldEnv(gym.Env):
         danger = min([d[i][0] for i in self._danger], default=self._far)
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
-    def _potentials(self, readout: Readout) -> tuple[float, float, float]:
-        """(energy and hasty's potential, safe's potential, danger exposure ahead) for the aligned
-        recipe's progress terms (see RewardConfig.progress)."""
+    def _potentials(self, readout: Readout) -> Potentials:
+        """The aligned recipe's progress potentials at `readout` (see RewardConfig.progress)."""
         progress, rewards, position = self._progress, self.config.rewards, readout.position
         if progress is None:
-            return 0.0, 0.0, 0.0
+            return Potentials(0.0, 0.0, 0.0)
         if progress == "field":
-            return self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0], 0.0
+            return Potentials(self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0], 0.0)
         target = math.dist(position, self.world.target_position)
         potential = terrain_distance(self.world, position) if progress == "terrain" else target
         ahead = exposure_ahead(self.world, position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
-        return potential, target, ahead
+        return Potentials(potential, target, ahead)
 
     def _observe(self) -> np.ndarray:
         obs = observe(self.world, self._readout, self._danger_inputs)
@@ -303,10 +233,15 @@ class WorldEnv(gym.Env):
         self._target_distance = target
         reached = target <= self.world.target_radius
         self._potential = self._potentials(self._readout)
+        potential = self._potential
         outcome = StepOutcome(
-            u_r, u_l, cfg.dt, target_before, target, clearance, danger, reached, self.sim.collisions > collisions_before,
-            potential_before[0], self._potential[0], math.dist(position_before, self._readout.position),
-            potential_before[1], self._potential[1], potential_before[2], self._potential[2], 0.5 / scales[0] + 0.5 / scales[1],
+            u_r=u_r, u_l=u_l, dt=cfg.dt, target_distance_before=target_before, target_distance=target,
+            obstacle_clearance=clearance, danger_distance=danger, reached=reached, collided=self.sim.collisions > collisions_before,
+            potential_before=potential_before.progress, potential=potential.progress,
+            travelled=math.dist(position_before, self._readout.position),
+            safe_potential_before=potential_before.safe, safe_potential=potential.safe,
+            exposure_ahead_before=potential_before.exposure_ahead, exposure_ahead=potential.exposure_ahead,
+            slowness=0.5 / scales[0] + 0.5 / scales[1],
         )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps

@@ -17,9 +17,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from pmrobot.env.drawing import BEHAVIOUR_COLOURS, BEHAVIOUR_TITLES
 from pmrobot.env.render import RobotOverlay, RobotState, canvas_rgb, world_axes
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.experiments.plots import BEHAVIOUR_COLOURS, BEHAVIOUR_TITLES
 from pmrobot.files.atomic import atomic_write
 from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import Episode, run_episode

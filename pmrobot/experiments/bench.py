@@ -89,75 +89,70 @@ def _robot_floor_us(env: WorldEnv, calls: int = 5000) -> float:
     return (time.perf_counter() - start) / calls * 1e6
 
 
+def _bare_pymunk_steps(sim, steps: int, h: float) -> tuple[int, float]:
+    """(pymunk steps, seconds) of the world's space under pymunk's own integrators (no wheel model)."""
+    with sim.pymunk_integrators() as space:
+        start = time.perf_counter()
+        for _ in range(steps):
+            space.step(h)
+        return steps, time.perf_counter() - start
+
+
+def _env_steps(env: WorldEnv, steps: int) -> tuple[int, float]:
+    """(environment steps, seconds) under the controller alone, resetting at each episode's end."""
+    env.reset()
+    zero = np.zeros(2)
+    start = time.perf_counter()
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(zero)
+        if terminated or truncated:
+            env.reset()
+    return steps, time.perf_counter() - start
+
+
+def _evaluation(env: WorldEnv, learner) -> tuple[int, float]:
+    """(1, seconds) of one greedy evaluation: every behaviour and the controller alone."""
+    start = time.perf_counter()
+    evaluate_greedy(env, learner)
+    return 1, time.perf_counter() - start
+
+
+def _frames(render_env: WorldEnv, redraw_world: bool, count: int = 60) -> tuple[int, float]:
+    """(frames, seconds) of step + rgb_array render; `redraw_world`: the baseline that draws the whole
+    figure each frame instead of the cached background."""
+    render_env.reset()
+    render_env.render()  # the first frame draws the world once
+    zero = np.zeros(2)
+    start = time.perf_counter()
+    for _ in range(count):
+        render_env.step(zero)
+        if redraw_world:
+            render_env.renderer.redraw()
+        render_env.render()
+    return count, time.perf_counter() - start
+
+
 def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6, seeds: int = 8) -> dict:
     """Measure pymunk, environment and training step rates and the time of a full run, single core."""
     torch.set_num_threads(1)
     env = WorldEnv(world, cfg.env)
-    sim = env.sim
     h = cfg.env.dt / cfg.env.substeps
-
-    def bare_pymunk():  # the same space with pymunk's own integrators in place of the robot's wheel model
-        with sim.pymunk_integrators() as space:
-            start = time.perf_counter()
-            for _ in range(steps * cfg.env.substeps):
-                space.step(h)
-            return steps * cfg.env.substeps, time.perf_counter() - start
-
-    def env_steps():
-        env.reset()
-        zero = np.zeros(2)
-        start = time.perf_counter()
-        for _ in range(steps):
-            _, _, terminated, truncated, _ = env.step(zero)
-            if terminated or truncated:
-                env.reset()
-        return steps, time.perf_counter() - start
-
-    trial_times: list[float] = []
-
-    def train_steps():
-        return _trials_side_by_side(world, cfg, 1, trials, trial_times)
-
-    def seeds_steps():
-        return _trials_side_by_side(world, cfg, seeds, trials)
-
     learner = make_learner(cfg, env)
-
-    def evaluation():
-        start = time.perf_counter()
-        evaluate_greedy(env, learner)
-        return 1, time.perf_counter() - start  # evaluations per second
-
     render_env = WorldEnv(world, cfg.env, render_mode="rgb_array")
-
-    def frames(redraw_world: bool):
-        def measure():
-            render_env.reset()
-            render_env.render()  # the first frame draws the world once
-            zero, count = np.zeros(2), 60
-            start = time.perf_counter()
-            for _ in range(count):
-                render_env.step(zero)
-                if redraw_world:  # the baseline: no cached background, the whole figure every frame
-                    render_env.renderer.redraw()
-                render_env.render()
-            return count, time.perf_counter() - start
-
-        return measure
-
-    render_rate = _median_rate(frames(False), repeats)
-    redraw_rate = _median_rate(frames(True), repeats)
-    pymunk_rate = _median_rate(bare_pymunk, repeats)
-    env_rate = _median_rate(env_steps, repeats)
+    trial_times: list[float] = []
+    render_rate = _median_rate(lambda: _frames(render_env, False), repeats)
+    redraw_rate = _median_rate(lambda: _frames(render_env, True), repeats)
+    pymunk_rate = _median_rate(lambda: _bare_pymunk_steps(env.sim, steps * cfg.env.substeps, h), repeats)
+    env_rate = _median_rate(lambda: _env_steps(env, steps), repeats)
     # One seed and many seeds in alternation, so that each ratio compares two runs of the same moment.
-    pairs = [(train_steps(), seeds_steps()) for _ in range(repeats)]
+    pairs = [(_trials_side_by_side(world, cfg, 1, trials, trial_times), _trials_side_by_side(world, cfg, seeds, trials)) for _ in range(repeats)]
     train_rate = statistics.median(c / t for (c, t), _ in pairs)
     seeds_rate = statistics.median(c / t for _, (c, t) in pairs)
     seeds_ratio = statistics.median((c8 / t8) / (c1 / t1) for (c1, t1), (c8, t8) in pairs)
     learner_one = statistics.median(_learner_step_us(env, cfg, 1) for _ in range(repeats))
     learner_many = statistics.median(_learner_step_us(env, cfg, seeds) for _ in range(repeats))
     floor = statistics.median(_robot_floor_us(env) for _ in range(repeats))
-    eval_seconds = 1.0 / _median_rate(evaluation, repeats)
+    eval_seconds = 1.0 / _median_rate(lambda: _evaluation(env, learner), repeats)
     trial_seconds = statistics.median(trial_times)
     evaluations = cfg.trials // cfg.eval_every + 1 if cfg.eval_every else 0
     projected = trial_seconds * cfg.trials + eval_seconds * evaluations

@@ -20,165 +20,21 @@ failed cell is reported with its error and does not stop the others.
 
 from __future__ import annotations
 
-import dataclasses
-import itertools
 import json
 import os
 import signal
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
+from pmrobot.experiments.sweepfile import Cell, Sweep, SweepError
 from pmrobot.files.atomic import atomic_write_text
-from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
-from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
+from pmrobot.files.yamlread import FileProblems, Problem
+from pmrobot.learn.config import ConfigError, TrainConfig, load_config
 from pmrobot.learn.runfolder import LOCK_NAME, RunFolderBusy, RunLock, trials_done
-from pmrobot.world.worldfile import WorldError, load_world
 
-SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
 RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
 """what a cell that never reached its first checkpoint may hold: removed when it starts again"""
-
-
-class SweepError(FileProblems):
-    """A sweep file could not be loaded, or a sweep cannot run; `problems` lists every reason."""
-
-
-@dataclass(frozen=True)
-class Cell:
-    name: str
-    """folder name under the sweep folder's cells/: <world>-<config>[-key=value...]-seed<S>"""
-    arm: str
-    """the cell's name without its seed: cells of one arm differ only in the seed"""
-    family: str
-    """<world>-<config>: arms of one family differ only in the grid's overrides"""
-    world: str
-    config: TrainConfig
-    overrides: tuple[tuple[str, object], ...]
-
-
-@dataclass(frozen=True)
-class Sweep:
-    name: str
-    source: Path
-    cells: tuple[Cell, ...]
-
-
-def _value_text(value) -> str:
-    return "true" if value is True else "false" if value is False else str(value)
-
-
-def _override(base: TrainConfig, key: str, value) -> TrainConfig:
-    """`base` with config key 'section.key' (or a top-level key) set to `value`, checked as a config file would be."""
-    section, _, name = key.rpartition(".")
-    doc = {section: {name: value}} if section else {name: value}
-    return parse_config(yaml.safe_dump(doc), "<override>", base)
-
-
-def load_sweep(path: str | Path) -> Sweep:
-    path = Path(path)
-    reader = NodeReader(str(path))
-    text = read_text(path, SweepError)
-    root = reader.compose(text, "the sweep file is empty")
-    if root is None:
-        raise SweepError(reader.problems)
-    try:
-        top = reader.keys(root, "", SWEEP_KEYS, required=("name", "worlds", "seeds"))
-    except Invalid:
-        raise SweepError(reader.sorted_problems()) from None
-    here = path.parent
-
-    def files(key: str, loader) -> list[tuple[str, object]]:
-        if key not in top:
-            return []
-        node = top[key]
-        items = node.value if isinstance(node, yaml.SequenceNode) else [node]
-        out = []
-        for i, item in enumerate(items):
-            where = f"{key}[{i}]" if isinstance(node, yaml.SequenceNode) else key
-            try:
-                name = reader.text(item, where)
-            except Invalid:
-                continue
-            file = here / name
-            try:
-                out.append((str(file), loader(file)))
-            except (WorldError, ConfigError) as exc:
-                reader.report(item, where, f"{name}: " + "; ".join(
-                    p.message if p.message.startswith("cannot read") else f"line {p.line}: {p.path + ': ' if p.path else ''}{p.message}"
-                    for p in exc.problems
-                ))
-        if not items:
-            reader.report(node, key, "must name at least one file")
-        return out
-
-    name = reader.optional(reader.text, top, "name", "")
-    worlds = files("worlds", load_world)
-    configs = files("configs", load_config) or [("defaults", TrainConfig())]
-    seeds: tuple[int, ...] = ()
-    if "seeds" in top:
-        node = top["seeds"]
-        try:
-            if isinstance(node, yaml.SequenceNode):
-                seeds = tuple(reader.each(reader.integer, node.value, "seeds"))
-                if len(set(seeds)) != len(seeds) or any(s < 0 for s in seeds):
-                    reader.report(node, "seeds", "seeds must be distinct and not negative")
-            else:
-                seeds = parse_seeds(str(yaml.SafeLoader("").construct_object(node)))
-        except Invalid:
-            pass
-        except ValueError as exc:
-            reader.report(node, "seeds", str(exc))
-    trials = reader.optional(reader.integer, top, "trials", "")
-    if trials is not None and trials < 1:
-        reader.report(top["trials"], "trials", "must be at least 1")
-    grid: list[tuple[str, list]] = []
-    if "grid" in top:
-        node = top["grid"]
-        named = tuple(k.value for k, _ in node.value if isinstance(k, yaml.ScalarNode)) if isinstance(node, yaml.MappingNode) else ()
-        try:
-            entries = reader.keys(node, "grid", named)  # any config key; checked value by value below
-        except Invalid:
-            entries = {}
-        for key, node in entries.items():
-            try:
-                items = reader.sequence(node, f"grid.{key}")
-            except Invalid:
-                continue
-            values = []
-            for i, item in enumerate(items):
-                value = yaml.SafeLoader("").construct_object(item) if isinstance(item, yaml.ScalarNode) else None
-                try:
-                    _override(TrainConfig(), key, value)
-                    values.append(value)
-                except ConfigError as exc:
-                    reader.report(item, f"grid.{key}[{i}]", "; ".join(p.message for p in exc.problems))
-            if key in ("seed", "trials"):
-                own = "seeds" if key == "seed" else "trials"
-                reader.report(node, f"grid.{key}", f"give {own} with the sweep file's own '{own}' key, not in the grid")
-            elif not values and not reader.problems:
-                reader.report(node, f"grid.{key}", "must list at least one value")
-            grid.append((key, values))
-    if reader.problems:
-        raise SweepError(reader.sorted_problems())
-
-    cells = []
-    for (world_file, world), (config_file, base) in itertools.product(worlds, configs):
-        if trials is not None:
-            base = dataclasses.replace(base, trials=trials)
-        for combo in itertools.product(*[[(key, v) for v in values] for key, values in grid]):
-            cfg = base
-            for key, value in combo:
-                cfg = _override(cfg, key, value)
-            family = f"{world.name}-{Path(config_file).stem}"
-            arm = "-".join([family] + [f"{key.rpartition('.')[2]}={_value_text(v)}" for key, v in combo])
-            for seed in seeds:
-                cells.append(Cell(f"{arm}-seed{seed}", arm, family, world_file, dataclasses.replace(cfg, seed=seed), tuple(combo)))
-    return Sweep(name, path, tuple(cells))
 
 
 # -- running cells ------------------------------------------------------------------------------
@@ -342,32 +198,3 @@ def run_sweep(sweep: Sweep, out: Path, backend: str = "local", address: str | No
     status = {name: results[name] for name in (c.name for c in sweep.cells)}
     atomic_write_text(out / "status.json", json.dumps(status, indent=2) + "\n")
     return status
-
-
-def main_sweep(args) -> int:
-    sweep = load_sweep(args.sweep)
-    out = Path(args.out) if args.out else Path("runs") / sweep.name
-    if args.list:
-        for cell in sweep.cells:
-            print(f"{cell.name}: {cell_state(cell, out)}")
-        return 0
-    # Ctrl-C stops the sweep (the cells checkpoint), also when the command was started with SIGINT
-    # ignored, as a shell does for a background job: `pmrobot train` handles it the same way.
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        status = run_sweep(sweep, out, args.backend, args.address, args.workers, log=lambda m: print(m, file=sys.stderr, flush=True))
-    except KeyboardInterrupt:
-        print("\ninterrupted: finished cells are kept and running ones checkpointed; run the same command again to finish the rest", file=sys.stderr)
-        return 130
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    failed = [name for name, r in status.items() if r["status"] not in ("done", "skipped", "elsewhere")]
-    counts = {s: sum(r["status"] == s for r in status.values()) for s in ("done", "skipped", "elsewhere", "failed", "interrupted")}
-    print(
-        f"{out}: {counts['done']} run, {counts['skipped']} already complete, {counts['failed']} failed"
-        + (f", {counts['elsewhere']} running in another process" if counts["elsewhere"] else "")
-        + (f", {counts['interrupted']} interrupted" if counts["interrupted"] else "")
-    )
-    for name in failed:
-        print(f"  {name}: {status[name]['error']}", file=sys.stderr)
-    return 1 if failed else 0

@@ -13,7 +13,8 @@ import numpy as np
 from pmrobot.env.controller import steered_field
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.sensors import input_scale
-from pmrobot.env.world_env import FIELD_BEARINGS, WorldEnv
+from pmrobot.env.settings import FIELD_BEARINGS
+from pmrobot.env.world_env import WorldEnv
 from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.learner import Learner
 from pmrobot.learn.runfolder import RunFileError, TrainingRefused, load_checkpoint, load_model

@@ -25,7 +25,7 @@ import yaml
 from pmrobot.env.controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
 from pmrobot.env.fields import TERRAIN_AT
 from pmrobot.env.rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
-from pmrobot.env.world_env import EnvConfig
+from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
 from pmrobot.learn.learner_config import LearnerConfig
 

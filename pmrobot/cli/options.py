@@ -1,0 +1,102 @@
+"""What every command of `pmrobot` shares: the parser that reports a bad option in one line (exit 1,
+no usage dump), the option types, and the option groups several commands take, each defined once."""
+
+from __future__ import annotations
+
+import argparse
+
+
+class UsageError(Exception):
+    """A bad option or argument; reported in one line, exit status 1."""
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # argparse would exit with status 2 and a usage dump
+        raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+def seeds(text: str) -> tuple[int, ...]:
+    from pmrobot.learn.config import parse_seeds
+
+    try:
+        return parse_seeds(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def weights(text: str) -> tuple[float, float, float]:
+    from pmrobot.learn.selection import Weights
+
+    try:
+        values = tuple(float(x) for x in text.split(","))
+        Weights(values)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}" if "weights" in str(exc) else f"{text!r}: expected three numbers such as 1,2,1") from None
+    return values
+
+
+WORLD_HELP = "a world file, or a shipped world's name (see pmrobot worlds)"
+
+
+def add_world(p: argparse.ArgumentParser, *, option: bool = False, default: str | None = None, extra: str = "") -> None:
+    """WORLD: a file or a shipped world's name; as `--world` with `option`."""
+    text = WORLD_HELP + (f" (default: {default})" if default else "") + extra
+    if option:
+        p.add_argument("--world", default=default, metavar="WORLD", help=text)
+    else:
+        p.add_argument("world", metavar="WORLD", help=text)
+
+
+def add_config(p: argparse.ArgumentParser, what: str = "training configuration (default: the built-in defaults, which are train/paper.yaml)") -> None:
+    p.add_argument("--config", metavar="train/X.yaml", help=what)
+
+
+def train_config(args):
+    """The `--config` file's TrainConfig, or the defaults."""
+    from pmrobot.learn.config import TrainConfig, load_config
+
+    return load_config(args.config) if args.config else TrainConfig()
+
+
+def add_json(p: argparse.ArgumentParser, what: str = "print one JSON object instead of the table") -> None:
+    p.add_argument("--json", action="store_true", help=what)
+
+
+def add_force(p: argparse.ArgumentParser, what: str) -> None:
+    """--force: overwrite `what` if it exists (the default refuses: nothing a user made is lost)."""
+    p.add_argument("--force", action="store_true", help=f"overwrite {what} if it exists (default: refuse)")
+
+
+def add_quiet(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def add_run_dir(p: argparse.ArgumentParser, many: bool = False) -> None:
+    if many:
+        p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train (e.g. one per seed)")
+    else:
+        p.add_argument("run_dir", metavar="RUN_DIR", help="a folder made by pmrobot train")
+
+
+def add_weights_grid(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--weights-grid", type=positive_int, default=4, metavar="N", help=what)

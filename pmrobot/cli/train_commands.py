@@ -1,0 +1,179 @@
+"""The commands that train and look at one run: `train`, `evaluate`, `animate`."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+from pmrobot.cli import options
+from pmrobot.cli.options import UsageError
+from pmrobot.cli.progress import frame_progress, trial_progress
+from pmrobot.files.atomic import check_writable
+from pmrobot.world.worldfile import load_world
+
+
+def _runs_to_resume(args) -> tuple[list, list[Path]]:
+    from pmrobot.learn.config import load_config
+
+    if args.world or args.config or args.seed is not None or args.seeds or args.out or args.no_cross_criticism:
+        raise UsageError("pmrobot train: --resume DIR continues a run as it was configured; give only --trials with it")
+    run_dirs = [Path(d) for d in args.resume]
+    cfgs = [load_config(d / "config.yaml") for d in run_dirs]
+    if args.trials is not None:
+        cfgs = [dataclasses.replace(cfg, trials=args.trials) for cfg in cfgs]
+    return cfgs, run_dirs
+
+
+def _new_runs(args) -> tuple[list, list[Path]]:
+    from pmrobot.learn.training import default_run_dir
+
+    if args.world is None:
+        raise UsageError("pmrobot train: give a WORLD file (or --resume DIR)")
+    if args.seed is not None and args.seeds:
+        raise UsageError("pmrobot train: give --seed or --seeds, not both")
+    world = load_world(args.world)
+    cfg = options.train_config(args)
+    if args.trials is not None:
+        cfg = dataclasses.replace(cfg, trials=args.trials)
+    if args.no_cross_criticism:
+        cfg = dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, cross_criticism=False))
+    seeds = args.seeds or (cfg.seed if args.seed is None else args.seed,)
+    cfgs = [dataclasses.replace(cfg, seed=seed) for seed in seeds]
+    if args.seeds:  # one run folder per seed, under --out if given
+        run_dirs = [Path(args.out) / f"seed{c.seed}" if args.out else default_run_dir(world, c) for c in cfgs]
+    else:
+        run_dirs = [Path(args.out) if args.out else default_run_dir(world, cfgs[0])]
+    return cfgs, run_dirs
+
+
+def run_train(args) -> int:
+    from pmrobot.learn.livelog import LiveLogError
+    from pmrobot.learn.training import train_seeds
+
+    cfgs, run_dirs = _runs_to_resume(args) if args.resume else _new_runs(args)
+    world_path = None if args.resume else args.world
+    cfg = cfgs[0]
+    seeds_text = ", ".join(str(c.seed) for c in cfgs)
+    where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
+    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {where}", file=sys.stderr)
+    try:
+        train_seeds(
+            world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else trial_progress(),
+            tensorboard=args.tensorboard,
+        )
+    except LiveLogError as exc:
+        raise UsageError(f"pmrobot train: {exc}") from None
+    except KeyboardInterrupt:
+        again = " ".join(str(d) for d in run_dirs)
+        print(f"\ninterrupted: every finished trial is checkpointed; continue with: pmrobot train --resume {again}", file=sys.stderr)
+        return 130
+    for run_dir in run_dirs:
+        print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
+    return 0
+
+
+def register_train(sub) -> None:
+    p = sub.add_parser(
+        "train",
+        help="train the vector Q-net on a world",
+        description="Train the vector Q-net with cross-criticism (the dynamics cross-check runs first; "
+        "training refuses to start if it fails). Writes a run folder: config.yaml, world.yaml, "
+        "metrics.csv, evals.csv, checkpoint.pt, model.pt. Ctrl-C stops at the end of the running trial, "
+        "checkpointed; --resume continues it.",
+    )
+    p.add_argument("world", nargs="?", metavar="WORLD", help=options.WORLD_HELP + " (not with --resume)")
+    options.add_config(p)
+    p.add_argument("--trials", type=options.positive_int, help="number of trials (default: the config's, 1000)")
+    p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
+    p.add_argument(
+        "--seeds", type=options.seeds, metavar="0-7",
+        help="train these seeds side by side in one process, each into its own run folder (under --out DIR as DIR/seed<S>), as if trained alone",
+    )
+    p.add_argument("--out", metavar="DIR", help="run folder to create (default: runs/<world>-<recipe>-seed<S>, never an existing one)")
+    p.add_argument("--resume", metavar="DIR", nargs="+", help="continue the run(s) in DIR from the last checkpoint (--trials extends them); several DIRs of one world and config train side by side")
+    p.add_argument("--no-cross-criticism", action="store_true", help="ablation: component k learns only in behaviour k's trials")
+    options.add_quiet(p)
+    p.add_argument(
+        "--tensorboard", metavar="DIR",
+        help="also write live curves for TensorBoard under DIR/<run folder name> (the tensorboard extra); the CSVs stay the record",
+    )
+    p.set_defaults(run=run_train)
+
+
+def run_evaluate(args) -> int:
+    from pmrobot.experiments.evaluation import evaluate_run, format_evaluation
+
+    if args.selector and args.weights:
+        raise UsageError("pmrobot evaluate: give --selector or --weights, not both")
+    result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(format_evaluation(result))
+        if not args.no_figures:
+            print(f"\nfigures: {args.run_dir}/trajectories.png, torques.png, learning_curves.png")
+    return 0
+
+
+def register_evaluate(sub) -> None:
+    p = sub.add_parser(
+        "evaluate",
+        help="greedy rollouts of a trained run, with figures",
+        description="Greedy rollouts of each behaviour and of the potential-field controller alone; "
+        "writes evaluation.json, trajectories.png, torques.png and learning_curves.png into RUN_DIR.",
+    )
+    options.add_run_dir(p)
+    options.add_json(p)
+    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.add_argument(
+        "--selector", metavar="RULES.yaml",
+        help="also drive one episode by a rules file (or a behaviour's name), reporting the time each behaviour was in charge",
+    )
+    p.add_argument(
+        "--weights", type=options.weights, metavar="WE,WH,WS",
+        help="also drive one episode by the argmax of the weighted, per-state normalised Q components (energy, hasty, safe)",
+    )
+    p.set_defaults(run=run_evaluate)
+
+
+def run_animate(args) -> int:
+    from pmrobot.experiments.animation import AnimationError, animate, check_output
+
+    out = args.output or str(Path(args.run_dir) / "animation.gif")
+    check_writable(out, args.force)
+    try:
+        check_output(out)  # before the rollouts: a missing ffmpeg is said at once
+        result = animate(args.run_dir, out, args.behaviour, args.fps, None if args.quiet else frame_progress(), args.selector)
+    except AnimationError as exc:
+        raise UsageError(f"pmrobot animate: {exc}") from None
+    print(f"{result['path']}: {result['frames']} frames at {result['fps']:g} frames/s ({', '.join(result['behaviours'])})")
+    return 0
+
+
+def register_animate(sub) -> None:
+    p = sub.add_parser(
+        "animate",
+        help="a GIF or MP4 of the learned behaviours driving",
+        description="Greedy rollouts of the learned behaviours (default: all three, side by side) from start to "
+        "target, with their wheel torques traced below, one frame per control step. GIF through Pillow; MP4 "
+        "needs ffmpeg (on PATH, or from the video extra).",
+    )
+    options.add_run_dir(p)
+    p.add_argument(
+        "--behaviour", action="append", choices=("energy", "hasty", "safe", "potential_field"),
+        help="a behaviour to show (repeat for several; default: energy, hasty and safe)",
+    )
+    p.add_argument(
+        "--selector", metavar="RULES.yaml",
+        help="drive by a rules file (or a behaviour's name) instead, coloured by the behaviour in charge (with --behaviour: beside them)",
+    )
+    p.add_argument("-o", "--output", metavar="OUT.gif|OUT.mp4", help="file to write (default: RUN_DIR/animation.gif)")
+    p.add_argument("--fps", type=options.positive_float, help="playback frames per second (default: 1/dt, simulated time)")
+    options.add_force(p, "the output")
+    options.add_quiet(p)
+    p.set_defaults(run=run_animate)
+
+
+COMMANDS = (register_train, register_evaluate, register_animate)

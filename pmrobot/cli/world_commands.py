@@ -1,0 +1,156 @@
+"""The commands on worlds and dynamics: `worlds`, `check-world`, `show-world`, `schema`,
+`validate-dynamics`. Each command is a `register(sub)` that adds its parser and a `run(args)`."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from pmrobot.cli import options
+from pmrobot.files.atomic import check_writable
+from pmrobot.world.worldfile import WorldError, load_world
+
+
+def run_worlds(args) -> int:
+    from pmrobot.world.worldfile import shipped_worlds
+
+    for name, path in shipped_worlds().items():
+        world = load_world(path)
+        (w, h), kinds = world.size, [r.kind for r in world.regions]
+        counts = ", ".join(f"{kinds.count(k)} {k}" for k in ("obstacle", "slippery", "danger") if kinds.count(k))
+        size = f"{w:g} x {h:g} m"
+        print(f"{name:<10} {size:<10} {counts or 'no regions'}: {world.description or '(no description)'}")
+        if args.paths:
+            print(f"{'':<10} {path}")
+    return 0
+
+
+def register_worlds(sub) -> None:
+    p = sub.add_parser(
+        "worlds",
+        help="list the shipped worlds",
+        description="List the worlds installed with pmrobot, one line each: name, size, regions, description. "
+        "Any command that takes a WORLD takes one of these names as well as a path.",
+    )
+    p.add_argument("--paths", action="store_true", help="also print where each file is")
+    p.set_defaults(run=run_worlds)
+
+
+def run_check_world(args) -> int:
+    from pmrobot.env.fields import NoRoute
+    from pmrobot.env.settings import EnvConfig, world_fields
+
+    bad = 0
+    for path in args.worlds:
+        try:
+            world = load_world(path)
+            fields = world_fields(EnvConfig(), world)
+        except (WorldError, NoRoute) as exc:
+            bad += 1
+            for problem in exc.problems:
+                print(problem, file=sys.stderr)
+            continue
+        kinds = {k: len(world.of_kind(k)) for k in ("obstacle", "slippery", "danger")}
+        (x0, y0), (x1, y1) = world.bounds
+        print(
+            f"{path}: ok: '{world.name}', {x1 - x0:g} x {y1 - y0:g} m, "
+            f"{kinds['obstacle']} obstacle, {kinds['slippery']} slippery, {kinds['danger']} danger; "
+            f"start {list(world.start_position)} -> target {list(world.target_position)}, "
+            f"route {fields.value('distance', world.start_position):.1f} m"
+        )
+    return 1 if bad else 0
+
+
+def register_check_world(sub) -> None:
+    p = sub.add_parser(
+        "check-world",
+        help="validate world files",
+        description="Validate world files: a summary line per good file, every problem of a bad one. Exit 1 if any is bad.",
+    )
+    p.add_argument("worlds", nargs="+", metavar="WORLD", help="world files or shipped worlds' names (see pmrobot worlds)")
+    p.set_defaults(run=run_check_world)
+
+
+def run_show_world(args) -> int:
+    from pmrobot.env.drawing import plot_field, plot_world
+
+    world = load_world(args.world)
+    check_writable(args.output, args.force)
+    if args.field:
+        from pmrobot.env.fields import OBJECTIVE_FIELDS
+        from pmrobot.env.settings import world_fields
+
+        env_cfg = options.train_config(args).env
+        plot_field(world, world_fields(env_cfg, world), OBJECTIVE_FIELDS.get(args.field, args.field), args.output, args.field)
+    else:
+        plot_world(world, args.output)
+    print(f"wrote {args.output}")
+    return 0
+
+
+def register_show_world(sub) -> None:
+    p = sub.add_parser(
+        "show-world", help="draw a world to a PNG", description="Draw a world: bounds, regions by kind, start pose, target."
+    )
+    options.add_world(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE.png", help="image to write")
+    options.add_force(p, "FILE.png")
+    p.add_argument(
+        "--field",
+        choices=("energy", "hasty", "safe", "distance"),
+        help="draw an objective's cost-to-go field with its streamlines instead (distance: the navigation controller's)",
+    )
+    options.add_config(p, "the training config whose field settings to use (default: the defaults)")
+    p.set_defaults(run=run_show_world)
+
+
+def run_schema(args) -> int:
+    from pmrobot.world.schema import world_schema
+
+    print(json.dumps(world_schema(), indent=2))
+    return 0
+
+
+def register_schema(sub) -> None:
+    p = sub.add_parser(
+        "schema", help="print the JSON Schema of world files", description="Print the JSON Schema of world files, for editors."
+    )
+    p.set_defaults(run=run_schema)
+
+
+def run_validate_dynamics(args) -> int:
+    from pmrobot.physics.crosscheck import format_table, report, validate_dynamics
+
+    world = load_world(args.world) if args.world else None
+    if args.plot:
+        check_writable(args.plot, args.force)
+    results = validate_dynamics(world, dt=args.dt, substeps=args.substeps, adaptive=not args.fixed_substeps)
+    summary = report(results)
+    print(json.dumps(summary, indent=2) if args.json else format_table(results))
+    if args.plot:
+        from pmrobot.experiments.plots import plot_crosscheck
+
+        plot_crosscheck(results, args.plot)
+        if not args.json:
+            print(f"wrote {args.plot}")
+    return 0 if summary["passed"] else 1
+
+
+def register_validate_dynamics(sub) -> None:
+    p = sub.add_parser(
+        "validate-dynamics",
+        help="cross-check pymunk against the paper's state-space model",
+        description="Drive the pymunk robot and the paper's state-space model with the same torques and "
+        "compare. Exit 1 if any scenario exceeds its tolerance.",
+    )
+    options.add_world(p, option=True, extra=" whose robot parameters and terrain to take (default: the paper's robot)")
+    options.add_json(p)
+    p.add_argument("--plot", metavar="FILE.png", help="also draw both trajectories of every scenario")
+    options.add_force(p, "the --plot file")
+    p.add_argument("--dt", type=options.positive_float, default=0.1, help="control step [s] (default 0.1, the trainer's)")
+    p.add_argument("--substeps", type=options.positive_int, default=4, help="pymunk steps per control step near solids (default 4)")
+    p.add_argument("--fixed-substeps", action="store_true", help="always --substeps pymunk steps, also far from solids")
+    p.set_defaults(run=run_validate_dynamics)
+
+
+COMMANDS = (register_check_world, register_worlds, register_show_world, register_schema, register_validate_dynamics)

@@ -1,0 +1,92 @@
+"""`EnvConfig`, the environment's settings (the `env:` section of a training config), and what they
+mean for a world: whether it needs the cost-to-go fields and which (`world_fields`), the episode's
+time limit (`time_limit`), and the reward units derived from the robot (`resolve_reward_units`)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from pmrobot.env.controller import PotentialFieldConfig
+from pmrobot.env.fields import CostFields, FieldSettings, cost_fields
+from pmrobot.env.rewards import RewardConfig
+from pmrobot.physics.reference import steady_speed
+from pmrobot.world.worldfile import World
+
+FIELD_BEARINGS = ("terrain", "safe")
+"""the fields whose descent bearings `field_inputs` adds to the observation, in this order"""
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    dt: float = 0.1
+    """control step [s]: the torques are held this long"""
+    substeps: int = 4
+    """pymunk steps per control step when a contact is possible"""
+    adaptive_substeps: bool = True
+    """one pymunk step per control step when no solid is within reach (the wheel model is exact for
+    any step; substeps only matter for contacts); false: always `substeps`"""
+    time_limit_s: float = 0.0
+    """an episode is truncated after this much simulated time [s]; 0: the larger of `time_limit_min_s`
+    and `time_limit_factor` times the geodesic time at cruising speed (`time_limit`)"""
+    time_limit_factor: float = 3.5
+    """the automatic time limit in units of the start's terrain cost-to-go at the cruising speed"""
+    time_limit_min_s: float = 40.0
+    """the automatic time limit is never shorter than this [s] (40 s suits the paper's 10 m world)"""
+    danger_inputs: bool = False
+    """observations 15-16: distance and angle to the nearest danger region (the paper's 14 inputs say
+    nothing of danger but through x and y)"""
+    field_inputs: bool = False
+    """observations after those: the bearing (relative to the heading) of the steepest descent of the
+    terrain and of the safe cost-to-go fields, where each objective's route goes next"""
+    field_resolution_m: float = 0.05
+    """node spacing of the cost-to-go fields (pmrobot.fields) [m]"""
+    field_margin_m: float = 0.1
+    """the fields inflate the footprint by this margin against obstacles and walls [m]"""
+    field_terrain_at: str = "centre"
+    """the terrain and safe fields price each node's ground at the robot's 'centre' or at its
+    'wheels' (half a track either side, worst heading: see pmrobot.fields.FieldSettings)"""
+    field_danger_margin_m: float = 0.0
+    """the terrain and safe fields charge danger's price this far outside each danger region as well
+    [m]: the robot tracks its route only so closely, and a route that grazes danger pays for it"""
+    qnet_torque_bound: float = 0.004
+    """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
+    controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+
+
+def needs_fields(cfg: EnvConfig) -> bool:
+    """Whether this configuration reads the cost-to-go fields (then they are computed, once a world)."""
+    return (
+        cfg.controller.kind == "navigation"
+        or cfg.time_limit_s == 0
+        or cfg.field_inputs
+        or (cfg.rewards.recipe == "aligned" and cfg.rewards.progress == "field")
+    )
+
+
+def world_fields(cfg: EnvConfig, world: World) -> CostFields:
+    """The cost-to-go fields of `world` for this configuration (cached)."""
+    rewards = cfg.rewards
+    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
+    return cost_fields(world, settings)
+
+
+def time_limit(cfg: EnvConfig, world: World, fields: CostFields | None) -> float:
+    """The episode's time limit [s]: `time_limit_s`, or (0) the larger of `time_limit_min_s` and
+    `time_limit_factor` x the start's terrain cost-to-go over the controller's cruising speed."""
+    if cfg.time_limit_s > 0:
+        return cfg.time_limit_s
+    cruise, _ = steady_speed(world.robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
+    return max(cfg.time_limit_min_s, cfg.time_limit_factor * fields.value("terrain", world.start_position) / cruise)
+
+
+def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
+    """The reward config with `reference_speed` and `energy_per_metre` derived where they are 0."""
+    rewards, robot = cfg.rewards, world.robot
+    cruise, _ = steady_speed(robot, cfg.controller.forward_torque, cfg.controller.forward_torque)
+    return dataclasses.replace(
+        rewards,
+        reference_speed=rewards.reference_speed or cruise,
+        energy_per_metre=rewards.energy_per_metre or 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius),
+    )

@@ -8,7 +8,8 @@ import sys
 
 import pytest
 
-from pmrobot.experiments.sweep import SweepError, load_sweep, run_sweep
+from pmrobot.experiments.sweep import run_sweep
+from pmrobot.experiments.sweepfile import SweepError, load_sweep
 from pmrobot.learn.training import train
 
 from .conftest import ROOT

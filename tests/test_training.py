@@ -134,7 +134,7 @@ def test_shipped_configs_load(path):
 
 
 def test_the_shipped_ablation_sweep_is_ten_seeds_per_arm():
-    from pmrobot.experiments.sweep import load_sweep
+    from pmrobot.experiments.sweepfile import load_sweep
 
     sweep = load_sweep(ROOT / "train" / "ablation.yaml")
     arms = {c.arm for c in sweep.cells}

@@ -50,6 +50,8 @@ def read_text(path, error: type[FileProblems]) -> str:
         data = path.read_bytes()
     except OSError as exc:
         raise error([Problem(str(path), 1, 1, "", f"cannot read the file: {exc.strerror or exc}")]) from None
+    except ValueError as exc:  # a name no file can have ("embedded null byte")
+        raise error([Problem(repr(str(path)), 1, 1, "", f"cannot read the file: {exc}")]) from None
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -2,8 +2,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-WORLDS = sorted((ROOT / "worlds").glob("*.yaml"))
+from tests.paths import ROOT
 
 
 @pytest.fixture

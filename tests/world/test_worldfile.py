@@ -7,8 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pmrobot.world.worldfile import WorldError, load_world, load_world_text
-
-from .conftest import ROOT, WORLDS
+from tests.paths import ROOT, WORLDS
 
 GOOD = textwrap.dedent(
     """\

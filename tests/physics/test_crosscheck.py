@@ -10,7 +10,7 @@ from pmrobot.world.worldfile import load_world
 
 @pytest.fixture(scope="module")
 def results():
-    return validate_dynamics(load_world("worlds/paper.yaml"))
+    return validate_dynamics(load_world("paper"))
 
 
 def test_every_scenario_is_within_tolerance(results):
@@ -72,7 +72,7 @@ def test_plain_euler_pose_misses_the_tolerance(monkeypatch):
     monkeypatch.setattr(Simulation, "_update_position", euler)
     result = crosscheck.run_scenario(
         "sinusoid",
-        crosscheck._open_world(load_world("worlds/paper.yaml").robot, 1.0),
+        crosscheck._open_world(load_world("paper").robot, 1.0),
         crosscheck.torque_profiles(200, 0.1)["sinusoid"],
         0.1,
         4,

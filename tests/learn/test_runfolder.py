@@ -14,8 +14,7 @@ import torch
 from pmrobot.learn.config import TrainConfig
 from pmrobot.learn.runfolder import LOCK_NAME, RunFileError, RunFolderBusy, RunLock, load_checkpoint, load_model, read_csv
 from pmrobot.learn.training import train
-
-from .conftest import ROOT
+from tests.paths import ROOT
 
 PAPER = str(ROOT / "worlds" / "paper.yaml")
 TINY = TrainConfig(trials=3, eval_every=0, checkpoint_every=2)

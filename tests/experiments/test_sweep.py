@@ -11,8 +11,7 @@ import pytest
 from pmrobot.experiments.sweep import run_sweep
 from pmrobot.experiments.sweepfile import SweepError, load_sweep
 from pmrobot.learn.training import train
-
-from .conftest import ROOT
+from tests.paths import ROOT
 
 SWEEP = """\
 name: tiny
@@ -240,3 +239,13 @@ def test_any_sweep_document_loads_or_raises_sweep_error(tmp_path_factory):
             assert all(c.config.seed >= 0 for c in sweep.cells)
 
     check()
+
+
+def test_the_shipped_ablation_sweep_is_ten_seeds_per_arm():
+    from pmrobot.experiments.sweepfile import load_sweep
+
+    sweep = load_sweep(ROOT / "train" / "ablation.yaml")
+    arms = {c.arm for c in sweep.cells}
+    assert len(arms) == 4 and len(sweep.cells) == 40
+    assert {c.config.recipe for c in sweep.cells} == {"paper", "aligned"}
+    assert {c.config.learner.cross_criticism for c in sweep.cells} == {True, False}

@@ -161,7 +161,7 @@ def test_vectorised_region_distances_equal_the_scalar_ones():
 
     rng = np.random.default_rng(0)
     points = rng.uniform(-1, 13, size=(500, 2))
-    for path in ("worlds/paper.yaml", "worlds/concave.yaml", "worlds/overlap.yaml"):
+    for path in ("paper", "concave", "overlap"):
         for region in load_world(path).regions:
             np.testing.assert_allclose(region.distances(points), [region.distance(tuple(p)) for p in points], atol=1e-12)
 
@@ -177,7 +177,7 @@ def test_polygon_distances_with_nearest_points():
 
     rng = np.random.default_rng(2)
     points = rng.uniform(-1, 11, size=(300, 2))
-    sim = Simulation(load_world("worlds/paper.yaml"))
+    sim = Simulation(load_world("paper"))
     for region, pieces in zip(sim.world.regions, sim._shapes_of_region):
         if region.polygon is None:
             continue

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from pmrobot.cli import main
+from tests.paths import ROOT
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore:.*reward returned by `step\\(\\)` must be a float")
 
@@ -13,7 +14,7 @@ pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore:.*
 def test_envelope_smoke_run_writes_points_pareto_reads(tmp_path, capsys):
     pytest.importorskip("morl_baselines", reason="morl-baselines is not installed (pip install -e '.[morl]')")
     out = tmp_path / "envelope.json"
-    assert main(["envelope", "paper", "--config", "train/aligned.yaml", "--steps", "300", "--seeds", "0",
+    assert main(["envelope", "paper", "--config", str(ROOT / "train" / "aligned.yaml"), "--steps", "300", "--seeds", "0",
                  "--weights-grid", "1", "-o", str(out)]) == 0
     data = json.loads(out.read_text())
     assert data["method"].startswith("Envelope") and data["runs"][0]["steps"] == 300

@@ -17,12 +17,12 @@ from pmrobot.env.world_env import WorldEnv
 def test_check_env_passes():
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*reward returned by `step\\(\\)` must be a float.*")
-        check_env(WorldEnv("worlds/paper.yaml"))
+        check_env(WorldEnv("paper"))
 
 
 @pytest.mark.filterwarnings("ignore:.*reward returned by")
 def test_registered_with_gymnasium():
-    env = gymnasium.make("pmrobot/World-v0", world="worlds/paper.yaml")
+    env = gymnasium.make("pmrobot/World-v0", world="paper")
     obs, info = env.reset(seed=0)
     assert obs.shape == (14,) and len(OBSERVATION_NAMES) == 14
     obs, reward, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
@@ -32,7 +32,7 @@ def test_registered_with_gymnasium():
 
 
 def test_observation_in_paper_order():
-    env = WorldEnv("worlds/paper.yaml")
+    env = WorldEnv("paper")
     obs, _ = env.reset()
     assert obs[0] == pytest.approx(math.dist((1, 1), (9, 9)), rel=1e-6)
     assert obs[1] == pytest.approx(0.0, abs=1e-6), "the start heading points at the target"
@@ -43,7 +43,7 @@ def test_observation_in_paper_order():
 
 
 def test_action_is_clipped_and_added_to_the_controller():
-    env = WorldEnv("worlds/paper.yaml")
+    env = WorldEnv("paper")
     env.reset()
     u_c = env.controller_torques()
     _, _, _, _, info = env.step(np.array([1.0, -1.0]))
@@ -52,7 +52,7 @@ def test_action_is_clipped_and_added_to_the_controller():
 
 
 def test_potential_field_alone_reaches_the_paper_target():
-    env = WorldEnv("worlds/paper.yaml")
+    env = WorldEnv("paper")
     env.reset()
     for _ in range(400):
         _, _, terminated, truncated, info = env.step(np.zeros(2))
@@ -63,14 +63,14 @@ def test_potential_field_alone_reaches_the_paper_target():
 
 
 def test_truncated_at_the_time_limit():
-    env = WorldEnv("worlds/paper.yaml", EnvConfig(time_limit_s=1.0))
+    env = WorldEnv("paper", EnvConfig(time_limit_s=1.0))
     env.reset()
     ends = [env.step(np.zeros(2))[2:4] for _ in range(10)]
     assert ends[-1] == (False, True) and all(e == (False, False) for e in ends[:-1])
 
 
 def test_terrain_and_danger_in_info():
-    env = WorldEnv("worlds/paper.yaml")
+    env = WorldEnv("paper")
     env.reset(options={"position": (6.5, 6.5), "heading_deg": 45})
     _, _, _, _, info = env.step(np.zeros(2))
     assert info["terrain"] == ("mud", "mud") and info["wheel_scales"] == (0.2, 0.2)
@@ -82,7 +82,7 @@ def test_same_actions_same_rollout():
         rng = np.random.default_rng(0)
         return [env.step(rng.uniform(-0.004, 0.004, 2))[:2] for _ in range(steps)]
 
-    a, b = WorldEnv("worlds/paper.yaml"), WorldEnv("worlds/paper.yaml")
+    a, b = WorldEnv("paper"), WorldEnv("paper")
     a.reset(seed=1)
     b.reset(seed=1)
     for (oa, ra), (ob, rb) in zip(rollout(a), rollout(b)):

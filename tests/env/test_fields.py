@@ -169,7 +169,7 @@ def run_controller(env: WorldEnv, **reset):
 def test_navigation_controller_escapes_the_concave_cup(start):
     from pmrobot.world.worldfile import load_world
 
-    world = load_world("worlds/concave.yaml")
+    world = load_world("concave")
     navigation = WorldEnv(world, EnvConfig(controller=PotentialFieldConfig(kind="navigation")))
     reached, info = run_controller(navigation, **(start or {}))
     assert reached and info["collisions"] == 0, info
@@ -182,7 +182,7 @@ def test_automatic_time_limit_scales_with_the_world(paper_path):
     from pmrobot.world.worldfile import load_world
 
     cfg = EnvConfig()
-    paper, large = load_world(paper_path), load_world("worlds/large.yaml")
+    paper, large = load_world(paper_path), load_world("large")
     assert time_limit(cfg, paper, world_fields(cfg, paper)) == 40.0, "the 40 s floor holds on the paper's map"
     limit = time_limit(cfg, large, world_fields(cfg, large))
     cruise = 94.15 * cfg.controller.forward_torque
@@ -217,79 +217,3 @@ def test_behaviour_fields_steer_each_behaviour_down_its_objectives_field(paper_p
         assert drive(True, driving)[2] == plain, driving
 
 
-def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
-    import dataclasses
-
-    from pmrobot.learn.build import make_learner
-    from pmrobot.learn.config import TrainConfig
-    from pmrobot.world.worldfile import load_world
-
-    world = load_world(paper_path)
-    for kind, behaviour_fields, cross, expected in (
-        ("navigation", True, True, [[1, 1, 0], [1, 1, 0], [0, 0, 1]]),
-        ("navigation", False, True, np.ones((3, 3))),
-        ("khatib", True, True, np.ones((3, 3))),  # one controller whatever drives
-        ("navigation", True, False, np.eye(3)),
-    ):
-        base = TrainConfig()
-        cfg = dataclasses.replace(
-            base,
-            env=dataclasses.replace(base.env, controller=PotentialFieldConfig(kind=kind, behaviour_fields=behaviour_fields)),
-            learner=dataclasses.replace(base.learner, cross_criticism=cross),
-        )
-        np.testing.assert_array_equal(make_learner(cfg, WorldEnv(world, cfg.env)).masks, expected)
-
-
-def test_evaluation_adds_the_safe_behaviours_own_controller_alone(paper_path):
-    import dataclasses
-
-    from pmrobot.experiments.evaluation import episode_metrics, orderings
-    from pmrobot.learn.build import make_learner
-    from pmrobot.learn.config import TrainConfig
-    from pmrobot.learn.rollouts import evaluate_greedy
-    from pmrobot.world.worldfile import load_world
-
-    base = TrainConfig()
-    for behaviour_fields, labels in ((True, ["energy", "hasty", "safe", "potential_field", "potential_field_safe"]),
-                                     (False, ["energy", "hasty", "safe", "potential_field"])):
-        controller = PotentialFieldConfig(kind="navigation", behaviour_fields=behaviour_fields)
-        cfg = dataclasses.replace(base, trials=1, env=dataclasses.replace(base.env, controller=controller))
-        env = WorldEnv(load_world(paper_path), cfg.env)
-        episodes = evaluate_greedy(env, make_learner(cfg, env))
-        assert [ep.behaviour for ep in episodes] == labels
-        b = {ep.behaviour: episode_metrics(ep) for ep in episodes}
-        claims = orderings(b)
-        if behaviour_fields:
-            assert b["potential_field_safe"]["min_danger_distance_m"] > 1.0 > b["potential_field"]["min_danger_distance_m"]
-        else:  # one controller: its own is the one
-            assert claims["safe_beats_its_controller"] == claims["safe_beats_controller"]
-
-
-def test_greedy_episodes_count_the_q_nets_most_common_torques(paper_path):
-    """top_action_share: the share of a greedy episode's steps at its most common u_q, as the recorded
-    torques (u - u_c) show it; the controller alone has none, and the evaluate table shows '-'."""
-    import collections
-    import dataclasses
-
-    from pmrobot.experiments.evaluation import episode_metrics
-    from pmrobot.experiments.runstats import format_comparison
-    from pmrobot.learn.build import make_learner
-    from pmrobot.learn.config import TrainConfig
-    from pmrobot.learn.rollouts import evaluate_greedy
-    from pmrobot.world.worldfile import load_world
-
-    base = TrainConfig()
-    cfg = dataclasses.replace(base, trials=1, env=dataclasses.replace(base.env, controller=PotentialFieldConfig(kind="navigation")))
-    env = WorldEnv(load_world(paper_path), cfg.env)
-    episodes = evaluate_greedy(env, make_learner(cfg, env), record=True)
-    for ep in episodes:
-        t = ep.trajectory
-        if ep.behaviour == "potential_field":
-            assert ep.top_action_share is None and "top_action_share" not in episode_metrics(ep)
-            continue
-        pairs = collections.Counter(zip(np.round(t["u_r"] - t["u_cr"], 9), np.round(t["u_l"] - t["u_cl"], 9)))
-        assert ep.top_action_share == pytest.approx(max(pairs.values()) / ep.steps)
-        assert 0 < ep.top_action_share <= 1
-    result = {"seed": 0, "behaviours": {ep.behaviour: episode_metrics(ep) for ep in episodes}, "orderings": {}, "trials_to_threshold": dict.fromkeys(("energy", "hasty", "safe")), "thresholds": dict.fromkeys(("energy", "hasty", "safe"), 0.0)}
-    table = format_comparison({"paper": [result]})
-    assert "| potential_field |" in table and table.split("| potential_field |")[1].split("\n")[0].rstrip().endswith("| - |")

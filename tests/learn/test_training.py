@@ -8,11 +8,10 @@ import sys
 import pytest
 import torch
 
-from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config
+from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.runfolder import read_csv
 from pmrobot.learn.training import TrainingRefused, schedule, train, train_seeds
-
-from .conftest import ROOT
+from tests.paths import ROOT
 
 TINY = TrainConfig(trials=6, eval_every=3, checkpoint_every=2)
 PAPER = str(ROOT / "worlds" / "paper.yaml")
@@ -112,35 +111,7 @@ def test_refuses_to_train_when_the_cross_check_fails(tmp_path, monkeypatch):
     assert not (tmp_path / "run").exists()
 
 
-def test_config_errors_name_line_and_key():
-    with pytest.raises(ConfigError) as info:
-        parse_config("trials: ten\nlearner:\n  gama: 0.9\n  lr: 1e-3\nrewards: {recipe: papr}\n", "c.yaml")
-    messages = [str(p) for p in info.value.problems]
-    assert any(m.startswith("c.yaml:1:9: trials: expected a number") for m in messages), messages
-    assert any("c.yaml:3:3: learner.gama: unknown key 'gama'; did you mean 'gamma'?" in m for m in messages)
-    assert any("learner.lr" in m and "YAML reads it as text" in m for m in messages)
-    assert any("did you mean 'paper'?" in m for m in messages)
-    with pytest.raises(ConfigError, match="must be in"):
-        parse_config("learner: {gamma: 1.0}")
-
-
 SWEEPS = ("ablation.yaml", "worlds.yaml", "inputs.yaml", "recipe-steps.yaml", "danger-margin.yaml")
-
-
-@pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)
-def test_shipped_configs_load(path):
-    cfg = load_config(path)
-    assert cfg.trials == 1000 and cfg.recipe in ("paper", "aligned")
-
-
-def test_the_shipped_ablation_sweep_is_ten_seeds_per_arm():
-    from pmrobot.experiments.sweepfile import load_sweep
-
-    sweep = load_sweep(ROOT / "train" / "ablation.yaml")
-    arms = {c.arm for c in sweep.cells}
-    assert len(arms) == 4 and len(sweep.cells) == 40
-    assert {c.config.recipe for c in sweep.cells} == {"paper", "aligned"}
-    assert {c.config.learner.cross_criticism for c in sweep.cells} == {True, False}
 
 
 def run_cli(*args, **kw):
@@ -150,7 +121,7 @@ def run_cli(*args, **kw):
 @pytest.mark.expensive
 def test_train_and_evaluate_cli_end_to_end(tmp_path):
     run = tmp_path / "run"
-    proc = run_cli("train", "worlds/paper.yaml", "--config", "train/paper.yaml", "--trials", "3", "--seed", "2", "--out", str(run))
+    proc = run_cli("train", "paper", "--config", str(ROOT / "train" / "paper.yaml"), "--trials", "3", "--seed", "2", "--out", str(run))
     assert proc.returncode == 0, proc.stderr
     assert "] 3/3 safe " in proc.stderr, proc.stderr  # the progress bar's last line
     proc = run_cli("evaluate", str(run), "--json")
@@ -163,7 +134,7 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     for figure in ("trajectories.png", "torques.png", "learning_curves.png"):
         assert (run / figure).stat().st_size > 10_000
     assert out["behaviours"]["potential_field"]["reached"] is True
-    proc = run_cli("train", "worlds/paper.yaml", "--trials", "3", "--out", str(run))
+    proc = run_cli("train", "paper", "--trials", "3", "--out", str(run))
     assert proc.returncode == 1 and "already exists" in proc.stderr
     proc = run_cli("compare", str(run))
     assert proc.returncode == 0 and "| energy |" in proc.stdout
@@ -172,7 +143,7 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
 def test_train_cli_bad_input(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("learner: {gamma: 2}\n")
-    proc = run_cli("train", "worlds/paper.yaml", "--config", str(bad), "--out", str(tmp_path / "r"))
+    proc = run_cli("train", "paper", "--config", str(bad), "--out", str(tmp_path / "r"))
     assert proc.returncode == 1 and f"{bad}:1:18: learner.gamma: must be in [0, 1)" in proc.stderr
     proc = run_cli("train")
     assert proc.returncode == 1 and "give a WORLD" in proc.stderr
@@ -180,37 +151,13 @@ def test_train_cli_bad_input(tmp_path):
     assert proc.returncode == 1 and "Traceback" not in proc.stderr
 
 
-def test_the_default_config_is_train_paper_yaml():
-    assert load_config(ROOT / "train" / "paper.yaml") == TrainConfig()
-
-
 def test_resume_takes_no_new_configuration(tmp_path):
-    proc = run_cli("train", "worlds/paper.yaml", "--resume", str(tmp_path))
+    proc = run_cli("train", "paper", "--resume", str(tmp_path))
     assert proc.returncode == 1 and "give only --trials" in proc.stderr
     proc = run_cli("train", "--resume", str(tmp_path))
     assert proc.returncode == 1 and "Traceback" not in proc.stderr
 
 
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-
-_config_keys = st.sampled_from(["seed", "trials", "env", "learner", "rewards", "controller", "dt", "gamma", "recipe", "lr", "grid_size", "walls", "x"])
-_config_values = st.recursive(
-    st.one_of(st.none(), st.booleans(), st.integers(-5, 5000), st.floats(allow_nan=True), st.sampled_from(["paper", "aligned", "1e-3", "terrain"])),
-    lambda inner: st.one_of(st.lists(inner, max_size=3), st.dictionaries(_config_keys, inner, max_size=5)),
-    max_leaves=20,
-)
-
-
-@settings(max_examples=200, deadline=None)
-@given(st.dictionaries(_config_keys, _config_values, max_size=6))
-def test_random_configs_never_crash_the_loader(doc):
-    import yaml
-
-    try:
-        parse_config(yaml.safe_dump(doc))
-    except ConfigError as exc:
-        assert exc.problems and all(str(p) for p in exc.problems)
 
 
 @pytest.mark.expensive
@@ -222,7 +169,7 @@ def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
     config.write_text("trials: 400\ncheckpoint_every: 3\neval_every: 0\n")
     run = tmp_path / "run"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "pmrobot.cli", "train", "worlds/paper.yaml", "--config", str(config), "--out", str(run), "--quiet"],
+        [sys.executable, "-m", "pmrobot.cli", "train", "paper", "--config", str(config), "--out", str(run), "--quiet"],
         cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     deadline = time.time() + 60

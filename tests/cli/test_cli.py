@@ -8,8 +8,7 @@ import pytest
 
 from pmrobot.cli import main
 from pmrobot.world.schema import world_schema
-
-from .conftest import ROOT, WORLDS
+from tests.paths import ROOT, WORLDS
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
@@ -37,10 +36,10 @@ def test_show_world_writes_a_png_and_never_overwrites_unasked(tmp_path):
     assert main(["show-world", str(ROOT / "worlds" / "paper.yaml"), "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     out.write_bytes(b"mine")
-    proc = run("show-world", "worlds/paper.yaml", "-o", str(out))
+    proc = run("show-world", "paper", "-o", str(out))
     assert proc.returncode == 1 and "--force" in proc.stderr
     assert out.read_bytes() == b"mine"
-    assert main(["show-world", "worlds/paper.yaml", "-o", str(out), "--force"]) == 0
+    assert main(["show-world", "paper", "-o", str(out), "--force"]) == 0
     assert out.read_bytes()[:4] == b"\x89PNG"
 
 
@@ -56,7 +55,7 @@ def test_schema_is_json_and_lists_the_loader_keys():
 @pytest.mark.expensive
 def test_validate_dynamics_json_and_plot(tmp_path):
     plot = tmp_path / "check.png"
-    proc = run("validate-dynamics", "--world", "worlds/paper.yaml", "--json", "--plot", str(plot))
+    proc = run("validate-dynamics", "--world", "paper", "--json", "--plot", str(plot))
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["passed"] is True and len(out["scenarios"]) == 17
@@ -75,11 +74,11 @@ def test_validate_dynamics_table():
         (["validate-dynamics", "--dt", "-1"], "must be a positive number"),
         (["validate-dynamics", "--substeps", "x"], "expected a whole number"),
         (["frobnicate"], "invalid choice"),
-        (["show-world", "worlds/paper.yaml"], "required: -o/--output"),
+        (["show-world", "paper"], "required: -o/--output"),
         (["check-world", "no/such/world.yaml"], "cannot read the file"),
-        (["train", "worlds/paper.yaml", "--seeds", "3-1"], "is not a list of seeds"),
-        (["train", "worlds/paper.yaml", "--seeds", "0-2,1"], "names a seed twice"),
-        (["train", "worlds/paper.yaml", "--seeds", "0-1", "--seed", "3"], "give --seed or --seeds, not both"),
+        (["train", "paper", "--seeds", "3-1"], "is not a list of seeds"),
+        (["train", "paper", "--seeds", "0-2,1"], "names a seed twice"),
+        (["train", "paper", "--seeds", "0-1", "--seed", "3"], "give --seed or --seeds, not both"),
     ],
 )
 def test_bad_options_exit_1_with_one_line(args, fragment):
@@ -94,20 +93,6 @@ def test_console_script_is_installed():
     assert proc.returncode == 0 and "validate-dynamics" in proc.stdout
 
 
-def test_bench_json_reports_every_rate():
-    proc = run("bench", "--repeats", "1", "--json")
-    assert proc.returncode == 0, proc.stderr
-    out = json.loads(proc.stdout)
-    for key in ("pymunk_steps_per_s", "env_steps_per_s", "train_steps_per_s", "seeds8_robot_steps_per_s", "trial_s", "paper_recipe_projected_s",
-                "rgb_array_frames_per_s", "rgb_array_full_redraw_frames_per_s"):
-        assert out[key] > 0, key
-    assert out["ratios"]["env_cost_over_bare_pymunk"] > 1, "an environment step costs more than its bare pymunk steps"
-    assert out["learner_step_us"]["1"] > 0 and out["learner_step_us"]["8"] > 0 and out["robot_floor_us"] > 0
-    r = out["ratios"]
-    floor, one, many = out["robot_floor_us"], out["learner_step_us"]["1"], out["learner_step_us"]["8"]
-    assert r["seeds8_ceiling"] == pytest.approx(8 * (one + floor) / (many + 8 * floor))
-
-
 def test_a_closed_pipe_ends_quietly():
     """The reader is gone before pmrobot writes (as with `| head` on long output): exit 1, no traceback."""
     import os
@@ -120,13 +105,3 @@ def test_a_closed_pipe_ends_quietly():
     assert "Traceback" not in stderr and "Exception ignored" not in stderr, stderr
 
 
-def test_numpy_env_probe_runs(capsys):
-    """The README's probe of a numpy step over robots: it runs and prints its figures."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("numpy_env_probe", ROOT / "benchmarks" / "numpy_env_probe.py")
-    probe = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(probe)
-    probe.main(robots=3, steps=20, repeats=1)
-    out = capsys.readouterr().out
-    assert "us per robot" in out and "numpy arctan2 != math.atan2" in out

@@ -20,8 +20,7 @@ from pmrobot.env.wrappers import DiscreteTorques, ScalarReward
 from pmrobot.learn.learner import Learner
 from pmrobot.learn.learner_config import LearnerConfig
 from pmrobot.world.worldfile import load_world_text
-
-from .conftest import ROOT
+from tests.paths import ROOT
 
 PAPER = str(ROOT / "worlds" / "paper.yaml")
 WALL = """

@@ -90,7 +90,7 @@ def test_one_wheel_on_ice_turns_the_robot_towards_it():
 
 
 def test_concave_obstacles_are_not_filled_in():
-    world = load_world("worlds/concave.yaml")
+    world = load_world("concave")
     cup = world.regions[0]
     pieces = convex_pieces(cup.polygon)
     assert len(pieces) > 1
@@ -142,7 +142,7 @@ def test_wall_stops_the_robot_at_the_bounds():
 
 def test_same_inputs_same_trajectory():
     def run():
-        sim = Simulation(load_world("worlds/paper.yaml"))
+        sim = Simulation(load_world("paper"))
         rng = np.random.default_rng(3)
         for u in rng.uniform(-0.01, 0.03, size=(200, 2)):
             sim.step(*u)
@@ -181,7 +181,7 @@ def random_points(sim: Simulation, count: int, seed: int) -> list[tuple[float, f
 @pytest.mark.parametrize("name", ["paper", "concave", "overlap"])
 def test_region_distances_equal_pymunks_public_point_query(name):
     """The raw C query `region_distances` uses returns what pymunk's `Shape.point_query` returns."""
-    sim = Simulation(load_world(f"worlds/{name}.yaml"))
+    sim = Simulation(load_world(name))
     for point in random_points(sim, 300, seed=0):
         for (d, nearest), pieces in zip(sim.region_distances(point), sim._shapes_of_region):
             best = min((shape.point_query(point) for shape in pieces), key=lambda info: info.distance)
@@ -191,7 +191,7 @@ def test_region_distances_equal_pymunks_public_point_query(name):
 
 @pytest.mark.parametrize("name", ["paper", "overlap"])
 def test_terrain_at_equals_pymunks_space_query(name):
-    sim = Simulation(load_world(f"worlds/{name}.yaml"))
+    sim = Simulation(load_world(name))
     for point in random_points(sim, 500, seed=1):
         hits = sim.space.point_query(point, 0.0, sim._terrain_query)
         expected = min((hit.shape.region.torque_scale for hit in hits), default=None)

@@ -15,6 +15,7 @@ def run(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "pmrobot.cli", *args], capture_output=True, text=True, cwd=ROOT)
 
 
+@pytest.mark.expensive
 def test_check_world_on_every_shipped_world():
     proc = run("check-world", *map(str, WORLDS))
     assert proc.returncode == 0, proc.stderr

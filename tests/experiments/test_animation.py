@@ -16,6 +16,7 @@ def tiny_run(tmp_path_factory):
     return run
 
 
+@pytest.mark.expensive
 def test_animate_writes_a_gif_of_the_three_behaviours(tiny_run, tmp_path, capsys):
     from PIL import Image
 

@@ -13,6 +13,7 @@ def run(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "pmrobot.cli", *args], capture_output=True, text=True, cwd=ROOT)
 
 
+@pytest.mark.expensive
 def test_bench_json_reports_every_rate():
     proc = run("bench", "--repeats", "1", "--json")
     assert proc.returncode == 0, proc.stderr

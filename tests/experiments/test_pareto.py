@@ -8,15 +8,6 @@ import pytest
 from pmrobot.cli import main
 from pmrobot.learn.config import TrainConfig
 
-GOOD = """\
-min_dwell_s: 1.0
-rules:
-  - {when: "danger_distance < 1.5", use: safe}
-  - when: energy_used > 0.25 and time > 5
-    use: energy
-  - {use: hasty}
-"""
-
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):

@@ -131,6 +131,7 @@ def test_a_failed_cell_is_reported_and_the_others_finish(sweep_file, tmp_path):
     assert status[sweep.cells[0].name]["status"] == "failed"
 
 
+@pytest.mark.expensive
 def test_report_writes_the_ablation_table_and_figures(sweep_file, tmp_path):
     out = tmp_path / "out"
     run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)
@@ -146,6 +147,7 @@ def test_report_writes_the_ablation_table_and_figures(sweep_file, tmp_path):
     assert "## The paper's claims per arm" in text and "| paper-tiny-cross_criticism=true | 2 |" in text.split("### Ablation")[0]
 
 
+@pytest.mark.expensive
 def test_report_compare_and_list_do_not_load_torch(sweep_file, tmp_path):
     """Reading CSV and JSON needs no torch: report, compare and sweep --list run without importing it."""
     out = tmp_path / "out"

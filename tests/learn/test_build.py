@@ -5,14 +5,6 @@ import numpy as np
 from pmrobot.env.controller import PotentialFieldConfig
 from pmrobot.env.world_env import WorldEnv
 
-CORRIDOR = """
-name: corridor
-bounds: [[0, 0], [10, 2]]
-start: {position: [1, 1], heading_deg: 0}
-target: {position: [9, 1], radius: 0.3}
-regions: [REGIONS]
-"""
-
 
 def test_cross_criticism_joins_only_behaviours_on_one_controller(paper_path):
     import dataclasses

@@ -6,14 +6,6 @@ import pytest
 from pmrobot.env.controller import PotentialFieldConfig
 from pmrobot.env.world_env import WorldEnv
 
-CORRIDOR = """
-name: corridor
-bounds: [[0, 0], [10, 2]]
-start: {position: [1, 1], heading_deg: 0}
-target: {position: [9, 1], radius: 0.3}
-regions: [REGIONS]
-"""
-
 
 def test_evaluation_adds_the_safe_behaviours_own_controller_alone(paper_path):
     import dataclasses

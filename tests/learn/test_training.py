@@ -140,6 +140,7 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     assert proc.returncode == 0 and "| energy |" in proc.stdout
 
 
+@pytest.mark.expensive
 def test_train_cli_bad_input(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("learner: {gamma: 2}\n")
@@ -232,10 +233,10 @@ def test_reference_run_is_unchanged(recipe, tmp_path):
 
 
 PREVIOUS_ALIGNED = {
-    # train/aligned.yaml as it was at an earlier commit: the settings added since, turned off, and what
-    # trials 1-6 computed then. Training with them off is that recipe step for step, so the sweeps made
-    # with it stand for that arm (docs/results.md).
-    "4f529a9": (  # one controller for all behaviours: the recipe-steps sweep's behaviour_fields=false arm
+    # train/aligned.yaml as it was before a later setting was added: those settings, turned off, and
+    # what trials 1-6 computed then. Training with them off is that recipe step for step, so the
+    # sweeps made with it stand for that arm (docs/results.md).
+    "one-controller": (  # one controller for all behaviours: the recipe-steps sweep's behaviour_fields=false arm
         {"field_terrain_at": "centre", "field_danger_margin_m": 0.0, "behaviour_fields": False, "safe_length_cost": False},
         [
             (136, 2.534655, -25.263915, 29.778639, 0.259683),
@@ -246,7 +247,7 @@ PREVIOUS_ALIGNED = {
             (111, 0.601467, -0.170737, 37.243596, 0.264547),
         ],
     ),
-    "e735cd0": (  # no danger margin: the previous worlds sweep ("without the danger margin")
+    "no-danger-margin": (  # the previous worlds sweep ("without the danger margin", train/danger-margin.yaml)
         {"field_danger_margin_m": 0.0},
         [
             (138, 3.199198, -25.835891, -67.164338, 0.261516),
@@ -260,9 +261,9 @@ PREVIOUS_ALIGNED = {
 }
 
 
-@pytest.mark.parametrize("commit", sorted(PREVIOUS_ALIGNED))
-def test_a_previous_aligned_recipe_computes_as_before(commit, tmp_path):
-    settings, want_rows = PREVIOUS_ALIGNED[commit]
+@pytest.mark.parametrize("arm", sorted(PREVIOUS_ALIGNED))
+def test_a_previous_aligned_recipe_computes_as_before(arm, tmp_path):
+    settings, want_rows = PREVIOUS_ALIGNED[arm]
     cfg = load_config(ROOT / "train" / "aligned.yaml")
     env, controller, rewards = cfg.env, cfg.env.controller, cfg.env.rewards
     pick = lambda obj: {k: v for k, v in settings.items() if hasattr(obj, k)}  # noqa: E731

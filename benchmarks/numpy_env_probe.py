@@ -27,8 +27,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from pmrobot.env import WorldEnv  # noqa: E402
-from pmrobot.world.geometry import PolygonDistances  # noqa: E402
 from pmrobot.env.sensors import wrap_angle as wrap  # noqa: E402 (works on arrays too)
+from pmrobot.world.geometry import PolygonDistances  # noqa: E402
 
 
 class Probe:

@@ -3,7 +3,7 @@
 The paper names the method and nothing else; these are ours, two kinds (`kind`):
 
 - `navigation`: a navigation function. The robot steers down the gradient of a cost-to-go field
-  (`pmrobot.fields`: `field: terrain`, each metre priced 1/torque_scale, or `distance`, obstacles and
+  (`pmrobot.env.fields`: `field: terrain`, each metre priced 1/torque_scale, or `distance`, obstacles and
   walls only; the footprint inflated either way): a potential with no local minimum, so the
   controller alone never gets trapped. The aligned recipe's.
 - `khatib` (the default, the paper recipe's): a unit attraction points at the target; each obstacle (and each wall) within

@@ -87,7 +87,7 @@ def plot_world(world: World, path: str | Path) -> None:
 
 
 def plot_field(world: World, fields, name: str, path: str | Path, label: str | None = None) -> None:
-    """The cost-to-go field `name` (pmrobot.fields) as filled contours, with the streamlines the robot
+    """The cost-to-go field `name` (pmrobot.env.fields) as filled contours, with the streamlines the robot
     would follow down its gradient; nodes the inflated footprint cannot reach are hatched out."""
     import numpy as np
 

@@ -113,7 +113,7 @@ class RewardConfig:
     length in its progress pays it to hurry"""
     progress: str = "field"
     """aligned: the potentials whose decrease counts as progress (each telescopes to a constant over a
-    trial: potential-based shaping). 'field' (default): the cost-to-go fields of `pmrobot.fields`,
+    trial: potential-based shaping). 'field' (default): the cost-to-go fields of `pmrobot.env.fields`,
     which see obstacles, terrain and danger along the route the robot can take; 'terrain': the
     straight-line distance to the target with each metre of slippery or danger ground on it counted
     as 1/torque_scale metres; 'straight': the plain distance to the target"""

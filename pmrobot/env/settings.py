@@ -40,12 +40,12 @@ class EnvConfig:
     """observations after those: the bearing (relative to the heading) of the steepest descent of the
     terrain and of the safe cost-to-go fields, where each objective's route goes next"""
     field_resolution_m: float = 0.05
-    """node spacing of the cost-to-go fields (pmrobot.fields) [m]"""
+    """node spacing of the cost-to-go fields (pmrobot.env.fields) [m]"""
     field_margin_m: float = 0.1
     """the fields inflate the footprint by this margin against obstacles and walls [m]"""
     field_terrain_at: str = "centre"
     """the terrain and safe fields price each node's ground at the robot's 'centre' or at its
-    'wheels' (half a track either side, worst heading: see pmrobot.fields.FieldSettings)"""
+    'wheels' (half a track either side, worst heading: see pmrobot.env.fields.FieldSettings)"""
     field_danger_margin_m: float = 0.0
     """the terrain and safe fields charge danger's price this far outside each danger region as well
     [m]: the robot tracks its route only so closely, and a route that grazes danger pays for it"""

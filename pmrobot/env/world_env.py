@@ -61,13 +61,13 @@ class WorldEnv(gym.Env):
     A region the world lacks reads as the world's diagonal away, angle 0. Then, if set:
     `danger_inputs` adds the distance and angle to the nearest danger region; `field_inputs` adds
     the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
-    safe cost-to-go fields (`pmrobot.fields`).
+    safe cost-to-go fields (`pmrobot.env.fields`).
 
     ## Rewards
     A vector `[r_energy, r_hasty, r_safe]` (float32), `reward_space = Box(-inf, inf, (3,))`,
     `reward_dim = 3`. Recipe `paper`: eqs. (5)-(8) as read; `aligned`: each objective's return is
     minus its metric plus an arrival bonus of {bonus:g} and minus {collision:g} per collision (see
-    `pmrobot.rewards`); `progress` is the decrease of the objective's cost-to-go field over the step,
+    `pmrobot.env.rewards`); `progress` is the decrease of the objective's cost-to-go field over the step,
     in steps at the cruising speed, and `|dp|/step` the step's path length in the same unit.
 
     | # | objective | paper (eqs. 6-8) | aligned (per step) |
@@ -89,7 +89,7 @@ class WorldEnv(gym.Env):
     `render_mode="rgb_array"`: `render()` returns the frame, (height, width, 3) uint8 (the world
     drawn once and cached; the robot, its trail, the terrain under its wheels, `driving` if set, the
     time and the energy so far). `"human"`: the frames in a matplotlib window at `render_fps` = 1/dt;
-    without a display it warns once and draws nothing (`pmrobot.render`).
+    without a display it warns once and draws nothing (`pmrobot.env.render`).
 
     ## Info
     `energy` (this step's commanded torque-seconds), `u_c`, `u` (torques), `wheel_scales` and

@@ -61,7 +61,7 @@ def check_output(path: str | Path) -> str:
 
 def rollouts(run_dir: str | Path, behaviours: list[str], selector=None) -> tuple[object, list[Episode]]:
     """The world and one recorded greedy rollout of each behaviour ('potential_field': the controller
-    alone), then of `selector` if given (a rules file or weights: `pmrobot.selection.selector_from`)."""
+    alone), then of `selector` if given (a rules file or weights: `pmrobot.learn.selection.selector_from`)."""
     cfg, env, learner = load_learner(Path(run_dir))
     episodes = []
     if selector is not None:

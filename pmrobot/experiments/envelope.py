@@ -19,7 +19,7 @@ Known trap, and how it is avoided: morl-baselines 1.3.0's `train` computes evalu
 then runs with `random_state=None` (with pymoo 0.6.2 here it does not raise, but the seed has no
 effect: seeds 1 and 42 give the same weights; other pymoo releases fail there). `train` never uses
 them without wandb, so during training this module replaces the name `equally_spaced_weights` in
-the Envelope module's namespace with the simplex grid of `pmrobot.pareto` (`_no_energy_weights`),
+the Envelope module's namespace with the simplex grid of `pmrobot.experiments.pareto` (`_no_energy_weights`),
 restoring it afterwards; the installed package is not edited.
 """
 
@@ -142,7 +142,7 @@ def envelope_peer(world, cfg: TrainConfig, seeds: list[int], steps: list[int], d
         "world": world.name,
         "recipe": cfg.recipe,
         "weights_grid": divisions,
-        "settings": "see pmrobot/envelope.py: Adam 3e-4, layers [128, 128], batch 64, PER, epsilon 1->0.05 and homotopy 0->1 over half the steps, gamma 0.98",
+        "settings": "see pmrobot/experiments/envelope.py: Adam 3e-4, layers [128, 128], batch 64, PER, epsilon 1->0.05 and homotopy 0->1 over half the steps, gamma 0.98",
         "runs": [],
     }
     for seed, n in zip(seeds, steps):

@@ -50,7 +50,7 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
 
 def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> dict:
     """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
-    `selector` (see `pmrobot.selection.selector_from`): also one episode driven by it, reported under
+    `selector` (see `pmrobot.learn.selection.selector_from`): also one episode driven by it, reported under
     "selector" with the time each behaviour was in charge, and drawn beside the behaviours."""
     run_dir = Path(run_dir)
     cfg, env, learner = load_learner(run_dir)

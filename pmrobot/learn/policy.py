@@ -62,7 +62,7 @@ class Policy:
 
 def load_policy(run_dir: str | Path, selector="hasty") -> Policy:
     """The run's final model (else its last checkpoint) driven by `selector`: a behaviour's name, a
-    rules file, three weights (energy, hasty, safe), or a `pmrobot.selection.Selector`."""
+    rules file, three weights (energy, hasty, safe), or a `pmrobot.learn.selection.Selector`."""
     from pmrobot.learn.build import load_learner
 
     cfg, env, learner = load_learner(Path(run_dir))

@@ -2,7 +2,7 @@
 through one batched learner (`run_programs`), and the episode record they fill (`Episode`).
 
 `run_episode` is one seed's one episode; `evaluate_greedy` runs every behaviour greedily and the
-controller alone. Training (`pmrobot.training`) and the benchmarks drive episodes through here.
+controller alone. Training (`pmrobot.learn.training`) and the benchmarks drive episodes through here.
 """
 
 from __future__ import annotations
@@ -266,5 +266,5 @@ def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=Non
 
 
 def run_policy(env: WorldEnv, policy, record: bool = False, label: str | None = None) -> Episode:
-    """One greedy episode driven by a `pmrobot.policy.Policy` (a selector over the learned behaviours)."""
+    """One greedy episode driven by a `pmrobot.learn.policy.Policy` (a selector over the learned behaviours)."""
     return run_actions(env, policy, label or policy.selector.name, record, driver=lambda: policy.driving)

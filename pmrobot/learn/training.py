@@ -4,8 +4,8 @@ resume and signals.
 `train_seeds` (`train` for one seed) claims each run folder, cross-checks the dynamics, builds the
 environments and the learner, then runs each seed's trials in the paper's schedule (Fig. 3:
 energy, hasty, safe in turn; every other trial of each behaviour is a random-action trial) as an
-episode program of `pmrobot.rollouts`, with greedy evaluations for the learning curves and atomic
-checkpoints (`pmrobot.runfolder`) along the way. Ctrl-C and SIGTERM stop at the end of a trial.
+episode program of `pmrobot.learn.rollouts`, with greedy evaluations for the learning curves and atomic
+checkpoints (`pmrobot.learn.runfolder`) along the way. Ctrl-C and SIGTERM stop at the end of a trial.
 """
 
 from __future__ import annotations
@@ -200,7 +200,7 @@ def train_seeds(
     would alone: the same files, the same figures). The configs may differ only in their seed.
 
     Ctrl-C stops every seed at the end of its running trial, checkpointed. `tensorboard`: also
-    write live curves under that folder, one subfolder per run folder's name (`pmrobot.livelog`).
+    write live curves under that folder, one subfolder per run folder's name (`pmrobot.learn.livelog`).
     """
     if tensorboard is not None:
         from pmrobot.learn.livelog import require_tensorboard

@@ -55,7 +55,7 @@ def _first(item: tuple) -> float:
 
 class ShapeQuery:
     """`Shape.point_query` through the same C call without pymunk's Python wrapper, which costs several
-    times the query itself; returns (signed distance, nearest point x, y), through `pmrobot.chipmunk`
+    times the query itself; returns (signed distance, nearest point x, y), through `pmrobot.physics.chipmunk`
     (pymunk's private API, checked at import); a test holds it equal to the public `point_query`."""
 
     def __init__(self):

@@ -165,19 +165,19 @@ def test_mo_gymnasium_checks_and_wrappers():
     np.testing.assert_allclose(info["episode"]["r"], total, rtol=1e-5)
 
 
-def _readme_snippet(marker: str) -> str:
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
+def _readme_snippet(marker: str, doc: str = "README.md") -> str:
+    text = (ROOT / doc).read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
     found = [b for b in blocks if marker in b]
-    assert len(found) == 1, f"one README python block with {marker!r}"
+    assert len(found) == 1, f"one {doc} python block with {marker!r}"
     return found[0]
 
 
-def test_readme_stable_baselines3_snippet_runs_as_printed(monkeypatch):
+def test_ecosystem_docs_stable_baselines3_snippet_runs_as_printed(monkeypatch):
     pytest.importorskip("stable_baselines3", reason="stable-baselines3 is not installed (pip install -e '.[ecosystem]')")
     monkeypatch.chdir(ROOT)
     namespace: dict = {}
-    exec(compile(_readme_snippet("from stable_baselines3 import DQN"), "README.md", "exec"), namespace)
+    exec(compile(_readme_snippet("from stable_baselines3 import DQN", "docs/ecosystem.md"), "docs/ecosystem.md", "exec"), namespace)
     assert namespace["env"].action_space.n == 25
 
 

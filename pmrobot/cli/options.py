@@ -35,6 +35,30 @@ def positive_int(text: str) -> int:
     return value
 
 
+def int_in(low: int, high: int, why: str = ""):
+    """An option type: a whole number in [low, high]; `why` says what the upper limit guards."""
+
+    def parse(text: str) -> int:
+        value = positive_int(text) if low >= 1 else int(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in [{low:,}, {high:,}], got {text}" + (f" ({why})" if why else ""))
+        return value
+
+    return parse
+
+
+def float_in(low: float, high: float, why: str = ""):
+    """An option type: a number in [low, high]."""
+
+    def parse(text: str) -> float:
+        value = positive_float(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in [{low:g}, {high:g}], got {text}" + (f" ({why})" if why else ""))
+        return value
+
+    return parse
+
+
 def seeds(text: str) -> tuple[int, ...]:
     from pmrobot.learn.config import parse_seeds
 
@@ -99,4 +123,4 @@ def add_run_dir(p: argparse.ArgumentParser, many: bool = False) -> None:
 
 
 def add_weights_grid(p: argparse.ArgumentParser, what: str) -> None:
-    p.add_argument("--weights-grid", type=positive_int, default=4, metavar="N", help=what)
+    p.add_argument("--weights-grid", type=int_in(1, 20, "a rollout per weight vector: 231 of them at 20"), default=4, metavar="N", help=what)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -11,6 +12,7 @@ from pmrobot.cli import options
 from pmrobot.cli.options import UsageError
 from pmrobot.cli.progress import frame_progress, trial_progress
 from pmrobot.files.atomic import check_writable
+from pmrobot.learn.config import MAX_TRIALS
 from pmrobot.world.worldfile import load_world
 
 
@@ -27,8 +29,6 @@ def _runs_to_resume(args) -> tuple[list, list[Path]]:
 
 
 def _new_runs(args) -> tuple[list, list[Path]]:
-    from pmrobot.learn.training import default_run_dir
-
     if args.world is None:
         raise UsageError("pmrobot train: give a WORLD file (or --resume DIR)")
     if args.seed is not None and args.seeds:
@@ -39,6 +39,8 @@ def _new_runs(args) -> tuple[list, list[Path]]:
         cfg = dataclasses.replace(cfg, trials=args.trials)
     if args.no_cross_criticism:
         cfg = dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, cross_criticism=False))
+    from pmrobot.learn.training import default_run_dir
+
     seeds = args.seeds or (cfg.seed if args.seed is None else args.seed,)
     cfgs = [dataclasses.replace(cfg, seed=seed) for seed in seeds]
     if args.seeds:  # one run folder per seed, under --out if given
@@ -49,10 +51,11 @@ def _new_runs(args) -> tuple[list, list[Path]]:
 
 
 def run_train(args) -> int:
+    cfgs, run_dirs = _runs_to_resume(args) if args.resume else _new_runs(args)  # bad input is refused before torch loads
     from pmrobot.learn.livelog import LiveLogError
+    from pmrobot.learn.rollouts import StopNow
     from pmrobot.learn.training import train_seeds
 
-    cfgs, run_dirs = _runs_to_resume(args) if args.resume else _new_runs(args)
     world_path = None if args.resume else args.world
     cfg = cfgs[0]
     seeds_text = ", ".join(str(c.seed) for c in cfgs)
@@ -65,10 +68,11 @@ def run_train(args) -> int:
         )
     except LiveLogError as exc:
         raise UsageError(f"pmrobot train: {exc}") from None
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # Interrupted (at a trial's end), StopNow (mid-trial), or a Ctrl-C before training began
         again = " ".join(str(d) for d in run_dirs)
-        print(f"\ninterrupted: every finished trial is checkpointed; continue with: pmrobot train --resume {again}", file=sys.stderr)
-        return 130
+        kept = "the last checkpoint stands" if isinstance(exc, StopNow) else "every finished trial is checkpointed"
+        print(f"\ninterrupted: {kept}; continue with: pmrobot train --resume {again}", file=sys.stderr)
+        return 128 + getattr(exc, "signum", signal.SIGINT)
     for run_dir in run_dirs:
         print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
     return 0
@@ -85,7 +89,7 @@ def register_train(sub) -> None:
     )
     p.add_argument("world", nargs="?", metavar="WORLD", help=options.WORLD_HELP + " (not with --resume)")
     options.add_config(p)
-    p.add_argument("--trials", type=options.positive_int, help="number of trials (default: the config's, 1000)")
+    p.add_argument("--trials", type=options.int_in(1, MAX_TRIALS, "a trial takes about 0.06 s on the paper world"), help="number of trials (default: the config's, 1000)")
     p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
     p.add_argument(
         "--seeds", type=options.seeds, metavar="0-7",

@@ -8,6 +8,7 @@ import sys
 
 from pmrobot.cli import options
 from pmrobot.files.atomic import check_writable
+from pmrobot.learn.config import MAX_DT, MAX_SUBSTEPS, MIN_DT
 from pmrobot.world.worldfile import WorldError, load_world
 
 
@@ -147,8 +148,8 @@ def register_validate_dynamics(sub) -> None:
     options.add_json(p)
     p.add_argument("--plot", metavar="FILE.png", help="also draw both trajectories of every scenario")
     options.add_force(p, "the --plot file")
-    p.add_argument("--dt", type=options.positive_float, default=0.1, help="control step [s] (default 0.1, the trainer's)")
-    p.add_argument("--substeps", type=options.positive_int, default=4, help="pymunk steps per control step near solids (default 4)")
+    p.add_argument("--dt", type=options.float_in(MIN_DT, MAX_DT, "the steps of 20 s of driving"), default=0.1, help="control step [s] (default 0.1, the trainer's)")
+    p.add_argument("--substeps", type=options.int_in(1, MAX_SUBSTEPS), default=4, help="pymunk steps per control step near solids (default 4)")
     p.add_argument("--fixed-substeps", action="store_true", help="always --substeps pymunk steps, also far from solids")
     p.set_defaults(run=run_validate_dynamics)
 

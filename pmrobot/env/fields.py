@@ -54,6 +54,14 @@ class NoRoute(FileProblems):
         super().__init__([Problem(world.source, 1, 1, "regions", message)])
 
 
+class FieldsTooLarge(FileProblems):
+    """A world too large for its fields' grid; `problems` holds the one reason, at the world's bounds."""
+
+    def __init__(self, world: World, message: str):
+        line, column = world.line_of("bounds")
+        super().__init__([Problem(world.source, line, column, "bounds", message)])
+
+
 @dataclass(frozen=True)
 class FieldSettings:
     resolution_m: float = 0.05
@@ -94,7 +102,8 @@ class CostFields:
         clearance = _clearance(world, points, gx, gy).reshape(shape)
         slowness = self._slowness(world, points).reshape(shape)
         danger = _danger_distance(world, points).reshape(shape)
-        target_phi = np.hypot(gx - world.target_position[0], gy - world.target_position[1]) - world.target_radius
+        # A target disc narrower than the grid is read one node spacing wide, so that some node is in it.
+        target_phi = np.hypot(gx - world.target_position[0], gy - world.target_position[1]) - max(world.target_radius, max(self.hx, self.hy))
         exposure = settings.danger_cost * np.exp(-danger / settings.danger_length_m)
         costs = {"distance": np.ones(shape), "terrain": slowness, "safe": slowness + exposure}
         footprint = world.robot.footprint_radius

@@ -5,10 +5,11 @@ time limit (`time_limit`), and the reward units derived from the robot (`resolve
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 
 from pmrobot.env.controller import PotentialFieldConfig
-from pmrobot.env.fields import CostFields, FieldSettings, cost_fields
+from pmrobot.env.fields import CostFields, FieldSettings, FieldsTooLarge, cost_fields
 from pmrobot.env.rewards import RewardConfig
 from pmrobot.physics.reference import steady_speed
 from pmrobot.world.worldfile import World
@@ -41,6 +42,10 @@ class EnvConfig:
     terrain and of the safe cost-to-go fields, where each objective's route goes next"""
     field_resolution_m: float = 0.05
     """node spacing of the cost-to-go fields (pmrobot.env.fields) [m]"""
+    field_max_nodes: int = 2_000_000
+    """the fields keep at most this many nodes: on a larger map their resolution coarsens to fit (a
+    200 x 200 m map: 0.14 m), and a map that would need nodes coarser than the robot's footprint is
+    refused (about 250 bytes and 9 us of computing per node)"""
     field_margin_m: float = 0.1
     """the fields inflate the footprint by this margin against obstacles and walls [m]"""
     field_terrain_at: str = "centre"
@@ -65,10 +70,38 @@ def needs_fields(cfg: EnvConfig) -> bool:
     )
 
 
+def field_nodes(width: float, height: float, resolution: float) -> int:
+    """The nodes of a field grid over a width x height world at this spacing (as `CostFields` lays them)."""
+    return (max(1, int(round(width / resolution))) + 1) * (max(1, int(round(height / resolution))) + 1)
+
+
+def field_resolution(cfg: EnvConfig, world: World) -> float:
+    """The fields' node spacing [m]: `field_resolution_m`, or, where that would need more than
+    `field_max_nodes` nodes, the finest spacing that does not. FieldsTooLarge, before anything is
+    allocated, where even that is coarser than the robot's footprint radius."""
+    width, height = world.size
+    resolution = cfg.field_resolution_m
+    wanted = field_nodes(width, height, resolution)
+    if wanted <= cfg.field_max_nodes:
+        return resolution
+    coarse = math.sqrt(width * height / cfg.field_max_nodes)
+    while field_nodes(width, height, coarse) > cfg.field_max_nodes:
+        coarse *= 1.01
+    footprint = world.robot.footprint_radius
+    if coarse > footprint:
+        raise FieldsTooLarge(world, (
+            f"this {width:g} x {height:g} m world needs {wanted:.2g} cost-to-go nodes at env.field_resolution_m = {resolution:g} m "
+            f"(limit env.field_max_nodes = {cfg.field_max_nodes:,}); within that limit the nodes would be {coarse:.3g} m apart, "
+            f"coarser than the robot's footprint radius ({footprint:g} m). Is the map in millimetres? Draw it in metres, or set "
+            f"env.field_max_nodes to {field_nodes(width, height, footprint):.2g} or more (250 bytes and 9 us per node)"
+        ))
+    return round(coarse, 6)
+
+
 def world_fields(cfg: EnvConfig, world: World) -> CostFields:
     """The cost-to-go fields of `world` for this configuration (cached)."""
     rewards = cfg.rewards
-    settings = FieldSettings(cfg.field_resolution_m, cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
+    settings = FieldSettings(field_resolution(cfg, world), cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
     return cost_fields(world, settings)
 
 

@@ -15,11 +15,23 @@ from pmrobot.env.controller import potential_field
 from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
 from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wrap_angle
 from pmrobot.env.settings import FIELD_BEARINGS, EnvConfig, needs_fields, resolve_reward_units, time_limit, world_fields
+from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.physics.simulation import Simulation
 from pmrobot.world.worldfile import World, load_world
 
 if TYPE_CHECKING:  # rendering loads matplotlib only when asked for
     from pmrobot.env.render import FrameRenderer
+
+
+MAX_EPISODE_STEPS = 200_000
+"""control steps in one episode (time limit / dt): about 20 s of computing at 10,000 steps/s"""
+
+
+class EpisodeTooLong(FileProblems):
+    """An episode's time limit over its control step is more steps than MAX_EPISODE_STEPS."""
+
+    def __init__(self, world: World, message: str):
+        super().__init__([Problem(world.source, 1, 1, "env.time_limit_s", message)])
 
 
 class Potentials(NamedTuple):
@@ -135,6 +147,11 @@ class WorldEnv(gym.Env):
         self.fields = world_fields(cfg, self.world) if needs_fields(cfg) else None
         self.time_limit_s = time_limit(cfg, self.world, self.fields)
         self._max_steps = int(round(self.time_limit_s / cfg.dt))
+        if self._max_steps > MAX_EPISODE_STEPS:
+            raise EpisodeTooLong(self.world, (
+                f"an episode of {self.time_limit_s:g} s at env.dt = {cfg.dt:g} s is {self._max_steps:,} steps (limit "
+                f"{MAX_EPISODE_STEPS:,}, about {MAX_EPISODE_STEPS // 10_000} s of computing): set env.time_limit_s lower or env.dt higher"
+            ))
         self._danger_inputs = cfg.danger_inputs
         self._progress = cfg.rewards.progress if cfg.rewards.recipe == "aligned" else None
         self._danger = self.world.indices_of("danger")

@@ -18,15 +18,18 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
 
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
-from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config, parse_seeds
+from pmrobot.learn.config import MAX_TRIALS, ConfigError, TrainConfig, load_config, parse_config, parse_seeds
 from pmrobot.world.worldfile import WorldError, load_world
 
+MAX_SWEEP_CELLS = 10_000
+"""training runs in one sweep: 10,000 runs of a minute are a week of one core"""
 SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
 
 
@@ -120,8 +123,8 @@ def load_sweep(path: str | Path) -> Sweep:
         except ValueError as exc:
             reader.report(node, "seeds", str(exc))
     trials = reader.optional(reader.integer, top, "trials", "")
-    if trials is not None and trials < 1:
-        reader.report(top["trials"], "trials", "must be at least 1")
+    if trials is not None and not 1 <= trials <= MAX_TRIALS:
+        reader.report(top["trials"], "trials", f"must be in [1, {MAX_TRIALS:,}]")
     grid: list[tuple[str, list]] = []
     if "grid" in top:
         node = top["grid"]
@@ -149,6 +152,12 @@ def load_sweep(path: str | Path) -> Sweep:
             elif not values and not reader.problems:
                 reader.report(node, f"grid.{key}", "must list at least one value")
             grid.append((key, values))
+    count = len(worlds) * len(configs) * len(seeds) * math.prod(len(values) for _, values in grid)
+    if count > MAX_SWEEP_CELLS:
+        reader.report(top.get("seeds", root), "seeds" if "seeds" in top else "", (
+            f"{len(worlds)} world(s) x {len(configs)} config(s) x {math.prod(len(v) for _, v in grid)} grid point(s) x "
+            f"{len(seeds)} seed(s) is {count:,} training runs (limit {MAX_SWEEP_CELLS:,}): split the sweep into several files"
+        ))
     if reader.problems:
         raise SweepError(reader.sorted_problems())
 

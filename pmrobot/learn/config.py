@@ -90,18 +90,36 @@ def _read_fields(reader: NodeReader, cls, node: yaml.Node, section: str, names: 
     return values
 
 
+# Upper limits, so that a value written by accident (a step of 1e-9 s, a grid of 2000) is refused
+# before it allocates or runs for hours; each from measured costs (docs/worlds.md, "Limits").
+MAX_TRIALS = 100_000
+"""about 2 hours of the paper world on one core (a trial takes about 0.06 s)"""
+MAX_SEEDS = 1_000
+"""seeds in one `--seeds` or sweep list: each is a whole training run"""
+MIN_DT, MAX_DT = 0.001, 1.0
+"""the control step [s]: 1 ms keeps a 40 s episode at 40,000 steps and the dynamics cross-check at 20,000"""
+MAX_SUBSTEPS = 64
+MAX_GRID_SIZE = 21
+"""441 torque pairs: the argmax costs a forward pass per pair, about 18 x the default 5 x 5 grid"""
+MAX_HIDDEN = 1024
+MIN_FIELD_RESOLUTION_M = 0.005
+MAX_FIELD_NODES = 20_000_000
+"""about 5 GB and minutes to compute (250 bytes and 9 us per node, measured)"""
+
+
 def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
     checks = [
-        ("trials", cfg.trials >= 1, "must be at least 1"),
+        ("trials", 1 <= cfg.trials <= MAX_TRIALS, f"must be in [1, {MAX_TRIALS:,}] (a trial takes about 0.06 s on the paper world; continue a longer run with --resume --trials)"),
         ("eval_every", cfg.eval_every >= 0, "must be 0 (never) or more"),
         ("checkpoint_every", cfg.checkpoint_every >= 1, "must be at least 1"),
         ("checkpoint_every_s", cfg.checkpoint_every_s > 0, "must be positive"),
-        ("env.dt", cfg.env.dt > 0, "must be positive"),
-        ("env.substeps", cfg.env.substeps >= 1, "must be at least 1"),
+        ("env.dt", MIN_DT <= cfg.env.dt <= MAX_DT, f"must be in [{MIN_DT:g}, {MAX_DT:g}] s (the paper's 0.1; below {MIN_DT:g} s an episode's steps outgrow memory and time)"),
+        ("env.substeps", 1 <= cfg.env.substeps <= MAX_SUBSTEPS, f"must be in [1, {MAX_SUBSTEPS}]"),
         ("env.time_limit_s", cfg.env.time_limit_s >= 0, "must be 0 (automatic) or more"),
         ("env.time_limit_factor", cfg.env.time_limit_factor > 0, "must be positive"),
         ("env.time_limit_min_s", cfg.env.time_limit_min_s >= 0, "must be 0 or more"),
-        ("env.field_resolution_m", cfg.env.field_resolution_m > 0, "must be positive"),
+        ("env.field_resolution_m", cfg.env.field_resolution_m >= MIN_FIELD_RESOLUTION_M, f"must be at least {MIN_FIELD_RESOLUTION_M:g} m"),
+        ("env.field_max_nodes", 10_000 <= cfg.env.field_max_nodes <= MAX_FIELD_NODES, f"must be in [10,000, {MAX_FIELD_NODES:,}] (250 bytes and 9 us per node)"),
         ("env.field_margin_m", cfg.env.field_margin_m >= 0, "must be 0 or more"),
         ("env.field_danger_margin_m", cfg.env.field_danger_margin_m >= 0, "must be 0 or more"),
         ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
@@ -109,8 +127,8 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
         ("learner.lr", cfg.learner.lr > 0, "must be positive"),
         ("learner.lr_final_factor", 0 <= cfg.learner.lr_final_factor <= 1, "must be in [0, 1] (1: constant)"),
-        ("learner.grid_size", cfg.learner.grid_size >= 2, "must be at least 2"),
-        ("learner.hidden", cfg.learner.hidden >= 1, "must be at least 1"),
+        ("learner.grid_size", 2 <= cfg.learner.grid_size <= MAX_GRID_SIZE, f"must be in [2, {MAX_GRID_SIZE}] ({MAX_GRID_SIZE}: {MAX_GRID_SIZE ** 2} torque pairs per argmax; the paper's 5)"),
+        ("learner.hidden", 1 <= cfg.learner.hidden <= MAX_HIDDEN, f"must be in [1, {MAX_HIDDEN}] (the paper's 50)"),
         ("learner.sigma_max_factor", cfg.learner.sigma_max_factor >= 0, "must be 0 or more"),
     ]
     for path, ok, message in checks:
@@ -202,6 +220,8 @@ def parse_seeds(text: str) -> tuple[int, ...]:
             raise ValueError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5") from None
         if first < 0 or last < first:
             raise ValueError(f"{text!r} is not a list of seeds such as 0-7 or 0,3,5")
+        if len(seeds) + last - first + 1 > MAX_SEEDS:
+            raise ValueError(f"{text!r} names more than {MAX_SEEDS:,} seeds (limit {MAX_SEEDS:,}: each is a training run)")
         seeds += range(first, last + 1)
     if len(set(seeds)) != len(seeds):
         raise ValueError(f"{text!r} names a seed twice")

@@ -135,12 +135,21 @@ class _Rollout:
         return ep
 
 
-def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) -> None:
+class StopNow(KeyboardInterrupt):
+    """Raised between two control steps when the caller's `stop.now` is set: `signum` asked for it."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, stop=None) -> None:
     """Run seeds side by side: seed i steps `envs[i]` and learns in the learner's seed i.
 
     `programs[i]` is a generator that yields the EpisodeSpec to run next and is sent each finished
     Episode; a seed stops when its program ends. All seeds' Q-nets are evaluated and updated in one
-    batched step; each seed's computation is the one it would do alone.
+    batched step; each seed's computation is the one it would do alone. `stop`: anything with a
+    `now` attribute, checked before every step; once it is a signal number, StopNow is raised there.
     """
     seeds = len(envs)
     rollouts: list[_Rollout | None] = [None] * seeds
@@ -179,6 +188,8 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list) 
     mask = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     while any(r is not None for r in rollouts):
+        if stop is not None and stop.now:
+            raise StopNow(stop.now)
         terminal = np.zeros(seeds, dtype=bool)
         ended: dict[int, dict] = {}
         mask[:] = 0.0

@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
+import os
 import signal
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -62,25 +65,92 @@ def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -
     return candidate
 
 
+MIN_SLOW_TRIAL_S = 10.0
+SLOW_TRIAL_S_PER_STEP = 0.01
+"""a trial is reported as overlong past this much wall time per step of its time limit (10 x 1 ms; a
+step takes about 0.15 ms), and never before 10 s"""
+
+
+class _TrialWatch:
+    """While training runs, a thread that says on stderr, once per trial, when a trial has run past
+    its bound (max(10 s, SLOW_TRIAL_S_PER_STEP x the time limit's steps)): how long, and how to stop."""
+
+    def __init__(self, runs: list, max_steps: float, poll_s: float = 1.0):
+        self.poll_s = poll_s
+        self.runs, self.bound = runs, max(MIN_SLOW_TRIAL_S, SLOW_TRIAL_S_PER_STEP * max_steps)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch, name="pmrobot-trial-watch", daemon=True)
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    def _watch(self) -> None:
+        told: set = set()
+        while not self._stop.wait(self.poll_s):
+            for run in self.runs:
+                began = run.trial_began
+                if began is None or (run.run_dir, began) in told:
+                    continue
+                took = time.monotonic() - began
+                if took > self.bound:
+                    told.add((run.run_dir, began))
+                    _say(
+                        f"\n{run.run_dir}: trial {len(run.trials) + 1} has run {took:.0f} s, past its bound of {self.bound:.0f} s "
+                        f"(its time limit is {self.bound / SLOW_TRIAL_S_PER_STEP:.0f} steps); still running. Ctrl-C stops at its end, "
+                        "twice stops now\n"
+                    )
+
+
 def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, index: int, trials: list[dict], evals: list[dict]) -> None:
     atomic_write_text(run_dir / "metrics.csv", csv_text(trials, TRIAL_FIELDS))
     atomic_write_text(run_dir / "evals.csv", csv_text(evals, EVAL_FIELDS))
     save_checkpoint(run_dir / "checkpoint.pt", trial, learner.state_dict(index), trials, evals)
 
 
+def _say(text: str) -> None:
+    """Write to stderr from a signal handler: one system call, no buffered stream to re-enter."""
+    try:
+        os.write(2, text.encode())
+    except OSError:
+        pass
+
+
+class Interrupted(KeyboardInterrupt):
+    """Training stopped by a signal: `signum` (SIGINT or SIGTERM); `now` if it stopped mid-trial on
+    the second signal (the last checkpoint stands), else at a trial's end (checkpointed there)."""
+
+    def __init__(self, signum: int = signal.SIGINT, now: bool = False):
+        super().__init__(signum, now)
+        self.signum, self.now = signum, now
+
+
+SECOND_SIGNAL_WINDOW_S = 5.0
+"""a second Ctrl-C or SIGTERM within this many seconds of the first stops at once"""
+
+
 class _StopAtTrialEnd:
     """Ctrl-C (SIGINT) or SIGTERM (what Slurm, Ray, systemd and `timeout` send) during training asks
-    to stop at the end of the running trial.
+    to stop at the end of the running trial, and says so on stderr at once; a second one within
+    SECOND_SIGNAL_WINDOW_S stops now (`now` is set, and the rollout engine raises at its next step:
+    the last checkpoint stands, nothing is half written).
 
     A KeyboardInterrupt raised where it falls could land inside pymunk's position or velocity
-    callback, where cffi swallows it after the step is half done. So the signals only set a flag, and
-    the loop stops at a trial boundary, where the state is whole and can be checkpointed.
+    callback, where cffi swallows it after the step is half done. So the signals only set flags, and
+    the loop stops at a trial boundary (or, the second time, between two control steps).
     """
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
     def __init__(self):
         self.asked = False
+        self.signum = signal.SIGINT
+        self.now = 0
+        self._asked_at = -math.inf
         self._previous: dict = {}
 
     def __enter__(self):
@@ -91,7 +161,13 @@ class _StopAtTrialEnd:
         return self
 
     def _ask(self, signum, frame) -> None:
-        self.asked = True
+        name = signal.Signals(signum).name
+        if self.asked and time.monotonic() - self._asked_at <= SECOND_SIGNAL_WINDOW_S:
+            self.now = signum
+            _say(f"\n{name} again: stopping now; the last checkpoint stands (pmrobot train --resume continues from it)\n")
+            return
+        self.asked, self.signum, self._asked_at = True, signum, time.monotonic()
+        _say(f"\n{name}: stopping at the end of this trial, checkpointed; send it again within {SECOND_SIGNAL_WINDOW_S:g} s to stop now\n")
 
     def __exit__(self, *exc) -> None:
         for s, previous in self._previous.items():
@@ -130,6 +206,8 @@ class _SeedRun:
     evals: list[dict] = field(default_factory=list)
     start: int = 0
     interrupted: bool = False
+    trial_began: float | None = None
+    """when the running trial began (time.monotonic), for the watch on overlong trials"""
     log: object | None = None  # a livelog.TensorBoardLog, when asked for
 
 
@@ -170,7 +248,9 @@ def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTria
             return
         behaviour, random = schedule(trial)
         learner.set_schedule(trial, cfg.trials, index)
+        run.trial_began = time.monotonic()
         episode = yield EpisodeSpec(behaviour, "learn", random)
+        run.trial_began = None
         run.trials.append(episode.row(trial + 1))
         if run.log is not None:
             run.log.trial(trial + 1, episode, learner.take_td_error(index))
@@ -265,9 +345,10 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
 
     with _StopAtTrialEnd() as interrupt:
         programs = [_program(run, learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
-        run_programs(envs, learner, programs)
+        with _TrialWatch(runs, envs[0].time_limit_s / first.env.dt):
+            run_programs(envs, learner, programs, interrupt)
     if any(run.interrupted for run in runs):
-        raise KeyboardInterrupt
+        raise Interrupted(interrupt.signum)
     return [run.run_dir for run in runs]
 
 

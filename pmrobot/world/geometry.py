@@ -51,28 +51,80 @@ def segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool:
     )
 
 
+def _candidate_pairs(polygon: Sequence[Point]) -> list[tuple[int, int]]:
+    """The pairs of edges (i < j) whose bounding boxes overlap, in (i, j) order: the only ones that
+    can cross or touch. numpy, in blocks of rows, so that a polygon of thousands of vertices costs
+    a fraction of a second rather than the n^2 / 2 exact tests."""
+    import numpy as np
+
+    pts = np.asarray(polygon, dtype=float)
+    nxt = np.roll(pts, -1, axis=0)
+    lo, hi = np.minimum(pts, nxt), np.maximum(pts, nxt)
+    n = len(pts)
+    pairs: list[tuple[int, int]] = []
+    block = max(1, 2_000_000 // max(n, 1))
+    for start in range(0, n, block):
+        stop = min(n, start + block)
+        overlap = np.all((lo[start:stop, None, :] <= hi[None, :, :]) & (lo[None, :, :] <= hi[start:stop, None, :]), axis=2)
+        overlap &= np.arange(n)[None, :] > np.arange(start, stop)[:, None]  # j > i
+        i, j = np.nonzero(overlap)
+        pairs.extend(zip((i + start).tolist(), j.tolist()))
+    return pairs
+
+
 def self_intersection(polygon: Sequence[Point]) -> tuple[int, int] | None:
     """The first pair of edges (i, j) of a closed polygon that cross or touch, else None.
 
     Edge i joins vertex i to vertex i+1. Adjacent edges share a vertex and are only reported if they
-    fold back onto each other.
+    fold back onto each other. Only pairs whose bounding boxes overlap are tested exactly.
     """
     n = len(polygon)
     edges = [(polygon[i], polygon[(i + 1) % n]) for i in range(n)]
-    for i in range(n):
-        for j in range(i + 1, n):
-            (a, b), (c, d) = edges[i], edges[j]
-            if j == i + 1 or (i == 0 and j == n - 1):
-                # Adjacent: they meet at the shared vertex; a problem only if they overlap.
-                shared, p, q = (b, a, d) if j == i + 1 else (a, b, c)
-                if _orientation(p, shared, q) == 0 and (
-                    (p[0] - shared[0]) * (q[0] - shared[0]) + (p[1] - shared[1]) * (q[1] - shared[1]) > 0
-                ):
-                    return i, j
-                continue
-            if segments_intersect(a, b, c, d):
+    for i, j in _candidate_pairs(polygon):
+        (a, b), (c, d) = edges[i], edges[j]
+        if j == i + 1 or (i == 0 and j == n - 1):
+            # Adjacent: they meet at the shared vertex; a problem only if they overlap.
+            shared, p, q = (b, a, d) if j == i + 1 else (a, b, c)
+            if _orientation(p, shared, q) == 0 and (
+                (p[0] - shared[0]) * (q[0] - shared[0]) + (p[1] - shared[1]) * (q[1] - shared[1]) > 0
+            ):
                 return i, j
+            continue
+        if segments_intersect(a, b, c, d):
+            return i, j
     return None
+
+
+def simplify_closed(polygon: Sequence[Point], tolerance: float) -> list[Point]:
+    """Ramer-Douglas-Peucker on a closed polygon: the vertices to keep so that no dropped vertex is
+    farther than `tolerance` from the kept outline. Vertex 0 and the vertex farthest from it always
+    stay; the two chains between them are simplified on their own (numpy, a stack, no recursion)."""
+    import numpy as np
+
+    pts = np.asarray(polygon, dtype=float)
+    n = len(pts)
+    far = int(np.argmax(((pts - pts[0]) ** 2).sum(axis=1)))
+    keep = np.zeros(n, dtype=bool)
+    keep[[0, far]] = True
+    ring = np.vstack([pts, pts[:1]])  # index n is vertex 0 again
+    stack = [(0, far), (far, n)]
+    while stack:
+        i, j = stack.pop()
+        if j - i < 2:
+            continue
+        a, b, inner = ring[i], ring[j], ring[i + 1 : j]
+        ab = b - a
+        length = math.hypot(*ab)
+        if length == 0:
+            d = np.hypot(*(inner - a).T)
+        else:
+            d = np.abs(ab[0] * (inner[:, 1] - a[1]) - ab[1] * (inner[:, 0] - a[0])) / length
+        k = int(np.argmax(d))
+        if d[k] > tolerance:
+            m = i + 1 + k
+            keep[m % n] = True
+            stack += [(i, m), (m, j)]
+    return [tuple(map(float, q)) for q in pts[keep]]
 
 
 def point_in_polygon(p: Point, polygon: Sequence[Point]) -> bool:
@@ -179,8 +231,27 @@ class PolygonDistances:
     def __call__(self, points):
         import numpy as np
 
+        points = np.asarray(points, dtype=float)
+        if len(points) >= 256 and len(self.a) >= 16:
+            return self._by_edge(points)
         _, d, inside = self._edges(points)
         return np.where(inside, 0.0, d.min(axis=1))
+
+    def _by_edge(self, points):
+        """`__call__` for many points, one edge at a time (the same arithmetic, so the same bits):
+        memory of a few arrays of N instead of (N, E, 2), so that a grid of nodes against a polygon
+        of thousands of vertices takes seconds rather than minutes."""
+        import numpy as np
+
+        px, py = points[:, 0], points[:, 1]
+        best = np.full(len(points), np.inf)
+        odd = np.zeros(len(points), dtype=bool)
+        for (ax, ay), (_, by), (abx, aby), ab2, dy in zip(self.a, self.b, self.ab, self.ab2, self.dy):
+            t = np.clip(((px - ax) * abx + (py - ay) * aby) / ab2, 0.0, 1.0)
+            d = np.sqrt((px - (ax + t * abx)) ** 2 + (py - (ay + t * aby)) ** 2)
+            np.minimum(best, d, out=best)
+            odd ^= ((ay > py) != (by > py)) & (px < ax + (py - ay) * abx / dy)
+        return np.where(odd, 0.0, best)
 
     def with_nearest(self, points):
         """(distances (N,), nearest boundary points (N, 2)): the distances as `__call__` gives them."""

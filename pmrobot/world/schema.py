@@ -82,6 +82,8 @@ SCHEMA: dict[str, Any] = {
         },
         "regions": {
             "type": "array",
+            "maxItems": 200,
+            "description": "at most 200 regions (pmrobot.world.worldfile.MAX_REGIONS)",
             "items": {
                 "type": "object",
                 "additionalProperties": False,
@@ -97,7 +99,9 @@ SCHEMA: dict[str, Any] = {
                         "type": "array",
                         "items": _POINT,
                         "minItems": 3,
-                        "description": "simple polygon, either winding, concave allowed",
+                        "maxItems": 20000,
+                        "description": "simple polygon, either winding, concave allowed; more than 256 vertices are simplified "
+                        "within 1 mm (Ramer-Douglas-Peucker), and at most 2,000 may remain",
                     },
                     "circle": {
                         "type": "object",

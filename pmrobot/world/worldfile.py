@@ -27,6 +27,23 @@ DEFAULT_TORQUE_SCALE = {"obstacle": 1.0, "slippery": 0.8, "danger": 0.2}
 DEFAULT_TARGET_RADIUS = 0.3
 _NAME_RE = re.compile(r"^[a-z0-9_-]+$")
 
+# What a world may hold, checked before the work grows with it (docs/worlds.md, "Limits"). Measured on
+# the 2-core machine: a world file is composed at about 1 s per 200 kB of YAML; a polygon's checks
+# cost about 0.1 s per thousand vertices; every field node pays for every polygon edge.
+MAX_FILE_BYTES = 256 * 1024
+"""a world file's size: a world of a few regions is a few kB"""
+MAX_REGIONS = 200
+"""regions in one world"""
+MAX_POLYGON_VERTICES_READ = 20_000
+"""vertices a polygon may list (before simplification)"""
+SIMPLIFY_ABOVE_VERTICES = 256
+"""a polygon of more vertices is simplified (Ramer-Douglas-Peucker) within SIMPLIFY_TOLERANCE_M"""
+SIMPLIFY_TOLERANCE_M = 0.001
+"""no dropped vertex lies farther than this from the kept outline [m]: far below the fields' 5 cm
+grid and the robot's footprint"""
+MAX_POLYGON_VERTICES = 2_000
+"""vertices a polygon may keep after simplification"""
+
 
 @dataclass(frozen=True)
 class RobotParams:
@@ -107,6 +124,12 @@ class World:
     description: str = ""
     source: str = "<string>"
     """where the world was read from, for messages"""
+    key_lines: tuple[tuple[str, int, int], ...] = field(default=(), compare=False, repr=False)
+    """(top-level key, line, column) in the source, for messages about the world as a whole"""
+
+    def line_of(self, key: str) -> tuple[int, int]:
+        """The line and column of a top-level key in the source (1, 1 if unknown)."""
+        return next(((line, column) for k, line, column in self.key_lines if k == key), (1, 1))
 
     def of_kind(self, kind: str) -> tuple[Region, ...]:
         return tuple(self.regions[i] for i in self.indices_of(kind))
@@ -168,6 +191,9 @@ def load_world_text(text: str, filename: str = "<string>") -> World:
     return _Loader(filename).load(text)
 
 
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's, ten times faster, where PyYAML has it
+
+
 class _Loader(NodeReader):
     """The world's structure on top of the generic typed readers."""
 
@@ -178,8 +204,17 @@ class _Loader(NodeReader):
     # -- the document -------------------------------------------------------------------------
 
     def load(self, text: str) -> World:
+        if len(text) > MAX_FILE_BYTES:
+            lines = text.splitlines() or [""]
+            longest = max(range(len(lines)), key=lambda i: len(lines[i]))
+            raise WorldError([Problem(
+                self.filename, longest + 1, 1, "",
+                f"the file is {len(text):,} bytes (limit {MAX_FILE_BYTES:,}); a world of a few regions is a few kB. Its longest "
+                f"line ({len(lines[longest]):,} characters) is the likely cause, as a polygon exported point by point: simplify it "
+                f"to a few hundred vertices (pmrobot keeps polygons within {SIMPLIFY_TOLERANCE_M * 1000:g} mm of what you draw)",
+            )])
         try:
-            root = yaml.compose(text, Loader=yaml.SafeLoader)
+            root = yaml.compose(text, Loader=_SAFE_LOADER)
         except yaml.MarkedYAMLError as exc:
             mark = exc.problem_mark or exc.context_mark
             line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
@@ -227,6 +262,7 @@ class _Loader(NodeReader):
             robot=robot,
             regions=tuple(region for region, _, _ in regions),
             source=self.filename,
+            key_lines=tuple((key, node.start_mark.line + 1, node.start_mark.column + 1) for key, node in top.items()),
         )
 
     def bounds(self, node: yaml.Node, path: str) -> tuple[Point, Point]:
@@ -266,7 +302,10 @@ class _Loader(NodeReader):
     def regions(self, node: yaml.Node, path: str) -> list[tuple[Region, yaml.Node, str]]:
         out = []
         first_seen: dict[str, int] = {}
-        for i, item in enumerate(self.sequence(node, path)):
+        items = self.sequence(node, path)
+        if len(items) > MAX_REGIONS:
+            raise self.fail(node, path, f"{len(items)} regions (limit {MAX_REGIONS}): merge neighbouring regions of one kind")
+        for i, item in enumerate(items):
             sub = f"{path}[{i}]"
             try:
                 region, name_node = self.region(item, sub)
@@ -316,6 +355,8 @@ class _Loader(NodeReader):
 
     def polygon(self, node: yaml.Node, path: str) -> tuple[Point, ...]:
         items = self.sequence(node, path)
+        if len(items) > MAX_POLYGON_VERTICES_READ:
+            raise self.fail(node, path, f"{len(items):,} vertices (limit {MAX_POLYGON_VERTICES_READ:,}): simplify the polygon before export")
         points = self.each(self.point, items, path)
         if len(points) < 3:
             raise self.fail(node, path, f"a polygon needs at least 3 vertices, got {len(points)}")
@@ -340,6 +381,14 @@ class _Loader(NodeReader):
             )
         if abs(area) <= 1e-12 * max(extent, 1.0) ** 2:
             raise self.fail(node, path, "the polygon has zero area")
+        if len(points) > SIMPLIFY_ABOVE_VERTICES:
+            points = geometry.simplify_closed(points, SIMPLIFY_TOLERANCE_M)
+            if len(points) > MAX_POLYGON_VERTICES:
+                raise self.fail(
+                    node, path, f"{len(items):,} vertices, {len(points):,} after simplifying within {SIMPLIFY_TOLERANCE_M * 1000:g} mm "
+                    f"(limit {MAX_POLYGON_VERTICES:,}): split the region, or simplify it coarser before export",
+                )
+            area = geometry.signed_area(points)
         return tuple(points) if area > 0 else tuple(reversed(points))
 
     def circle(self, node: yaml.Node, path: str) -> tuple[Point, float]:

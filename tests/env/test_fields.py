@@ -217,3 +217,40 @@ def test_behaviour_fields_steer_each_behaviour_down_its_objectives_field(paper_p
         assert drive(True, driving)[2] == plain, driving
 
 
+
+
+def test_a_large_world_coarsens_its_fields_to_the_node_limit():
+    from pmrobot.env.settings import field_nodes, field_resolution
+
+    big = load_world_text(CORRIDOR_TEMPLATE.format(w=200, h=200))
+    cfg = EnvConfig()
+    resolution = field_resolution(cfg, big)
+    assert resolution == pytest.approx(0.1414, abs=2e-3)
+    assert field_nodes(200, 200, resolution) <= cfg.field_max_nodes < field_nodes(200, 200, resolution * 0.99)
+    small = load_world_text(CORRIDOR_TEMPLATE.format(w=30, h=20))
+    assert field_resolution(cfg, small) == cfg.field_resolution_m  # every shipped world: as set
+
+
+def test_a_world_in_millimetres_is_refused_before_any_node_is_allocated():
+    from pmrobot.env.fields import FieldsTooLarge
+
+    huge = load_world_text(CORRIDOR_TEMPLATE.format(w=3000, h=2000), "huge.yaml")
+    with pytest.raises(FieldsTooLarge) as caught:
+        world_fields(EnvConfig(), huge)
+    (problem,) = caught.value.problems
+    assert (problem.file, problem.line, problem.path) == ("huge.yaml", 2, "bounds")
+    assert "2.4e+09 cost-to-go nodes" in problem.message and "env.field_max_nodes" in problem.message and "millimetres" in problem.message
+
+
+def test_a_target_narrower_than_the_grid_still_has_a_field():
+    world = load_world_text(CORRIDOR_TEMPLATE.format(w=10, h=4).replace("radius: 0.3", "radius: 1.0e-09"))
+    fields = world_fields(EnvConfig(), world)
+    assert np.isfinite(fields.value("distance", world.start_position))
+
+
+CORRIDOR_TEMPLATE = """name: t
+bounds: [[0, 0], [{w}, {h}]]
+start: {{position: [1, 1], heading_deg: 0}}
+target: {{position: [3, 1], radius: 0.3}}
+regions: []
+"""

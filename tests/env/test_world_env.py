@@ -98,3 +98,10 @@ def test_the_docstring_spec_states_the_defaults():
     assert f"{r.safe_danger_cost:g} e^(-d_danger / {r.safe_danger_length_m:g} m)" in doc
     assert f"-{r.danger_amplitude:g} e^(-{r.danger_decay:g} d_danger)" in doc
     assert f"({EnvConfig().qnet_torque_bound:g} by default)" in doc and "{" not in doc.replace('{"position"', "")
+
+
+def test_an_episode_of_too_many_steps_is_refused_with_the_keys_to_change():
+    from pmrobot.env.world_env import EpisodeTooLong
+
+    with pytest.raises(EpisodeTooLong, match=r"4,000,000 steps \(limit 200,000.*env.time_limit_s lower or env.dt higher"):
+        WorldEnv("paper", EnvConfig(dt=0.001, time_limit_s=4000.0))

@@ -113,7 +113,8 @@ def test_sigterm_checkpoints_like_ctrl_c(tmp_path):
     time.sleep(0.5)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert proc.returncode == 143 and "Traceback" not in err, err  # 128 + SIGTERM, as shells report it
+    assert "SIGTERM: stopping at the end of this trial" in err, err
     state = load_checkpoint(run / "checkpoint.pt")
     assert 0 < state["trial"] < 400 and len(read_csv(run / "metrics.csv")) == state["trial"]
     assert not (run / LOCK_NAME).exists(), "the lock is released"

@@ -303,3 +303,63 @@ def test_a_short_run_learns_to_beat_the_controller_alone(tmp_path):
         pf = b["potential_field"]
         wins += b["hasty"]["time_s"] < pf["time_s"] and b["energy"]["energy"] < pf["energy"]
     assert wins >= 2, f"only {wins} of 3 seeds beat the controller alone"
+
+
+@pytest.mark.expensive
+def test_a_second_ctrl_c_stops_a_long_trial_now_and_the_run_resumes(tmp_path):
+    """Real signals on a run whose trials take seconds (a 2 ms step: 8,000 steps or more a trial):
+    the first Ctrl-C says at once that it stops at the trial's end, the second within 5 s stops now,
+    exit 130, the last checkpoint intact and the lock released; --resume then goes on from it."""
+    import signal
+    import time
+
+    from pmrobot.learn.runfolder import LOCK_NAME, load_checkpoint
+
+    config = tmp_path / "long.yaml"
+    config.write_text("trials: 1000\ncheckpoint_every: 1\neval_every: 0\nenv: {dt: 0.002, time_limit_s: 40}\n")
+    run = tmp_path / "run"
+    command = [sys.executable, "-m", "pmrobot.cli", "train", PAPER, "--config", str(config), "--out", str(run), "--quiet"]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (run / "checkpoint.pt").exists() and time.time() < deadline:
+        time.sleep(0.1)
+    assert (run / "checkpoint.pt").exists(), "the first trial's checkpoint"
+    time.sleep(0.5)  # inside the second trial
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    _, err = proc.communicate(timeout=30)
+    assert time.monotonic() - sent < 5.0, "stopped within 5 s of the second Ctrl-C"
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert "SIGINT: stopping at the end of this trial" in err and "SIGINT again: stopping now" in err, err
+    assert not (run / LOCK_NAME).exists(), "the lock is released"
+    done = load_checkpoint(run / "checkpoint.pt")["trial"]
+    assert done >= 1 and len(read_csv(run / "metrics.csv")) == done
+    resumed = subprocess.run([sys.executable, "-m", "pmrobot.cli", "train", "--resume", str(run), "--trials", str(done + 1), "--quiet"],
+                             capture_output=True, text=True, timeout=120)
+    assert resumed.returncode == 0, resumed.stderr
+    assert len(read_csv(run / "metrics.csv")) == done + 1 and (run / "model.pt").exists()
+
+
+def test_a_trial_past_its_bound_is_reported_while_it_runs(monkeypatch, capfd):
+    import time
+
+    from pmrobot.learn import training
+
+    monkeypatch.setattr(training, "MIN_SLOW_TRIAL_S", 0.2)
+    run = training._SeedRun(cfg=TrainConfig(), run_dir=ROOT / "runs" / "slow", world_path=None, resume=False, saved=None)
+    run.trial_began = time.monotonic()
+    with training._TrialWatch([run], max_steps=1, poll_s=0.05):
+        time.sleep(0.5)
+    err = capfd.readouterr().err
+    assert "trial 1 has run" in err and "past its bound of 0 s" in err and "twice stops now" in err
+    assert err.count("has run") == 1, "once per trial"
+
+
+def test_seed_lists_are_bounded():
+    from pmrobot.learn.config import parse_seeds
+
+    assert len(parse_seeds("0-999")) == 1000
+    with pytest.raises(ValueError, match="more than 1,000 seeds"):
+        parse_seeds("0-100000000")

@@ -1,7 +1,9 @@
 """World files: good ones load, every kind of bad one gets its message with line and key path."""
 
+import math
 import textwrap
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -346,3 +348,86 @@ def test_pmrobot_train_takes_a_shipped_worlds_name(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["train", "paper", "--trials", "1", "--out", "run", "--quiet"]) == 0
     assert (tmp_path / "run" / "world.yaml").read_text() == (ROOT / "worlds" / "paper.yaml").read_text()
+
+
+# -- limits and large polygons ----------------------------------------------------------------------
+
+def _brute_self_intersection(polygon):
+    """Every pair of edges tested exactly: what `self_intersection` computed before its box filter."""
+    from pmrobot.world import geometry as g
+
+    n = len(polygon)
+    edges = [(polygon[i], polygon[(i + 1) % n]) for i in range(n)]
+    for i in range(n):
+        for j in range(i + 1, n):
+            (a, b), (c, d) = edges[i], edges[j]
+            if j == i + 1 or (i == 0 and j == n - 1):
+                shared, p, q = (b, a, d) if j == i + 1 else (a, b, c)
+                if g._orientation(p, shared, q) == 0 and (p[0] - shared[0]) * (q[0] - shared[0]) + (p[1] - shared[1]) * (q[1] - shared[1]) > 0:
+                    return i, j
+                continue
+            if g.segments_intersect(a, b, c, d):
+                return i, j
+    return None
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 4).map(float), st.integers(0, 4).map(float)), min_size=3, max_size=9))
+def test_the_box_filter_finds_the_same_first_crossing(polygon):
+    from pmrobot.world.geometry import self_intersection
+
+    assert self_intersection(polygon) == _brute_self_intersection(polygon)
+
+
+def test_polygon_distances_by_edge_are_the_same_bits():
+    from pmrobot.world.geometry import PolygonDistances
+
+    rng = np.random.default_rng(0)
+    for n in (16, 40, 300):
+        polygon = [(math.cos(2 * math.pi * i / n) * (1 + 0.3 * rng.random()), math.sin(2 * math.pi * i / n)) for i in range(n)]
+        distances, points = PolygonDistances(polygon), rng.uniform(-2, 2, (2000, 2))
+        _, d, inside = distances._edges(points)
+        np.testing.assert_array_equal(distances(points), np.where(inside, 0.0, d.min(axis=1)))
+
+
+def _circle_world(n: int, r: float = 1.5) -> str:
+    ring = ", ".join(f"[{5 + r * math.cos(2 * math.pi * i / n):.6f}, {5 + r * math.sin(2 * math.pi * i / n):.6f}]" for i in range(n))
+    return f"""name: cad
+bounds: [[0, 0], [10, 10]]
+start: {{position: [1, 1], heading_deg: 45}}
+target: {{position: [9, 9], radius: 0.3}}
+regions:
+  - {{name: ice, kind: slippery, polygon: [{ring}]}}
+"""
+
+
+def test_a_cad_circle_is_simplified_within_a_millimetre_and_loads_fast():
+    import time
+
+    from pmrobot.world.worldfile import SIMPLIFY_TOLERANCE_M
+
+    text = _circle_world(3000)
+    began = time.perf_counter()
+    world = load_world_text(text)
+    assert time.perf_counter() - began < 1.0
+    kept = world.regions[0].polygon
+    assert 50 < len(kept) < 300
+    # every vertex drawn lies within the tolerance of the kept outline
+    drawn = [(5 + 1.5 * math.cos(2 * math.pi * i / 3000), 5 + 1.5 * math.sin(2 * math.pi * i / 3000)) for i in range(3000)]
+    from pmrobot.world.geometry import distance_to_polygon
+
+    assert max(distance_to_polygon(p, kept) for p in drawn[::7]) <= SIMPLIFY_TOLERANCE_M + 1e-6
+
+
+def test_polygons_of_256_vertices_or_fewer_are_read_as_written():
+    world = load_world_text(_circle_world(256))
+    assert len(world.regions[0].polygon) == 256
+
+
+def test_a_polygon_that_stays_too_large_after_simplifying_is_refused():
+    # a star of 2,400 points whose every vertex matters: nothing within a millimetre to drop
+    n = 2400
+    ring = ", ".join(f"[{5 + (1.5 if i % 2 else 1.0) * math.cos(2 * math.pi * i / n):.6f}, {5 + (1.5 if i % 2 else 1.0) * math.sin(2 * math.pi * i / n):.6f}]" for i in range(n))
+    text = _circle_world(3).replace(_circle_world(3).split("polygon: [")[1].split("]}")[0], ring)
+    with pytest.raises(WorldError, match=r"2,400 vertices, 2,400 after simplifying within 1 mm \(limit 2,000\)"):
+        load_world_text(text)

@@ -51,6 +51,9 @@ def _new_runs(args) -> tuple[list, list[Path]]:
 
 
 def run_train(args) -> int:
+    # Ctrl-C works from the first moment, also when the command was started with SIGINT ignored (as a
+    # shell starts a background job); training installs its own handlers once it runs.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     cfgs, run_dirs = _runs_to_resume(args) if args.resume else _new_runs(args)  # bad input is refused before torch loads
     from pmrobot.learn.livelog import LiveLogError
     from pmrobot.learn.rollouts import StopNow
@@ -69,9 +72,12 @@ def run_train(args) -> int:
     except LiveLogError as exc:
         raise UsageError(f"pmrobot train: {exc}") from None
     except KeyboardInterrupt as exc:  # Interrupted (at a trial's end), StopNow (mid-trial), or a Ctrl-C before training began
-        again = " ".join(str(d) for d in run_dirs)
-        kept = "the last checkpoint stands" if isinstance(exc, StopNow) else "every finished trial is checkpointed"
-        print(f"\ninterrupted: {kept}; continue with: pmrobot train --resume {again}", file=sys.stderr)
+        again = " ".join(str(d) for d in run_dirs if (d / "checkpoint.pt").exists())
+        if not again:
+            print("\ninterrupted before any trial had finished: nothing was kept", file=sys.stderr)
+        else:
+            kept = "the last checkpoint stands" if isinstance(exc, StopNow) else "every finished trial is checkpointed"
+            print(f"\ninterrupted: {kept}; continue with: pmrobot train --resume {again}", file=sys.stderr)
         return 128 + getattr(exc, "signum", signal.SIGINT)
     for run_dir in run_dirs:
         print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")

@@ -45,6 +45,10 @@ class Potentials(NamedTuple):
     """danger exposure along the straight line to the target (0 unless the safe look-ahead is on)"""
 
 
+NO_POTENTIALS = Potentials(0.0, 0.0, 0.0)
+"""the potentials where the recipe reads none (built once: the step is hot)"""
+
+
 class WorldEnv(gym.Env):
     """The differential-drive robot of Kiguchi et al. (2003) in a pymunk world.
 
@@ -183,7 +187,7 @@ class WorldEnv(gym.Env):
         """The aligned recipe's progress potentials at `readout` (see RewardConfig.progress)."""
         progress, rewards, position = self._progress, self.config.rewards, readout.position
         if progress is None:
-            return Potentials(0.0, 0.0, 0.0)
+            return NO_POTENTIALS
         if progress == "field":
             return Potentials(self.fields.sample("terrain", position)[0], self.fields.sample("safe", position)[0], 0.0)
         target = math.dist(position, self.world.target_position)
@@ -251,14 +255,26 @@ class WorldEnv(gym.Env):
         reached = target <= self.world.target_radius
         self._potential = self._potentials(self._readout)
         potential = self._potential
+        # Positional, one field a line: keyword arguments made the whole step 4-8 % slower (measured in
+        # alternation against the previous layout); the names are StepOutcome's, in its order.
         outcome = StepOutcome(
-            u_r=u_r, u_l=u_l, dt=cfg.dt, target_distance_before=target_before, target_distance=target,
-            obstacle_clearance=clearance, danger_distance=danger, reached=reached, collided=self.sim.collisions > collisions_before,
-            potential_before=potential_before.progress, potential=potential.progress,
-            travelled=math.dist(position_before, self._readout.position),
-            safe_potential_before=potential_before.safe, safe_potential=potential.safe,
-            exposure_ahead_before=potential_before.exposure_ahead, exposure_ahead=potential.exposure_ahead,
-            slowness=0.5 / scales[0] + 0.5 / scales[1],
+            u_r,  # u_r
+            u_l,  # u_l
+            cfg.dt,  # dt
+            target_before,  # target_distance_before
+            target,  # target_distance
+            clearance,  # obstacle_clearance
+            danger,  # danger_distance
+            reached,  # reached
+            self.sim.collisions > collisions_before,  # collided
+            potential_before.progress,  # potential_before
+            potential.progress,  # potential
+            math.dist(position_before, self._readout.position),  # travelled
+            potential_before.safe,  # safe_potential_before
+            potential.safe,  # safe_potential
+            potential_before.exposure_ahead,  # exposure_ahead_before
+            potential.exposure_ahead,  # exposure_ahead
+            0.5 / scales[0] + 0.5 / scales[1],  # slowness
         )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps

@@ -29,7 +29,7 @@ from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import make_learner
 from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
 from pmrobot.learn.learner import Learner
-from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, run_programs
+from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, StopNow, run_programs
 from pmrobot.learn.runfolder import (
     LOCK_NAME,
     RunFileError,
@@ -164,7 +164,7 @@ class _StopAtTrialEnd:
         name = signal.Signals(signum).name
         if self.asked and time.monotonic() - self._asked_at <= SECOND_SIGNAL_WINDOW_S:
             self.now = signum
-            _say(f"\n{name} again: stopping now; the last checkpoint stands (pmrobot train --resume continues from it)\n")
+            _say(f"\n{name} again: stopping now, between two control steps; the running trial is dropped\n")
             return
         self.asked, self.signum, self._asked_at = True, signum, time.monotonic()
         _say(f"\n{name}: stopping at the end of this trial, checkpointed; send it again within {SECOND_SIGNAL_WINDOW_S:g} s to stop now\n")
@@ -346,7 +346,14 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
     with _StopAtTrialEnd() as interrupt:
         programs = [_program(run, learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
         with _TrialWatch(runs, envs[0].time_limit_s / first.env.dt):
-            run_programs(envs, learner, programs, interrupt)
+            try:
+                run_programs(envs, learner, programs, interrupt)
+            except StopNow:
+                for run in runs:  # a new folder stopped before its first checkpoint holds nothing to resume: gone again
+                    if not run.resume and not (run.run_dir / "checkpoint.pt").exists():
+                        for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv"):
+                            (run.run_dir / name).unlink(missing_ok=True)
+                raise
     if any(run.interrupted for run in runs):
         raise Interrupted(interrupt.signum)
     return [run.run_dir for run in runs]

@@ -205,3 +205,15 @@ def test_safe_length_cost_makes_safe_indifferent_to_speed_along_its_field():
             assert per_step == pytest.approx([0.0, 0.0], abs=1e-9)
         else:
             assert per_step[1] > per_step[0] > 0.0
+
+
+def test_the_environment_builds_step_outcomes_in_their_field_order():
+    """WorldEnv.step builds StepOutcome positionally (it is hot), each line commented with its field:
+    the comments must be StepOutcome's fields in order, so that a field added or moved fails here."""
+    import re
+
+    from tests.paths import ROOT
+
+    source = (ROOT / "pmrobot" / "env" / "world_env.py").read_text(encoding="utf-8")
+    call = source[source.index("outcome = StepOutcome(") : source.index("reward = reward_vector(")]
+    assert tuple(re.findall(r"#\s*(\w+)\n", call)) == R.StepOutcome._fields

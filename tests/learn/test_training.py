@@ -333,6 +333,7 @@ def test_a_second_ctrl_c_stops_a_long_trial_now_and_the_run_resumes(tmp_path):
     assert time.monotonic() - sent < 5.0, "stopped within 5 s of the second Ctrl-C"
     assert proc.returncode == 130 and "Traceback" not in err, err
     assert "SIGINT: stopping at the end of this trial" in err and "SIGINT again: stopping now" in err, err
+    assert "the last checkpoint stands; continue with: pmrobot train --resume" in err, err
     assert not (run / LOCK_NAME).exists(), "the lock is released"
     done = load_checkpoint(run / "checkpoint.pt")["trial"]
     assert done >= 1 and len(read_csv(run / "metrics.csv")) == done

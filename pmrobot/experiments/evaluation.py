@@ -6,6 +6,8 @@ import json
 from pathlib import Path
 
 from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.experiments.baselines import best_constants
+from pmrobot.experiments.claims import PREFIX, learning_claims, learning_margins
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
@@ -56,6 +58,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> di
     cfg, env, learner = load_learner(run_dir)
     episodes = evaluate_greedy(env, learner, record=figures)
     behaviours = {ep.behaviour: episode_metrics(ep) for ep in episodes}
+    behaviours.update({PREFIX + b: m for b, m in best_constants(env, cfg.env.qnet_torque_bound, cfg.learner.grid_size, episode_metrics).items()})
     selected = None
     if selector is not None:
         from pmrobot.learn.policy import Policy
@@ -72,7 +75,8 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> di
         "cross_criticism": cfg.learner.cross_criticism,
         "trials": cfg.trials,
         "behaviours": behaviours,
-        "orderings": orderings(behaviours),
+        "orderings": {**orderings(behaviours), **learning_claims(behaviours)},
+        "learning_margins": {k: round(v, 6) for k, v in learning_margins(behaviours).items()},
     }
     if selected is not None:
         result["selector"] = {"name": selected.behaviour, "kind": type(chosen).__name__.lower(), **episode_metrics(selected)}
@@ -107,4 +111,13 @@ def format_evaluation(result: dict) -> str:
         rows.append(f"  {m['name']} ({m['kind']}): in charge {charge}; {m['switches']} switch{'es' if m['switches'] != 1 else ''}")
     rows.append("")
     rows += [f"{'yes' if ok else 'NO ':>3}  {claim.replace('_', ' ')}" for claim, ok in result["orderings"].items()]
+    lm = result.get("learning_margins")
+    if lm:
+        pairs = ", ".join(f"{b} {result['behaviours'][PREFIX + b]['u_q']}" for b in OBJECTIVES if PREFIX + b in result["behaviours"])
+        rows += [
+            "",
+            f"what learning adds over the best constant u_q on the same controller ({pairs}):",
+            f"  energy {lm['energy_over_constant_pct']:+.1f} % less energy, hasty {lm['hasty_over_constant_s']:+.1f} s faster, "
+            f"safe {lm['safe_over_constant_m']:+.2f} m farther from danger and {lm['safe_danger_time_saved_s']:+.1f} s less in it",
+        ]
     return "\n".join(rows)

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.experiments.claims import learning_margins
 from pmrobot.experiments.runstats import ci95, compare_runs, format_comparison, held_count, mean_curves, median_trials
 from pmrobot.files.atomic import atomic_write_text
 
@@ -38,12 +39,18 @@ def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
 def margins(behaviours: dict[str, dict]) -> dict[str, float]:
     """How far each ordering claim holds (positive) or fails (negative) in one evaluation: energy's
     saving over the next-best behaviour [%], hasty's lead over the next-fastest [s], safe's extra
-    distance from danger over the nearer of the other two [m]."""
+    distance from danger over the nearer of the other two [m]; and what each behaviour adds over its
+best constant torque pair (`pmrobot.experiments.baselines`): energy saved [%], time saved [s], extra
+distance from danger [m]."""
     e, h, s = behaviours["energy"], behaviours["hasty"], behaviours["safe"]
+    over = learning_margins(behaviours)  # NaN for evaluations made before the baselines existed
     return {
         "energy_saving_pct": 100 * (min(h["energy"], s["energy"]) - e["energy"]) / min(h["energy"], s["energy"]),
         "hasty_lead_s": min(e["time_s"], s["time_s"]) - h["time_s"],
         "safe_extra_distance_m": s["min_danger_distance_m"] - max(e["min_danger_distance_m"], h["min_danger_distance_m"]),
+        "energy_over_constant_pct": over["energy_over_constant_pct"],
+        "hasty_over_constant_s": over["hasty_over_constant_s"],
+        "safe_over_constant_m": over["safe_over_constant_m"],
     }
 
 
@@ -61,10 +68,12 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
         cells_out = [arm, str(len(results)), *(held_count(results, c) for c in claims)]
         for values in zip(*(margins(r["behaviours"]).values() for r in results)):
             a = np.asarray(values, dtype=float)
-            cells_out.append(f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
+            a = a[~np.isnan(a)]
+            cells_out.append("-" if not len(a) else f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
         cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES)))
         rows.append("| " + " | ".join(cells_out) + " |")
-    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]", "collisions"]
+    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]",
+            "energy over best constant [%]", "hasty over best constant [s]", "safe over best constant [m]", "collisions"]
     return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
 
 

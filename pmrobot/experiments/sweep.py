@@ -1,17 +1,8 @@
 """`pmrobot sweep`: many training runs (worlds x configs x overrides x seeds), each a cell with its own
 run folder, on a local process pool or on Ray.
 
-A sweep file:
-
-    name: ablation                  # the sweep folder is runs/<name> unless --out says otherwise
-    worlds: [worlds/paper.yaml]     # one or more world files
-    configs: [train/aligned.yaml]   # one or more training configs (default: the built-in defaults)
-    seeds: 0-9                      # a range, or a list [0, 3, 5]
-    trials: 1000                    # optional: overrides every config's trials
-    grid:                           # optional: config keys and the values to try, crossed
-      learner.cross_criticism: [true, false]
-
-Paths are relative to the sweep file. Every combination is an arm; every arm runs every seed; a cell
+The sweep file (`pmrobot.experiments.sweepfile`) names the worlds, configs, seeds and a grid of overrides.
+Every combination is an arm; every arm runs every seed; a cell
 is one arm and one seed, trained as `pmrobot train` would and then evaluated (evaluation.json).
 A cell whose run folder holds model.pt and evaluation.json is complete and skipped; one with a
 checkpoint resumes from it; so a stopped sweep, started again, finishes only what is missing. A

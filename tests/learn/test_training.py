@@ -128,7 +128,8 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["world"] == "paper" and out["recipe"] == "paper" and out["seed"] == 2
-    assert set(out["behaviours"]) == {"energy", "hasty", "safe", "potential_field"}
+    assert set(out["behaviours"]) == {"energy", "hasty", "safe", "potential_field", "constant_energy", "constant_hasty", "constant_safe"}
+    assert {"energy_beats_best_constant", "hasty_beats_best_constant", "safe_beats_best_constant"} <= set(out["orderings"])
     for metrics in out["behaviours"].values():
         assert set(metrics) >= {"reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m"}
     for figure in ("trajectories.png", "torques.png", "learning_curves.png"):

@@ -114,10 +114,14 @@ def format_evaluation(result: dict) -> str:
     lm = result.get("learning_margins")
     if lm:
         pairs = ", ".join(f"{b} {result['behaviours'][PREFIX + b]['u_q']}" for b in OBJECTIVES if PREFIX + b in result["behaviours"])
+        def said(x: float, unit: str, better: str, worse: str, digits: int = 1) -> str:
+            return f"{abs(x):.{digits}f}{unit} {better if x >= 0 else worse}"
+
         rows += [
             "",
             f"what learning adds over the best constant u_q on the same controller ({pairs}):",
-            f"  energy {lm['energy_over_constant_pct']:+.1f} % less energy, hasty {lm['hasty_over_constant_s']:+.1f} s faster, "
-            f"safe {lm['safe_over_constant_m']:+.2f} m farther from danger and {lm['safe_danger_time_saved_s']:+.1f} s less in it",
+            f"  energy uses {said(lm['energy_over_constant_pct'], ' %', 'less', 'more')}, hasty takes "
+            f"{said(lm['hasty_over_constant_s'], ' s', 'less', 'more')}, safe passes {said(lm['safe_over_constant_m'], ' m', 'farther from', 'nearer to', 2)} "
+            f"danger and spends {said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it",
         ]
     return "\n".join(rows)

@@ -56,7 +56,6 @@ def run_train(args) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     cfgs, run_dirs = _runs_to_resume(args) if args.resume else _new_runs(args)  # bad input is refused before torch loads
     from pmrobot.learn.livelog import LiveLogError
-    from pmrobot.learn.rollouts import StopNow
     from pmrobot.learn.training import train_seeds
 
     world_path = None if args.resume else args.world
@@ -76,7 +75,7 @@ def run_train(args) -> int:
         if not again:
             print("\ninterrupted before any trial had finished: nothing was kept", file=sys.stderr)
         else:
-            kept = "the last checkpoint stands" if isinstance(exc, StopNow) else "every finished trial is checkpointed"
+            kept = "the last checkpoint stands" if getattr(exc, "now", False) else "every finished trial is checkpointed"
             print(f"\ninterrupted: {kept}; continue with: pmrobot train --resume {again}", file=sys.stderr)
         return 128 + getattr(exc, "signum", signal.SIGINT)
     for run_dir in run_dirs:

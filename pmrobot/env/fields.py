@@ -84,6 +84,11 @@ class FieldSettings:
     centimetres of error cost five times the ground's price; 0 reads the regions as drawn"""
 
 
+def grid_counts(width: float, height: float, resolution: float) -> tuple[int, int]:
+    """(nx, ny): the nodes along x and y of a field grid over a width x height world at this spacing."""
+    return max(1, int(round(width / resolution))) + 1, max(1, int(round(height / resolution))) + 1
+
+
 class CostFields:
     """The three fields of one world on one grid of nodes; `values[name]` is (ny, nx), row j at
     y = y0 + j*hy, column i at x = x0 + i*hx."""
@@ -91,8 +96,7 @@ class CostFields:
     def __init__(self, world: World, settings: FieldSettings):
         self.settings = settings
         (x0, y0), (x1, y1) = world.bounds
-        h = settings.resolution_m
-        self.nx, self.ny = max(2, int(round((x1 - x0) / h)) + 1), max(2, int(round((y1 - y0) / h)) + 1)
+        self.nx, self.ny = grid_counts(x1 - x0, y1 - y0, settings.resolution_m)
         self.x0, self.y0 = x0, y0
         self.hx, self.hy = (x1 - x0) / (self.nx - 1), (y1 - y0) / (self.ny - 1)
         xs, ys = x0 + self.hx * np.arange(self.nx), y0 + self.hy * np.arange(self.ny)

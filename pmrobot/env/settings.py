@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass, field
 
 from pmrobot.env.controller import PotentialFieldConfig
-from pmrobot.env.fields import CostFields, FieldSettings, FieldsTooLarge, cost_fields
+from pmrobot.env.fields import CostFields, FieldSettings, FieldsTooLarge, cost_fields, grid_counts
 from pmrobot.env.rewards import RewardConfig
 from pmrobot.physics.reference import steady_speed
 from pmrobot.world.worldfile import World
@@ -72,7 +72,8 @@ def needs_fields(cfg: EnvConfig) -> bool:
 
 def field_nodes(width: float, height: float, resolution: float) -> int:
     """The nodes of a field grid over a width x height world at this spacing (as `CostFields` lays them)."""
-    return (max(1, int(round(width / resolution))) + 1) * (max(1, int(round(height / resolution))) + 1)
+    nx, ny = grid_counts(width, height, resolution)
+    return nx * ny
 
 
 def field_resolution(cfg: EnvConfig, world: World) -> float:

@@ -105,7 +105,9 @@ def report(sweep_dir: str | Path) -> Path:
         "",
         "Margins, mean ± 95 % CI across seeds (positive: the claim holds by that much): energy's saving over the "
         "next-best behaviour, hasty's lead over the next-fastest, safe's minimum distance from danger beyond the "
-        "nearer of the other two. Collisions: contacts begun by the three learned behaviours over the arm's seeds.",
+        "nearer of the other two; and each behaviour over its best constant torque pair on the same controller (the best "
+        "policy that needs no learning): energy saved, time saved, extra distance from danger ('-' for evaluations made "
+        "before the baselines). Collisions: contacts begun by the three learned behaviours over the arm's seeds.",
         "",
     ]
     for family, cells in families.items():

@@ -58,6 +58,10 @@ def read_text(path, error: type[FileProblems]) -> str:
         raise error([Problem(str(path), 1, 1, "", f"not UTF-8 text ({exc.reason} at byte {exc.start})")]) from None
 
 
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader where PyYAML has it (about ten times faster, the same nodes and marks)"""
+
+
 class Invalid(Exception):
     """A value failed its check; its problem is already recorded."""
 
@@ -199,7 +203,7 @@ class NodeReader:
     def compose(self, text: str, empty_message: str) -> yaml.Node | None:
         """The document's root node, or None after reporting a syntax error or an empty document."""
         try:
-            root = yaml.compose(text, Loader=yaml.SafeLoader)
+            root = yaml.compose(text, Loader=SAFE_LOADER)
         except yaml.MarkedYAMLError as exc:
             mark = exc.problem_mark or exc.context_mark
             what = " ".join(s for s in (exc.context, exc.problem) if s) or "invalid YAML"

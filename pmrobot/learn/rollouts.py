@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import collections
 import math
+import signal
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -135,12 +136,13 @@ class _Rollout:
         return ep
 
 
-class StopNow(KeyboardInterrupt):
-    """Raised between two control steps when the caller's `stop.now` is set: `signum` asked for it."""
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by a signal: `signum` (SIGINT or SIGTERM); `now` if it stopped between two
+    control steps (raised here, on the caller's `stop.now`), else at a trial's end (raised by training)."""
 
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = signum
+    def __init__(self, signum: int = signal.SIGINT, now: bool = False):
+        super().__init__(signum, now)
+        self.signum, self.now = signum, now
 
 
 def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, stop=None) -> None:
@@ -149,7 +151,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
     `programs[i]` is a generator that yields the EpisodeSpec to run next and is sent each finished
     Episode; a seed stops when its program ends. All seeds' Q-nets are evaluated and updated in one
     batched step; each seed's computation is the one it would do alone. `stop`: anything with a
-    `now` attribute, checked before every step; once it is a signal number, StopNow is raised there.
+    `now` attribute, checked before every step; once it is a signal number, Interrupted(now=True) is raised there.
     """
     seeds = len(envs)
     rollouts: list[_Rollout | None] = [None] * seeds
@@ -189,7 +191,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
     rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     while any(r is not None for r in rollouts):
         if stop is not None and stop.now:
-            raise StopNow(stop.now)
+            raise Interrupted(stop.now, now=True)
         terminal = np.zeros(seeds, dtype=bool)
         ended: dict[int, dict] = {}
         mask[:] = 0.0

@@ -29,7 +29,7 @@ from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import make_learner
 from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
 from pmrobot.learn.learner import Learner
-from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, StopNow, run_programs
+from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, Interrupted, run_programs
 from pmrobot.learn.runfolder import (
     LOCK_NAME,
     RunFileError,
@@ -118,15 +118,6 @@ def _say(text: str) -> None:
         os.write(2, text.encode())
     except OSError:
         pass
-
-
-class Interrupted(KeyboardInterrupt):
-    """Training stopped by a signal: `signum` (SIGINT or SIGTERM); `now` if it stopped mid-trial on
-    the second signal (the last checkpoint stands), else at a trial's end (checkpointed there)."""
-
-    def __init__(self, signum: int = signal.SIGINT, now: bool = False):
-        super().__init__(signum, now)
-        self.signum, self.now = signum, now
 
 
 SECOND_SIGNAL_WINDOW_S = 5.0
@@ -348,7 +339,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
         with _TrialWatch(runs, envs[0].time_limit_s / first.env.dt):
             try:
                 run_programs(envs, learner, programs, interrupt)
-            except StopNow:
+            except Interrupted:
                 for run in runs:  # a new folder stopped before its first checkpoint holds nothing to resume: gone again
                     if not run.resume and not (run.run_dir / "checkpoint.pt").exists():
                         for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv"):

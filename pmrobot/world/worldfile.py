@@ -191,9 +191,6 @@ def load_world_text(text: str, filename: str = "<string>") -> World:
     return _Loader(filename).load(text)
 
 
-_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's, ten times faster, where PyYAML has it
-
-
 class _Loader(NodeReader):
     """The world's structure on top of the generic typed readers."""
 
@@ -213,19 +210,9 @@ class _Loader(NodeReader):
                 f"line ({len(lines[longest]):,} characters) is the likely cause, as a polygon exported point by point: simplify it "
                 f"to a few hundred vertices (pmrobot keeps polygons within {SIMPLIFY_TOLERANCE_M * 1000:g} mm of what you draw)",
             )])
-        try:
-            root = yaml.compose(text, Loader=_SAFE_LOADER)
-        except yaml.MarkedYAMLError as exc:
-            mark = exc.problem_mark or exc.context_mark
-            line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
-            what = " ".join(s for s in (exc.context, exc.problem) if s) or "invalid YAML"
-            raise WorldError([Problem(self.filename, line, column, "", f"YAML syntax error: {what}")]) from None
-        except (yaml.YAMLError, RecursionError, ValueError) as exc:
-            raise WorldError([Problem(self.filename, 1, 1, "", f"YAML syntax error: {exc}")]) from None
+        root = self.compose(text, "the file is empty; a world needs name, bounds, start and target")
         if root is None:
-            raise WorldError(
-                [Problem(self.filename, 1, 1, "", "the file is empty; a world needs name, bounds, start and target")]
-            )
+            raise WorldError(self.problems)
         try:
             world = self.world(root)
         except Invalid:

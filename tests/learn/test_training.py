@@ -111,9 +111,6 @@ def test_refuses_to_train_when_the_cross_check_fails(tmp_path, monkeypatch):
     assert not (tmp_path / "run").exists()
 
 
-SWEEPS = ("ablation.yaml", "worlds.yaml", "inputs.yaml", "recipe-steps.yaml", "danger-margin.yaml")
-
-
 def run_cli(*args, **kw):
     return subprocess.run([sys.executable, "-m", "pmrobot.cli", *args], capture_output=True, text=True, cwd=ROOT, **kw)
 

@@ -116,7 +116,13 @@ def run_evaluate(args) -> int:
 
     if args.selector and args.weights:
         raise UsageError("pmrobot evaluate: give --selector or --weights, not both")
-    result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights)
+    from pmrobot.experiments.optimum_gaps import OptimumFileError
+
+    try:
+        result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights, optimum=args.optimum)
+    except OptimumFileError as exc:
+        print(f"pmrobot: {exc}", file=sys.stderr)
+        return 1
     if args.json:
         print(json.dumps(result, indent=2))
     else:
@@ -143,6 +149,10 @@ def register_evaluate(sub) -> None:
     p.add_argument(
         "--weights", type=options.weights, metavar="WE,WH,WS",
         help="also drive one episode by the argmax of the weighted, per-state normalised Q components (energy, hasty, safe)",
+    )
+    p.add_argument(
+        "--optimum", metavar="FILE.json",
+        help="the reference optimum to measure gaps against (pmrobot optimum -o); default: the one shipped for this world and torque box, if any",
     )
     p.set_defaults(run=run_evaluate)
 

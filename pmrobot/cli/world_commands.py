@@ -154,4 +154,50 @@ def register_validate_dynamics(sub) -> None:
     p.set_defaults(run=run_validate_dynamics)
 
 
-COMMANDS = (register_check_world, register_worlds, register_show_world, register_schema, register_validate_dynamics)
+def run_optimum(args) -> int:
+    from pmrobot.experiments.optimum import NoPlan, OptimumUnavailable, format_optimum, optimum
+
+    world = load_world(args.world)
+    if args.output:
+        check_writable(args.output, args.force)
+    objectives = tuple(dict.fromkeys(args.objectives.split(",")))
+    unknown = [o for o in objectives if o not in ("energy", "hasty", "safe")]
+    if unknown:
+        raise options.UsageError(f"pmrobot optimum: unknown objective {unknown[0]!r} (use energy, hasty, safe, comma-separated)")
+    try:
+        result = optimum(world, options.train_config(args).env, objectives=objectives)
+    except (OptimumUnavailable, NoPlan) as exc:
+        print(f"pmrobot: {exc}", file=sys.stderr)
+        return 1
+    text = json.dumps(result, indent=1)
+    if args.output:
+        from pmrobot.files.atomic import atomic_write_text
+
+        atomic_write_text(args.output, text + "\n")
+    if args.json:
+        print(text)
+    else:
+        print(format_optimum(result))
+        if args.output:
+            print(f"wrote {args.output}")
+    return 0
+
+
+def register_optimum(sub) -> None:
+    p = sub.add_parser(
+        "optimum",
+        help="the reference optimum of a world: least energy, least time, farthest from danger",
+        description="Trajectory optimisation on the exact model (CasADi and IPOPT: pip install 'pmrobot[optimum]'): "
+        "for each objective the best the robot can do in the torque box the behaviours reach (the controller's "
+        "forward torque plus the Q-net's bound), driven open loop in pymunk. A world takes one to a few minutes.",
+    )
+    options.add_world(p)
+    options.add_config(p, "the training config whose robot step, time limit and torque box to use (default: the defaults)")
+    p.add_argument("--objectives", default="energy,hasty,safe", metavar="LIST", help="which optima (default energy,hasty,safe)")
+    p.add_argument("-o", "--output", metavar="FILE.json", help="also write the result, torques included (for evaluate --optimum)")
+    options.add_force(p, "FILE.json")
+    options.add_json(p)
+    p.set_defaults(run=run_optimum)
+
+
+COMMANDS = (register_check_world, register_worlds, register_show_world, register_schema, register_validate_dynamics, register_optimum)

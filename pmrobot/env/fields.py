@@ -103,9 +103,9 @@ class CostFields:
         gx, gy = np.meshgrid(xs, ys)
         points = np.column_stack([gx.ravel(), gy.ravel()])
         shape = (self.ny, self.nx)
-        clearance = _clearance(world, points, gx, gy).reshape(shape)
+        clearance = clearance_of(world, points).reshape(shape)
         slowness = self._slowness(world, points).reshape(shape)
-        danger = _danger_distance(world, points).reshape(shape)
+        danger = danger_distance_of(world, points).reshape(shape)
         # A target disc narrower than the grid is read one node spacing wide, so that some node is in it.
         target_phi = np.hypot(gx - world.target_position[0], gy - world.target_position[1]) - max(world.target_radius, max(self.hx, self.hy))
         exposure = settings.danger_cost * np.exp(-danger / settings.danger_length_m)
@@ -129,10 +129,10 @@ class CostFields:
             track = world.robot.half_track
             axes = [(math.cos(a) * track, math.sin(a) * track) for a in np.arange(4) * math.pi / 4]
             margin = self.settings.danger_margin_m
-            pairs = [2.0 / (_terrain_scale(world, points + axis, margin) + _terrain_scale(world, points - np.asarray(axis), margin)) for axis in axes]
+            pairs = [2.0 / (terrain_scale_of(world, points + axis, margin) + terrain_scale_of(world, points - np.asarray(axis), margin)) for axis in axes]
             return np.max(pairs, axis=0)
         quarter = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]]) * (self.hx / 4, self.hy / 4)
-        return np.mean([1.0 / _terrain_scale(world, points + offset, self.settings.danger_margin_m) for offset in quarter], axis=0)
+        return np.mean([1.0 / terrain_scale_of(world, points + offset, self.settings.danger_margin_m) for offset in quarter], axis=0)
 
     def _solve(self, phi: np.ndarray, cost: np.ndarray, free: np.ndarray) -> np.ma.MaskedArray:
         import skfmm
@@ -212,17 +212,18 @@ def _region_distances(region, points: np.ndarray) -> np.ndarray:
     return np.concatenate([region.distances(chunk) for chunk in _chunks(points)]) if len(points) else np.zeros(0)
 
 
-def _clearance(world: World, points: np.ndarray, gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
-    """Distance from each node to the nearest obstacle or wall [m] (0 inside an obstacle)."""
+def clearance_of(world: World, points: np.ndarray) -> np.ndarray:
+    """Distance from each of (N, 2) points to the nearest obstacle or wall [m] (0 inside an obstacle)."""
     (x0, y0), (x1, y1) = world.bounds
-    walls = np.minimum.reduce([gx - x0, x1 - gx, gy - y0, y1 - gy]).ravel()
+    px, py = points[:, 0], points[:, 1]
+    walls = np.minimum.reduce([px - x0, x1 - px, py - y0, y1 - py])
     out = walls
     for region in world.of_kind("obstacle"):
         out = np.minimum(out, _region_distances(region, points))
     return out
 
 
-def _terrain_scale(world: World, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
+def terrain_scale_of(world: World, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
     """The lowest torque scale of the regions covering each point, danger regions read `margin` wider;
     1 on plain ground."""
     scale = np.ones(len(points))
@@ -233,7 +234,8 @@ def _terrain_scale(world: World, points: np.ndarray, margin: float = 0.0) -> np.
     return scale
 
 
-def _danger_distance(world: World, points: np.ndarray) -> np.ndarray:
+def danger_distance_of(world: World, points: np.ndarray) -> np.ndarray:
+    """Distance from each of (N, 2) points to the nearest danger region [m] (0 inside; inf without danger)."""
     danger = world.of_kind("danger")
     if not danger:
         return np.full(len(points), np.inf)

@@ -8,6 +8,7 @@ from pathlib import Path
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.baselines import best_constants
 from pmrobot.experiments.claims import PREFIX, learning_claims, learning_margins
+from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_for, summary
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
@@ -50,12 +51,15 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
     }
 
 
-def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> dict:
+def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optimum: str | Path | None = None) -> dict:
     """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
     `selector` (see `pmrobot.learn.selection.selector_from`): also one episode driven by it, reported under
-    "selector" with the time each behaviour was in charge, and drawn beside the behaviours."""
+    "selector" with the time each behaviour was in charge, and drawn beside the behaviours. `optimum`: a
+    file of `pmrobot optimum` to measure the gaps against (default: the shipped one of this world and
+    torque box, if any)."""
     run_dir = Path(run_dir)
     cfg, env, learner = load_learner(run_dir)
+    reference = optimum_for(env.world, cfg.env, optimum)
     episodes = evaluate_greedy(env, learner, record=figures)
     behaviours = {ep.behaviour: episode_metrics(ep) for ep in episodes}
     behaviours.update({PREFIX + b: m for b, m in best_constants(env, cfg.env.qnet_torque_bound, cfg.learner.grid_size, episode_metrics).items()})
@@ -77,7 +81,13 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None) -> di
         "behaviours": behaviours,
         "orderings": {**orderings(behaviours), **learning_claims(behaviours)},
         "learning_margins": {k: round(v, 6) for k, v in learning_margins(behaviours).items()},
+        "optimum": None,
     }
+    if reference is not None:
+        best = summary(reference)
+        result["optimum"] = {"source": reference["source"], **best}
+        result["optimum_gaps"] = gaps(behaviours, best)
+        result["beats_optimum"] = beaten(result["optimum_gaps"])
     if selected is not None:
         result["selector"] = {"name": selected.behaviour, "kind": type(chosen).__name__.lower(), **episode_metrics(selected)}
     atomic_write_text(run_dir / "evaluation.json", json.dumps(result, indent=2) + "\n")
@@ -124,4 +134,25 @@ def format_evaluation(result: dict) -> str:
             f"{said(lm['hasty_over_constant_s'], ' s', 'less', 'more')}, safe passes {said(lm['safe_over_constant_m'], ' m', 'farther from', 'nearer to', 2)} "
             f"danger and spends {said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it",
         ]
+    rows += ["", *format_gaps(result)]
     return "\n".join(rows)
+
+
+def format_gaps(result: dict) -> list[str]:
+    """The rows' gaps to the reference optimum, or how to get one."""
+    opt = result.get("optimum")
+    if not opt:
+        return ["no reference optimum for this world and torque box: pmrobot optimum WORLD --config CONFIG -o FILE.json, then evaluate --optimum FILE.json"]
+    said = [f"least energy {opt['energy']['energy']:.4f}" if "energy" in opt else None, f"least time {opt['hasty']['time_s']:.1f} s" if "hasty" in opt else None,
+            f"farthest from danger {opt['safe']['min_danger_distance_m']:.2f} m" if "safe" in opt else None]
+    width = max(16, *(len(name) + 1 for name in result["optimum_gaps"]))
+    lines = [
+        f"gap to the reference optimum ({opt['source']}: {', '.join(x for x in said if x)}):",
+        f"{'':<{width}}{'energy above':>14}{'time above':>12}{'nearer danger':>15}",
+    ]
+    for name, g in result["optimum_gaps"].items():
+        cells = [f"{g[k]:+.1f} %" if k in g else "-" for k in ("energy_pct", "time_pct")] + [f"{g['safe_distance_m']:+.2f} m" if "safe_distance_m" in g else "-"]
+        lines.append(f"{name:<{width}}{cells[0]:>14}{cells[1]:>12}{cells[2]:>15}")
+    if result.get("beats_optimum"):
+        lines.append(f"BEATS THE OPTIMUM beyond its tolerance (a bug in one of the two): {'; '.join(result['beats_optimum'])}")
+    return lines

@@ -1,6 +1,6 @@
 """Inputs that would exhaust the machine, tried as a user would write them by accident: each is
-refused up front by the command, exit 1, one readable line naming the key and the limit, within 2 s
-and 1 GiB (measured on the child process itself, with os.wait4)."""
+refused up front by the command, exit 1, one readable line naming the key and the limit, in seconds rather
+than minutes and within 1 GiB (measured on the child process itself, with os.wait4)."""
 
 import math
 import os
@@ -98,5 +98,7 @@ def test_refused_up_front_in_one_line(case, tmp_path):
     assert status == 1 and fragment in err and "Traceback" not in err, err
     assert len(err.strip().splitlines()) == 1, err
     assert peak_mib < 1024, f"{peak_mib:.0f} MiB"
-    assert seconds < 2.0 or os.environ.get("CI_SLOW"), f"{seconds:.1f} s"
+    # Not a speed test: what the limits refuse would take minutes (a 3000-vertex polygon's fields took
+    # 62 s), and a refusal takes about a second; 15 s leaves room for a loaded machine.
+    assert seconds < 15.0, f"{seconds:.1f} s"
     assert not (tmp_path / "run").exists(), "nothing written"

@@ -131,7 +131,6 @@ class _Rasters:
         xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
         gx, gy = np.meshgrid(xs, ys)
         points = np.column_stack([gx.ravel(), gy.ravel()])
-        h = (x1 - x0) / (nx - 1)
         grid = [xs.tolist(), ys.tolist()]
 
         def spline(name: str, values: np.ndarray):
@@ -142,21 +141,18 @@ class _Rasters:
         self.scale = spline("scale", gaussian_filter(scale, sigma=1.0, mode="nearest"))
         self.danger = None
         if world.of_kind("danger"):
-            self.danger = spline("danger", self._signed(danger_distance_of(world, points).reshape(ny, nx), h))
+            self.danger = spline("danger", self._signed(world.of_kind("danger"), points).reshape(ny, nx))
         # Per terrain level c < 1: the signed distance to where the scale is c or lower (negative inside).
         self.levels = sorted({r.torque_scale for r in world.regions if r.kind != "obstacle" and r.torque_scale < 1.0})
         self.level_distance = {}
         for c in self.levels:
             regions = [r for r in world.regions if r.kind != "obstacle" and r.torque_scale <= c]
-            outside = np.min([r.distances(points) for r in regions], axis=0).reshape(ny, nx)
-            self.level_distance[c] = spline(f"level{len(self.level_distance)}", self._signed(outside, h))
+            self.level_distance[c] = spline(f"level{len(self.level_distance)}", self._signed(regions, points).reshape(ny, nx))
 
     @staticmethod
-    def _signed(outside: np.ndarray, h: float) -> np.ndarray:
-        """Distances outside (exact at the nodes), minus the depth inside (to the nearest node outside)."""
-        from scipy.ndimage import distance_transform_edt
-
-        return outside - distance_transform_edt(outside == 0.0) * h
+    def _signed(regions, points: np.ndarray) -> np.ndarray:
+        """The signed distance to the union of the regions (negative inside; its zero is the union's edge)."""
+        return np.min([r.signed_distances(points) for r in regions], axis=0)
 
 
 # -- one solve ------------------------------------------------------------------------------------

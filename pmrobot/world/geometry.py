@@ -231,14 +231,28 @@ class PolygonDistances:
     def __call__(self, points):
         import numpy as np
 
+        best, inside = self._nearest_edge(points)
+        return np.where(inside, 0.0, best)
+
+    def signed(self, points):
+        """Distances to the boundary, negative inside: (N,) for (N, 2) points."""
+        import numpy as np
+
+        best, inside = self._nearest_edge(points)
+        return np.where(inside, -best, best)
+
+    def _nearest_edge(self, points):
+        """(distance to the nearest edge (N,), inside (N,))."""
+        import numpy as np
+
         points = np.asarray(points, dtype=float)
         if len(points) >= 256 and len(self.a) >= 16:
             return self._by_edge(points)
         _, d, inside = self._edges(points)
-        return np.where(inside, 0.0, d.min(axis=1))
+        return d.min(axis=1), inside
 
     def _by_edge(self, points):
-        """`__call__` for many points, one edge at a time (the same arithmetic, so the same bits):
+        """`_nearest_edge` for many points, one edge at a time (the same arithmetic, so the same bits):
         memory of a few arrays of N instead of (N, E, 2), so that a grid of nodes against a polygon
         of thousands of vertices takes seconds rather than minutes."""
         import numpy as np
@@ -251,7 +265,7 @@ class PolygonDistances:
             d = np.sqrt((px - (ax + t * abx)) ** 2 + (py - (ay + t * aby)) ** 2)
             np.minimum(best, d, out=best)
             odd ^= ((ay > py) != (by > py)) & (px < ax + (py - ay) * abx / dy)
-        return np.where(odd, 0.0, best)
+        return best, odd
 
     def with_nearest(self, points):
         """(distances (N,), nearest boundary points (N, 2)): the distances as `__call__` gives them."""

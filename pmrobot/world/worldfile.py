@@ -96,6 +96,16 @@ class Region:
             return np.maximum(0.0, np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius)
         return self._polygon_distances(points)
 
+    def signed_distances(self, points):
+        """Distances from an (N, 2) array of points to the region's boundary, negative inside: (N,)."""
+        import numpy as np
+
+        points = np.asarray(points, dtype=float)
+        if self.circle is not None:
+            (cx, cy), radius = self.circle
+            return np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius
+        return self._polygon_distances.signed(points)
+
     @functools.cached_property
     def _polygon_distances(self) -> geometry.PolygonDistances:
         return geometry.PolygonDistances(self.polygon)

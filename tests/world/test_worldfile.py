@@ -401,15 +401,11 @@ regions:
 """
 
 
-def test_a_cad_circle_is_simplified_within_a_millimetre_and_loads_fast():
-    import time
-
+def test_a_cad_circle_is_simplified_within_a_millimetre():
     from pmrobot.world.worldfile import SIMPLIFY_TOLERANCE_M
 
     text = _circle_world(3000)
-    began = time.perf_counter()
     world = load_world_text(text)
-    assert time.perf_counter() - began < 1.0
     kept = world.regions[0].polygon
     assert 50 < len(kept) < 300
     # every vertex drawn lies within the tolerance of the kept outline

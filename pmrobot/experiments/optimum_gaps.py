@@ -117,3 +117,13 @@ def beaten(all_gaps: dict[str, dict]) -> list[str]:
             if limit is not None and value < limit:
                 out.append(f"{name} {key} {value:+.2f}")
     return out
+
+
+def optimum_of_run(run_dir: str | Path) -> dict | None:
+    """The shipped optimum matching a run folder's world and torque box (its figures and source), or None."""
+    from pmrobot.learn.config import load_config
+    from pmrobot.world.worldfile import load_world
+
+    run_dir = Path(run_dir)
+    found = optimum_for(load_world(run_dir / "world.yaml"), load_config(run_dir / "config.yaml").env)
+    return None if found is None else {"source": found["source"], **summary(found)}

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.experiments.claims import learning_margins
+from pmrobot.experiments.claims import PREFIX, learning_margins
+from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_of_run
 from pmrobot.experiments.runstats import ci95, compare_runs, format_comparison, held_count, mean_curves, median_trials
 from pmrobot.files.atomic import atomic_write_text
 
@@ -77,6 +78,45 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
     return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
 
 
+GAP_COLUMNS = (("energy", "energy_pct", "energy above least [%]"), ("hasty", "time_pct", "time above least [%]"),
+               ("safe", "safe_distance_m", "nearer danger than the safe optimum [m]"))
+
+
+def _mean_ci(values: list[float]) -> str:
+    a = np.asarray([v for v in values if v is not None], dtype=float)
+    return "-" if not len(a) else f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}"
+
+
+def optimum_table(families: dict[str, list[dict]]) -> list[str]:
+    """Per arm: each behaviour's and its best constant's gap to the reference optimum on its own
+    objective (mean ± 95 % CI across seeds), and the rows that beat the optimum beyond its tolerance."""
+    rows, missing = [], []
+    for cells in families.values():
+        arms: dict[str, list] = {}
+        for cell in cells:
+            evaluation = json.loads((cell["run"] / "evaluation.json").read_text())
+            optimum = evaluation.get("optimum") or optimum_of_run(cell["run"])
+            if optimum is None:
+                missing.append(cell["arm"])
+                continue
+            arms.setdefault(cell["arm"], []).append(gaps(evaluation["behaviours"], optimum))
+        for arm, per_seed in arms.items():
+            out = [arm, str(len(per_seed))]
+            for name, key, _ in GAP_COLUMNS:
+                for row in (name, PREFIX + name):
+                    out.append(_mean_ci([g[row][key] for g in per_seed if row in g and key in g[row]]))
+            out.append(str(sum(len(beaten(g)) for g in per_seed)))
+            rows.append("| " + " | ".join(out) + " |")
+    head = ["world-config[-overrides]", "seeds"]
+    for name, _, title in GAP_COLUMNS:
+        head += [f"{name}: {title}", f"best constant: {title}"]
+    head.append("beats the optimum")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
+    if missing:
+        lines += ["", f"No reference optimum for: {', '.join(sorted(set(missing)))} (pmrobot optimum WORLD --config CONFIG -o worlds/optima/WORLD.json)."]
+    return lines
+
+
 def report(sweep_dir: str | Path) -> Path:
     """Write report.md, curves-<family>.png and thresholds-<family>.png into the sweep folder; returns report.md."""
     from pmrobot.experiments.plots import plot_group_curves, plot_thresholds
@@ -108,6 +148,15 @@ def report(sweep_dir: str | Path) -> Path:
         "nearer of the other two; and each behaviour over its best constant torque pair on the same controller (the best "
         "policy that needs no learning): energy saved, time saved, extra distance from danger ('-' for evaluations made "
         "before the baselines). Collisions: contacts begun by the three learned behaviours over the arm's seeds.",
+        "",
+        "## Gaps to the reference optimum (pmrobot optimum) per arm",
+        "",
+        *optimum_table(families),
+        "",
+        "Each behaviour and its best constant torque pair against the optimum of its own objective, mean ± 95 % CI "
+        "across seeds (arriving rollouts only): energy above the least energy, time above the least time, minimum distance "
+        "from danger short of the safe optimum's. 'beats the optimum': rows better than an optimum by more than its "
+        "tolerance (2 %, 0.05 m), each a bug in one of the two.",
         "",
     ]
     for family, cells in families.items():

@@ -72,6 +72,10 @@ def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
 
             result = evaluate_run(run_dir, figures=False)
         result["run"] = str(run_dir)  # where it is now, for the curves
+        if result.get("optimum") is None:  # evaluated before the optimum existed, or without a match
+            from pmrobot.experiments.optimum_gaps import optimum_of_run
+
+            result["optimum"] = optimum_of_run(run_dir)
         evals = read_csv(run_dir / "evals.csv") if (run_dir / "evals.csv").exists() else []
         result["final_levels"] = {o: final_level(evals, o, result["trials"]) for o in OBJECTIVES}
         loaded.append((result, evals))
@@ -125,6 +129,15 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
                 f"{_mean_std([m['danger_time_s'] for m in ms])} | {_mean_std([m['min_danger_distance_m'] for m in ms])} | "
                 f"{_mean_std([m['collisions'] for m in ms])} | {_top_action(ms)} |"
             )
+        optimum = results[0].get("optimum")
+        if optimum and all(r.get("optimum") == optimum for r in results):
+            for o in OBJECTIVES:
+                if o in optimum:
+                    m = optimum[o]
+                    lines.append(
+                        f"| optimum: {o} | {'1/1' if m['reached'] else '0/1'} | {m['time_s']:.2f} | {m['energy']:.4f} | {m['danger_time_s']:.2f} | "
+                        f"{'-' if m['min_danger_distance_m'] is None else format(m['min_danger_distance_m'], '.2f')} | {m['collisions']} | - |"
+                    )
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]
         for claim in dict.fromkeys(c for r in results for c in r["orderings"]):
             lines.append(f"| {claim.replace('_', ' ')} | {held_count(results, claim)} |")

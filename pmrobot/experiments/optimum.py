@@ -360,13 +360,17 @@ class _Problem:
 # -- figures --------------------------------------------------------------------------------------
 
 
-def _figures(world: World, dt: float, torques: np.ndarray, positions: np.ndarray, collisions: int) -> dict:
-    """Episode figures of a trajectory, as the environment measures them (arrival ends it)."""
+def _figures(world: World, cfg: EnvConfig, torques: np.ndarray, positions: np.ndarray, collisions: int) -> dict:
+    """Episode figures of a trajectory, as the environment measures them (arrival ends it; the exposure
+    is the path weighted by e^(-d / safe_danger_length_m), d the distance from danger after each step)."""
+    dt = cfg.dt
     target = np.asarray(world.target_position)
     arrived = np.nonzero(np.linalg.norm(positions[1:] - target, axis=1) <= world.target_radius)[0]
     steps = int(arrived[0]) + 1 if len(arrived) else len(torques)
     path = positions[: steps + 1]
     danger = danger_distance_of(world, path[1:])
+    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    exposure = float((lengths * np.exp(-danger / cfg.rewards.safe_danger_length_m)).sum())
     return {
         "reached": bool(len(arrived)),
         "time_s": round(steps * dt, 6),
@@ -374,7 +378,8 @@ def _figures(world: World, dt: float, torques: np.ndarray, positions: np.ndarray
         "danger_time_s": round(float((danger == 0.0).sum() * dt), 6),
         "min_danger_distance_m": round(float(danger.min()), 6) if np.isfinite(danger).all() else None,
         "collisions": int(collisions),
-        "path_length_m": round(float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()), 6),
+        "path_length_m": round(float(lengths.sum()), 6),
+        "exposure_m": round(exposure, 6),
     }
 
 
@@ -390,7 +395,7 @@ def replay(world: World, cfg: EnvConfig, torques: np.ndarray) -> dict:
         used += 1
         if math.dist(sim.position, target) <= world.target_radius:
             break
-    return _figures(world, cfg.dt, np.asarray(torques[:used]), np.array(positions), sim.collisions)
+    return _figures(world, cfg, np.asarray(torques[:used]), np.array(positions), sim.collisions)
 
 
 def _score(objective: str, m: dict) -> tuple:
@@ -412,7 +417,7 @@ def _refine(problem: _Problem, objective: str, plan: Plan) -> tuple[Plan, dict] 
         candidate, _ = problem.solve(goal, plan.lengths, plan, schedule)
         torques = candidate.per_step()
         states, _ = problem.exact_rollout(torques)
-        figures = _figures(problem.world, problem.dt, torques, states[:, :2], 0)
+        figures = _figures(problem.world, problem.cfg, torques, states[:, :2], 0)
         if candidate.solved and figures["reached"] and (best is None or _score(objective, figures) < _score(objective, best[1])):
             best = (candidate, figures)
         if candidate.solved and np.array_equal(problem.schedule(candidate), schedule):

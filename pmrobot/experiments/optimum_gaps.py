@@ -79,8 +79,8 @@ def optimum_for(world: World, cfg: EnvConfig, path: str | Path | None = None) ->
 
 def summary(optimum: dict) -> dict:
     """The optimum's figures per objective, without the torques."""
-    keep = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions")
-    return {o: {k: optimum[o][k] for k in keep} for o in ("energy", "hasty", "safe") if o in optimum}
+    keep = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "exposure_m")
+    return {o: {k: optimum[o][k] for k in keep if k in optimum[o]} for o in ("energy", "hasty", "safe") if o in optimum}
 
 
 def gaps(behaviours: dict[str, dict], optimum: dict) -> dict[str, dict]:

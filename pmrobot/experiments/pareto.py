@@ -12,16 +12,24 @@ of any counted point of any run or method, and every axis divided by it, so a hy
 fraction of the box [0, ref] that the front dominates (1 would be a point at the origin). The
 hypervolume is computed exactly by moocore (`moocore.hypervolume`); the tests check it against
 pymoo's `HV` where pymoo is installed.
+
+Beside the fronts, not counted in any hypervolume (`references`): the best constant torque pair of
+each behaviour (the best policy that needs no learning, from the first run's evaluation.json) and
+the reference optimum of each objective (`pmrobot optimum`, where one ships for the world and torque
+box).
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.experiments.claims import PREFIX
 from pmrobot.experiments.front import EXTRA_METRICS, METRICS, REFERENCE_FACTOR, hypervolume, non_dominated, simplex_weights
+from pmrobot.experiments.optimum_gaps import optimum_of_run
 from pmrobot.experiments.peers import load_peer
 
 
@@ -125,6 +133,7 @@ def pareto(run_dirs: list[str | Path], divisions: int = 4, rules: list[str | Pat
         labels.append(row)
     gap = q_prediction_gap([p for r in runs for p in r["points"]])
     return {
+        "references": references(run_dirs[0]) if run_dirs else [],
         "metrics": list(METRICS),
         "q_prediction_gap": gap,
         "by_label": labels,
@@ -136,6 +145,20 @@ def pareto(run_dirs: list[str | Path], divisions: int = 4, rules: list[str | Pat
         "methods": summary,
         "peers": [peer["meta"] for peer in peer_data],
     }
+
+
+def references(run_dir: str | Path) -> list[dict]:
+    """The best constants of a run's evaluation and its world's optimum, as points (not in any front)."""
+    run_dir, out = Path(run_dir), []
+    keys = ("reached", *METRICS, *EXTRA_METRICS)
+    evaluation = run_dir / "evaluation.json"
+    if evaluation.exists():
+        behaviours = json.loads(evaluation.read_text())["behaviours"]
+        out += [{"kind": "constant", "label": PREFIX + b, **{k: behaviours[PREFIX + b].get(k) for k in keys}} for b in OBJECTIVES if PREFIX + b in behaviours]
+    optimum = optimum_of_run(run_dir)
+    if optimum is not None:
+        out += [{"kind": "optimum", "label": f"optimum_{o}", **{k: optimum[o].get(k) for k in keys}} for o in OBJECTIVES if o in optimum]
+    return out
 
 
 def q_prediction_gap(points: list[dict]) -> dict:

@@ -33,6 +33,11 @@ def format_pareto(result: dict) -> str:
             f"{row['method'][:16]:<17}{row['label'][:25]:<26}{str(row['reached']) + '/' + str(row['seeds']):>8}{cell('time_s', '.2f', 15)}"
             f"{cell('energy', '.4f', 19)}{cell('exposure_m', '.3f', 16)}{cell('min_danger_distance_m', '.2f', 18)}"
         )
+    if result.get("references"):
+        lines += ["", "references, not counted in any hypervolume (best constant u_q per behaviour; reference optimum per objective):"]
+        for p in result["references"]:
+            exposure = "-" if p.get("exposure_m") is None else f"{p['exposure_m']:.3f}"
+            lines.append(f"  {p['label']:<24}{'yes' if p['reached'] else 'no':>5}{p['time_s']:>10.1f} s{p['energy']:>9.4f}{exposure:>10}")
     lines += ["", f"{'seed':>4}  {'method':<14}{'point':<28}{'reached':>8}{'time [s]':>10}{'energy':>9}{'exposure':>10}  front"]
     for r in result["runs"]:
         for p in r["points"]:
@@ -71,6 +76,13 @@ def plot_pareto(result: dict, path: str | Path) -> None:
                 ax.scatter(p[x], p[y], alpha=0.8, **style)
                 if p["front"]:
                     ax.scatter(p[x], p[y], s=style["s"] * 2.2, facecolors="none", edgecolors="black", linewidths=0.5)
+        for p in result.get("references", []):
+            if p["reached"] and p.get(x) is not None and p.get(y) is not None:
+                colour = BEHAVIOUR_COLOURS[p["label"].split("_", 1)[1]]
+                if p["kind"] == "constant":
+                    ax.scatter(p[x], p[y], marker="D", s=55, facecolors="none", edgecolors=colour, linewidths=1.5)
+                else:
+                    ax.scatter(p[x], p[y], marker="P", s=110, color=colour, edgecolors="black", linewidths=0.8)
         ax.set_xlabel(METRIC_LABELS[x])
         ax.set_ylabel(METRIC_LABELS[y])
         ax.grid(alpha=0.3)
@@ -82,6 +94,11 @@ def plot_pareto(result: dict, path: str | Path) -> None:
             st = KIND_STYLE[kind]
             label = names[kind] if kind != "peer" else ", ".join(sorted({p["method"] for r in result["runs"] for p in r["points"] if p["kind"] == "peer"}))
             handles.append(Line2D([], [], marker=st["marker"], linestyle="", color=st["color"], label=label))
+    kinds = {p["kind"] for p in result.get("references", [])}
+    if "constant" in kinds:
+        handles.append(Line2D([], [], marker="D", linestyle="", markerfacecolor="none", markeredgecolor="black", label="best constant u_q (its behaviour's colour)"))
+    if "optimum" in kinds:
+        handles.append(Line2D([], [], marker="P", linestyle="", color="gray", markeredgecolor="black", label="reference optimum (its objective's colour)"))
     handles.append(Line2D([], [], marker="o", linestyle="", markerfacecolor="none", markeredgecolor="black", label="on its seed's front"))
     axes[2].legend(handles=handles, fontsize=7, loc="upper right")
     worlds = sorted({r["world"] for r in result["runs"] if r["world"]})

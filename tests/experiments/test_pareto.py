@@ -33,6 +33,10 @@ def test_pareto_writes_the_figure_and_json_with_the_hypervolume(run, tmp_path, c
     assert q["seeds"] == [0] and 0.0 <= q["hypervolume_mean"] <= 1.0
     reached = np.array([[p[k] for k in result["metrics"]] for p in points if p["reached"]])
     np.testing.assert_allclose(list(result["reference_point"].values()), 1.1 * reached.max(axis=0))
+    # the shipped optimum of the paper world stands beside the fronts, outside every hypervolume
+    optima = {p["label"]: p for p in result["references"] if p["kind"] == "optimum"}
+    assert set(optima) == {"optimum_energy", "optimum_hasty", "optimum_safe"}
+    assert optima["optimum_hasty"]["time_s"] <= min(p["time_s"] for p in points if p["reached"])
 
 
 def test_pareto_front_and_hypervolume_against_hand_cases():

@@ -132,6 +132,15 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     for figure in ("trajectories.png", "torques.png", "learning_curves.png"):
         assert (run / figure).stat().st_size > 10_000
     assert out["behaviours"]["potential_field"]["reached"] is True
+    # The paper world's shipped optimum is found by its geometry and torque box, and no row beats it.
+    assert out["optimum"]["source"] == "shipped: paper.json" and out["beats_optimum"] == []
+    assert out["optimum_gaps"]["constant_hasty"]["time_pct"] > -2.0
+    proc = run_cli("evaluate", str(run), "--no-figures")
+    assert proc.returncode == 0 and "gap to the reference optimum (shipped: paper.json" in proc.stdout
+    other = tmp_path / "gap.json"
+    other.write_text((ROOT / "worlds" / "optima" / "gap.json").read_text())
+    proc = run_cli("evaluate", str(run), "--no-figures", "--optimum", str(other))
+    assert proc.returncode == 1 and "not of this run's world 'paper'" in proc.stderr and proc.stderr.count("\n") == 1
     proc = run_cli("train", "paper", "--trials", "3", "--out", str(run))
     assert proc.returncode == 1 and "already exists" in proc.stderr
     proc = run_cli("compare", str(run))

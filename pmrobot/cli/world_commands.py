@@ -180,7 +180,7 @@ def run_optimum(args) -> int:
         print(format_optimum(result))
         if args.output:
             print(f"wrote {args.output}")
-    return 0
+    return 0 if all(result[o]["replay_agrees"] for o in objectives if o in result) else 1
 
 
 def register_optimum(sub) -> None:
@@ -189,7 +189,8 @@ def register_optimum(sub) -> None:
         help="the reference optimum of a world: least energy, least time, farthest from danger",
         description="Trajectory optimisation on the exact model (CasADi and IPOPT: pip install 'pmrobot[optimum]'): "
         "for each objective the best the robot can do in the torque box the behaviours reach (the controller's "
-        "forward torque plus the Q-net's bound), driven open loop in pymunk. A world takes one to a few minutes.",
+        "forward torque plus the Q-net's bound), driven open loop in pymunk. A world takes one to a few minutes. "
+        "Exit 1 if a replay does not reproduce its plan (arrival without contact, time and energy within 2 %).",
     )
     options.add_world(p)
     options.add_config(p, "the training config whose robot step, time limit and torque box to use (default: the defaults)")

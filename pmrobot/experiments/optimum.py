@@ -487,7 +487,21 @@ def solve_objective(problem: _Problem, objective: str) -> dict:
         raise NoPlan(f"{world.name}: no {objective} plan arrives on the exact terrain")
     plan, model = refined
     torques = plan.per_step()
-    return {"objective": objective, **replay(world, cfg, torques), "model": model, "hold_steps": plan.lengths[0], "torques": torques.round(9).tolist()}
+    replayed = replay(world, cfg, torques)
+    return {"objective": objective, **replayed, "model": model, "replay_agrees": agrees(replayed, model), "hold_steps": plan.lengths[0],
+            "torques": torques.round(9).tolist()}
+
+
+REPLAY_TOLERANCE = 0.02
+"""the pymunk replay must reproduce the model's time and energy to 2 %, arriving without a contact"""
+
+
+def agrees(replayed: dict, model: dict) -> bool:
+    return (
+        replayed["reached"] and replayed["collisions"] == 0
+        and abs(replayed["time_s"] - model["time_s"]) <= REPLAY_TOLERANCE * model["time_s"]
+        and abs(replayed["energy"] - model["energy"]) <= REPLAY_TOLERANCE * model["energy"]
+    )
 
 
 def optimum(world: World, cfg: EnvConfig, settings: OptimumSettings | None = None, objectives=OPTIMUM_OBJECTIVES) -> dict:
@@ -511,7 +525,8 @@ def format_optimum(result: dict) -> str:
     lines = [
         f"reference optimum of '{result['world']}': |u| <= {st['torque_bound']:g} per wheel, dt {result['dt']:g} s, "
         f"footprint + {st['clearance_margin_m']:g} m, driven open loop in pymunk",
-        f"{'objective':<10}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}{'model dE':>10}",
+        f"{'objective':<10}{'reached':>8}{'time [s]':>10}{'energy':>9}{'danger [s]':>11}{'min d_da [m]':>13}{'collisions':>11}{'path [m]':>9}"
+        f"{'vs model: time':>16}{'energy':>8}",
     ]
     for name in OPTIMUM_OBJECTIVES:
         if name not in result:
@@ -519,9 +534,15 @@ def format_optimum(result: dict) -> str:
             continue
         m, model = result[name], result[name]["model"]
         d = m["min_danger_distance_m"]
-        gap = 100 * (m["energy"] / model["energy"] - 1) if model["energy"] else 0.0
+        d_time = 100 * (m["time_s"] / model["time_s"] - 1)
+        d_energy = 100 * (m["energy"] / model["energy"] - 1) if model["energy"] else 0.0
         lines.append(
             f"{name:<10}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
-            f"{'-' if d is None else f'{d:.2f}':>13}{m['collisions']:>11d}{m['path_length_m']:>9.2f}{gap:>9.2f}%"
+            f"{'-' if d is None else f'{d:.2f}':>13}{m['collisions']:>11d}{m['path_length_m']:>9.2f}{d_time:>+15.2f}%{d_energy:>+7.2f}%"
         )
+    bad = [name for name in OPTIMUM_OBJECTIVES if name in result and not result[name]["replay_agrees"]]
+    lines.append(
+        f"the pymunk replay {'does NOT reproduce ' + ', '.join(bad) if bad else 'reproduces every plan'} "
+        f"(arrival without contact, time and energy within {100 * REPLAY_TOLERANCE:g} % of the model's)"
+    )
     return "\n".join(lines)

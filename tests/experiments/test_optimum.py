@@ -81,6 +81,7 @@ def test_pymunk_replays_the_model(straight):
         replayed, model = result[name], result[name]["model"]
         assert replayed["time_s"] == pytest.approx(model["time_s"], rel=0.02)
         assert replayed["energy"] == pytest.approx(model["energy"], rel=0.02)
+        assert replayed["replay_agrees"]
 
 
 def test_an_obstacle_is_driven_round_without_contact():

@@ -11,6 +11,7 @@ failed cell is reported with its error and does not stop the others.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -81,7 +82,8 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
                 for name in RUN_FILES:
                     (run_dir / name).unlink(missing_ok=True)
                 train(world, cfg, run_dir)
-        evaluate_run(run_dir, figures=False)
+        with _interruptible():
+            evaluate_run(run_dir, figures=False)
         return {"status": "done", "error": None, "seconds": time.perf_counter() - began}
     except KeyboardInterrupt:
         return {"status": "interrupted", "error": "interrupted", "seconds": time.perf_counter() - began}
@@ -136,6 +138,22 @@ def _ray_tasks(address: str | None):
             raise
 
     return submit
+
+
+@contextlib.contextmanager
+def _interruptible():
+    """While a cell evaluates, Ctrl-C stops it at once: evaluation has no trial to end at, and it
+    writes evaluation.json only when done, so a stopped cell is evaluated again next time. (Pool
+    workers ignore Ctrl-C outside training; without this a stop waited for every evaluation.)"""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    except ValueError:  # not the main thread: the signals are the caller's
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _ignore_interrupts() -> None:

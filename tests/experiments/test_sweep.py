@@ -204,6 +204,29 @@ def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
     assert _metrics(out) == _metrics(whole)
 
 
+@pytest.mark.expensive
+def test_ctrl_c_stops_a_cell_while_it_evaluates(tmp_path):
+    """Ctrl-C after a cell's training, while it evaluates (the best constants take a while on the
+    large map): the sweep stops without waiting for the evaluation, which is left to the next run."""
+    import os
+    import signal
+    import time
+
+    (tmp_path / "cfg.yaml").write_text("trials: 2\neval_every: 0\ncheckpoint_every: 1\n")
+    sweep_file = tmp_path / "s.yaml"
+    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / 'large.yaml'}]\nconfigs: [cfg.yaml]\nseeds: [0]\n")
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "1"]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+    deadline = time.time() + 120
+    while not list(out.glob("cells/*/model.pt")) and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "Traceback" not in stderr, stderr
+    assert not list(out.glob("cells/*/evaluation.json")), "the evaluation ran to its end after Ctrl-C"
+
+
 def test_a_cell_of_another_configuration_is_not_reused(sweep_file, tmp_path):
     out = tmp_path / "out"
     run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)

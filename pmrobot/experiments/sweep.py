@@ -65,6 +65,8 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
 
     began = time.perf_counter()
     run_dir = Path(run_dir)
+    if _stop_requested:  # a cell queued to this worker before the Ctrl-C: not started
+        return {"status": "interrupted", "error": "interrupted", "seconds": 0.0}
     try:
         lock = RunLock(run_dir).acquire()  # two sweeps on one folder split the cells between them
     except RunFolderBusy as exc:
@@ -86,6 +88,7 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
             evaluate_run(run_dir, figures=False)
         return {"status": "done", "error": None, "seconds": time.perf_counter() - began}
     except KeyboardInterrupt:
+        _request_stop()
         return {"status": "interrupted", "error": "interrupted", "seconds": time.perf_counter() - began}
     except Exception as exc:  # a failed cell is reported, not fatal
         message = "; ".join(map(str, exc.problems)) if isinstance(exc, FileProblems) else f"{type(exc).__name__}: {exc}"
@@ -156,10 +159,20 @@ def _interruptible():
         signal.signal(signal.SIGINT, previous)
 
 
+_stop_requested = False
+"""set in a pool worker by a Ctrl-C: the cells already queued to it then return at once"""
+
+
+def _request_stop(*_) -> None:
+    global _stop_requested
+    _stop_requested = True
+
+
 def _ignore_interrupts() -> None:
-    """Pool workers ignore Ctrl-C while idle; a training cell installs its own handler (it stops at
-    the end of its trial and checkpoints)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    """Pool workers only note a Ctrl-C while idle (the pool has queued them their next cell already,
+    which then does not start); a training cell installs its own handler (it stops at the end of its
+    trial and checkpoints), an evaluating one stops at once."""
+    signal.signal(signal.SIGINT, _request_stop)
 
 
 def _local_tasks(workers: int):

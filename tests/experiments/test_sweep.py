@@ -227,6 +227,30 @@ def test_ctrl_c_stops_a_cell_while_it_evaluates(tmp_path):
     assert not list(out.glob("cells/*/evaluation.json")), "the evaluation ran to its end after Ctrl-C"
 
 
+@pytest.mark.expensive
+def test_ctrl_c_does_not_start_the_cells_already_queued(tmp_path):
+    """One worker, four cells: the pool hands the worker its next cell before the first ends. After
+    Ctrl-C that queued cell must not start (it used to train in full, minutes after the stop)."""
+    import os
+    import signal
+    import time
+
+    (tmp_path / "cfg.yaml").write_text("trials: 400\neval_every: 0\ncheckpoint_every: 5\n")
+    sweep_file = tmp_path / "s.yaml"
+    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / 'paper.yaml'}]\nconfigs: [cfg.yaml]\nseeds: [0, 1, 2, 3]\n")
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "1"]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+    deadline = time.time() + 120
+    while not list(out.glob("cells/*/checkpoint.pt")) and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "Traceback" not in stderr, stderr
+    started = [p.name for p in (out / "cells").iterdir() if (p / "config.yaml").exists()]
+    assert started == ["paper-cfg-seed0"], started
+
+
 def test_a_cell_of_another_configuration_is_not_reused(sweep_file, tmp_path):
     out = tmp_path / "out"
     run_sweep(load_sweep(sweep_file), out, workers=2, log=_quiet)

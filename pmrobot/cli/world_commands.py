@@ -158,8 +158,9 @@ def run_optimum(args) -> int:
     from pmrobot.experiments.optimum import NoPlan, OptimumUnavailable, format_optimum, optimum
 
     world = load_world(args.world)
-    if args.output:
-        check_writable(args.output, args.force)
+    for out in (args.output, args.plot):
+        if out:
+            check_writable(out, args.force)
     objectives = tuple(dict.fromkeys(args.objectives.split(",")))
     unknown = [o for o in objectives if o not in ("energy", "hasty", "safe")]
     if unknown:
@@ -169,6 +170,13 @@ def run_optimum(args) -> int:
     except (OptimumUnavailable, NoPlan) as exc:
         print(f"pmrobot: {exc}", file=sys.stderr)
         return 1
+    if args.plot:
+        from pmrobot.experiments.optimum import replay_path
+        from pmrobot.experiments.plots import plot_optimum
+
+        env_cfg = options.train_config(args).env
+        paths = {o: replay_path(world, env_cfg, result[o]["torques"])[1] for o in objectives if o in result}
+        plot_optimum(world, result, paths, args.plot)
     text = json.dumps(result, indent=1)
     if args.output:
         from pmrobot.files.atomic import atomic_write_text
@@ -178,8 +186,9 @@ def run_optimum(args) -> int:
         print(text)
     else:
         print(format_optimum(result))
-        if args.output:
-            print(f"wrote {args.output}")
+        for out in (args.output, args.plot):
+            if out:
+                print(f"wrote {out}")
     return 0 if all(result[o]["replay_agrees"] for o in objectives if o in result) else 1
 
 
@@ -196,7 +205,8 @@ def register_optimum(sub) -> None:
     options.add_config(p, "the training config whose robot step, time limit and torque box to use (default: the defaults)")
     p.add_argument("--objectives", default="energy,hasty,safe", metavar="LIST", help="which optima (default energy,hasty,safe)")
     p.add_argument("-o", "--output", metavar="FILE.json", help="also write the result, torques included (for evaluate --optimum)")
-    options.add_force(p, "FILE.json")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw each objective's plan, as pymunk drove it, on the world")
+    options.add_force(p, "FILE.json and FILE.png")
     options.add_json(p)
     p.set_defaults(run=run_optimum)
 

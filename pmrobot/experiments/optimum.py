@@ -385,6 +385,11 @@ def _figures(world: World, cfg: EnvConfig, torques: np.ndarray, positions: np.nd
 
 def replay(world: World, cfg: EnvConfig, torques: np.ndarray) -> dict:
     """The torques driven open loop in the pymunk simulation, stopped at arrival: the episode's figures."""
+    return replay_path(world, cfg, torques)[0]
+
+
+def replay_path(world: World, cfg: EnvConfig, torques) -> tuple[dict, np.ndarray]:
+    """`replay`'s figures and the path it drove, (steps + 1, 2) positions."""
     sim = Simulation(world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
     positions = [sim.position]
     target = world.target_position
@@ -395,7 +400,8 @@ def replay(world: World, cfg: EnvConfig, torques: np.ndarray) -> dict:
         used += 1
         if math.dist(sim.position, target) <= world.target_radius:
             break
-    return _figures(world, cfg, np.asarray(torques[:used]), np.array(positions), sim.collisions)
+    positions = np.array(positions)
+    return _figures(world, cfg, np.asarray(torques[:used]), positions, sim.collisions), positions
 
 
 def _score(objective: str, m: dict) -> tuple:

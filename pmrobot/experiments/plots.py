@@ -160,3 +160,15 @@ def plot_thresholds(rows: list[tuple[str, str, list]], path: str | Path) -> None
         ax.set_xlabel("trial")
     fig.tight_layout()
     save_figure(fig, path)
+
+
+def plot_optimum(world: World, result: dict, paths: dict, path: str | Path) -> None:
+    """The reference optimum's plans (pymunk replays) on the world map, one panel per objective."""
+    from types import SimpleNamespace
+
+    episodes = [
+        SimpleNamespace(behaviour=name, trajectory={"x": p[:, 0], "y": p[:, 1]}, reached=result[name]["reached"], time_s=result[name]["time_s"],
+                        energy=result[name]["energy"], danger_time_s=result[name]["danger_time_s"])
+        for name, p in paths.items()
+    ]
+    plot_trajectories(world, episodes, path)

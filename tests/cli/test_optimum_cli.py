@@ -3,6 +3,8 @@
 import json
 import sys
 
+import pytest
+
 from pmrobot.cli import main
 
 
@@ -24,3 +26,14 @@ def test_the_output_file_is_not_overwritten_unasked(tmp_path, capsys):
     out.write_text("{}")
     assert main(["optimum", "paper", "-o", str(out)]) == 1
     assert "--force" in capsys.readouterr().err and json.loads(out.read_text()) == {}
+
+
+def test_the_plan_is_written_and_drawn(tmp_path, capsys):
+    pytest.importorskip("casadi")
+    world = tmp_path / "straight.yaml"
+    world.write_text("name: straight\nbounds: [[0, 0], [8, 3]]\nstart: {position: [1, 1.5], heading_deg: 0}\ntarget: {position: [6, 1.5], radius: 0.3}\nregions: []\n")
+    out, plot = tmp_path / "o.json", tmp_path / "o.png"
+    assert main(["optimum", str(world), "--objectives", "hasty", "-o", str(out), "--plot", str(plot)]) == 0
+    text = capsys.readouterr().out
+    assert "reproduces every plan" in text and f"wrote {plot}" in text
+    assert json.loads(out.read_text())["hasty"]["replay_agrees"] and plot.stat().st_size > 10_000

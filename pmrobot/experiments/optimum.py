@@ -41,6 +41,8 @@ from pmrobot.world.worldfile import World
 
 OPTIMUM_OBJECTIVES = ("energy", "hasty", "safe")
 ROUTE_FIELDS = {"energy": "terrain", "hasty": "terrain", "safe": "safe"}
+ARRIVAL_SLACK_M = 1e-4
+"""plans end this much further inside the target disc, whatever the quadrature's last digits"""
 MAX_RASTER_NODES = 250_000
 """the rasters of clearance, terrain and danger are coarsened to keep at most this many nodes"""
 
@@ -77,7 +79,9 @@ class OptimumSettings:
 
 def settings_for(cfg: EnvConfig, **changes) -> OptimumSettings:
     """The settings whose torque box is this configuration's: forward torque plus the Q-net's bound."""
-    return OptimumSettings(torque_bound=cfg.controller.forward_torque + cfg.qnet_torque_bound, **changes)
+    from pmrobot.experiments.optimum_gaps import torque_box
+
+    return OptimumSettings(torque_bound=torque_box(cfg), **changes)
 
 
 def _casadi():
@@ -264,7 +268,7 @@ class _Problem:
         weights = ca.DM(np.array(lengths, dtype=float) * self.dt)
         energy = ca.sum1(ca.mtimes(Ev, weights))
         miss = ca.sumsqr(Xv[:2, K] - ca.DM(world.target_position))
-        reach = world.target_radius - st.arrival_margin_m - 1e-4  # strictly inside, whatever the quadrature
+        reach = world.target_radius - st.arrival_margin_m - ARRIVAL_SLACK_M
         if objective == "reach":
             opti.minimize(miss + 1e-6 * energy)
         else:
@@ -435,7 +439,7 @@ def _refine(problem: _Problem, objective: str, plan: Plan) -> tuple[Plan, dict] 
 def _fewest_steps(problem: _Problem, route: np.ndarray, limit_steps: int) -> Plan:
     """The least horizon whose first pass reaches the target disc, by bisection."""
     st, world = problem.settings, problem.world
-    reach = world.target_radius - st.arrival_margin_m - 1e-4 + 1e-8
+    reach = world.target_radius - st.arrival_margin_m - ARRIVAL_SLACK_M + 1e-8  # the solve's own target, met
     # A lower bound: the straight line at the top torque from rest.
     distance = math.dist(world.start_position, world.target_position) - reach
     state, low = np.array([0.0, 0.0, 0.0, 0.0, 0.0]), 0

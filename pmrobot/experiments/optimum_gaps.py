@@ -54,8 +54,13 @@ def read_optimum(path: str | Path) -> dict:
     return data
 
 
+def torque_box(cfg: EnvConfig) -> float:
+    """|u| per wheel the behaviours reach on a straight: the controller's forward torque plus the Q-net's bound."""
+    return cfg.controller.forward_torque + cfg.qnet_torque_bound
+
+
 def matches(data: dict, world: World, cfg: EnvConfig) -> bool:
-    bound = cfg.controller.forward_torque + cfg.qnet_torque_bound
+    bound = torque_box(cfg)
     return data["fingerprint"] == fingerprint(world) and data["dt"] == cfg.dt and abs(data["settings"]["torque_bound"] - bound) < 1e-12
 
 

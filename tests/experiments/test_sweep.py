@@ -174,26 +174,35 @@ def test_ray_backend_gives_the_local_pools_metrics(sweep_file, tmp_path):
     assert _metrics(local) == _metrics(remote)
 
 
+def _ctrl_c_sweep(tmp_path, cfg: str, world: str, seeds: str, workers: int, once: str) -> tuple:
+    """Start `pmrobot sweep` in its own process group, send Ctrl-C to the group once a file matching
+    `once` appears under the output, and return (the process, its stderr, the output folder)."""
+    import os
+    import signal
+    import time
+
+    (tmp_path / "cfg.yaml").write_text(cfg)
+    sweep_file = tmp_path / "s.yaml"
+    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / world}]\nconfigs: [cfg.yaml]\nseeds: [{seeds}]\n")
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", str(workers)]
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+    deadline = time.time() + 120
+    while not list(out.glob(once)) and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    return proc, stderr, out, command, sweep_file
+
+
 @pytest.mark.expensive
 def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
     """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) while cells are training:
     exit 130, the running cells checkpoint; running the command again finishes only what is missing,
     with the figures of an uninterrupted sweep."""
-    import os
-    import signal
-    import time
-
-    (tmp_path / "cfg.yaml").write_text("trials: 60\neval_every: 10\ncheckpoint_every: 5\n")
-    sweep_file = tmp_path / "s.yaml"
-    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / 'paper.yaml'}]\nconfigs: [cfg.yaml]\nseeds: [0, 1]\n")
-    out = tmp_path / "out"
-    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "2"]
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
-    deadline = time.time() + 120
-    while not list(out.glob("cells/*/checkpoint.pt")) and time.time() < deadline:
-        time.sleep(0.2)
-    os.killpg(proc.pid, signal.SIGINT)
-    _, stderr = proc.communicate(timeout=120)
+    proc, stderr, out, command, sweep_file = _ctrl_c_sweep(
+        tmp_path, "trials: 60\neval_every: 10\ncheckpoint_every: 5\n", "paper.yaml", "0, 1", 2, "cells/*/checkpoint.pt"
+    )
     assert proc.returncode == 130, stderr
     assert "Traceback" not in stderr and "run the same command again" in stderr
     assert not all((p / "model.pt").exists() for p in (out / "cells").iterdir()), "stopped before the end"
@@ -208,21 +217,7 @@ def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
 def test_ctrl_c_stops_a_cell_while_it_evaluates(tmp_path):
     """Ctrl-C after a cell's training, while it evaluates (the best constants take a while on the
     large map): the sweep stops without waiting for the evaluation, which is left to the next run."""
-    import os
-    import signal
-    import time
-
-    (tmp_path / "cfg.yaml").write_text("trials: 2\neval_every: 0\ncheckpoint_every: 1\n")
-    sweep_file = tmp_path / "s.yaml"
-    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / 'large.yaml'}]\nconfigs: [cfg.yaml]\nseeds: [0]\n")
-    out = tmp_path / "out"
-    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "1"]
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
-    deadline = time.time() + 120
-    while not list(out.glob("cells/*/model.pt")) and time.time() < deadline:
-        time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGINT)
-    _, stderr = proc.communicate(timeout=60)
+    proc, stderr, out, _, _ = _ctrl_c_sweep(tmp_path, "trials: 2\neval_every: 0\ncheckpoint_every: 1\n", "large.yaml", "0", 1, "cells/*/model.pt")
     assert proc.returncode == 130 and "Traceback" not in stderr, stderr
     assert not list(out.glob("cells/*/evaluation.json")), "the evaluation ran to its end after Ctrl-C"
 
@@ -231,21 +226,7 @@ def test_ctrl_c_stops_a_cell_while_it_evaluates(tmp_path):
 def test_ctrl_c_does_not_start_the_cells_already_queued(tmp_path):
     """One worker, four cells: the pool hands the worker its next cell before the first ends. After
     Ctrl-C that queued cell must not start (it used to train in full, minutes after the stop)."""
-    import os
-    import signal
-    import time
-
-    (tmp_path / "cfg.yaml").write_text("trials: 400\neval_every: 0\ncheckpoint_every: 5\n")
-    sweep_file = tmp_path / "s.yaml"
-    sweep_file.write_text(f"name: s\nworlds: [{ROOT / 'worlds' / 'paper.yaml'}]\nconfigs: [cfg.yaml]\nseeds: [0, 1, 2, 3]\n")
-    out = tmp_path / "out"
-    command = [sys.executable, "-m", "pmrobot.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "1"]
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
-    deadline = time.time() + 120
-    while not list(out.glob("cells/*/checkpoint.pt")) and time.time() < deadline:
-        time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGINT)
-    _, stderr = proc.communicate(timeout=60)
+    proc, stderr, out, _, _ = _ctrl_c_sweep(tmp_path, "trials: 400\neval_every: 0\ncheckpoint_every: 5\n", "paper.yaml", "0, 1, 2, 3", 1, "cells/*/checkpoint.pt")
     assert proc.returncode == 130 and "Traceback" not in stderr, stderr
     started = [p.name for p in (out / "cells").iterdir() if (p / "config.yaml").exists()]
     assert started == ["paper-cfg-seed0"], started

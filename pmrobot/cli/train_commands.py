@@ -71,8 +71,10 @@ def run_train(args) -> int:
     except LiveLogError as exc:
         raise UsageError(f"pmrobot train: {exc}") from None
     except KeyboardInterrupt as exc:  # Interrupted (at a trial's end), StopNow (mid-trial), or a Ctrl-C before training began
-        again = " ".join(str(d) for d in run_dirs if (d / "checkpoint.pt").exists())
-        if not again:
+        again = " ".join(str(d) for d in run_dirs if (d / "checkpoint.pt").exists() and not (d / "model.pt").exists())
+        if all((d / "model.pt").exists() for d in run_dirs):
+            print(f"\ninterrupted as the last trial ended: training is complete (next: pmrobot evaluate {run_dirs[0]})", file=sys.stderr)
+        elif not again:
             print("\ninterrupted before any trial had finished: nothing was kept", file=sys.stderr)
         else:
             kept = "the last checkpoint stands" if getattr(exc, "now", False) else "every finished trial is checkpointed"

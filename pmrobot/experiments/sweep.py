@@ -154,6 +154,8 @@ def _interruptible():
         yield
         return
     try:
+        if _stop_requested:  # the Ctrl-C came between training and evaluation
+            raise KeyboardInterrupt
         yield
     finally:
         signal.signal(signal.SIGINT, previous)

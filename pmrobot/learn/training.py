@@ -345,7 +345,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
                         for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv"):
                             (run.run_dir / name).unlink(missing_ok=True)
                 raise
-    if any(run.interrupted for run in runs):
+    if any(run.interrupted for run in runs) or interrupt.asked:  # asked as the last trial ended: the models are saved, but stop
         raise Interrupted(interrupt.signum)
     return [run.run_dir for run in runs]
 

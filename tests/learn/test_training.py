@@ -44,6 +44,23 @@ def test_run_folder_contents(tmp_path):
     assert load_config(run / "config.yaml") == TINY
 
 
+def test_a_ctrl_c_as_the_last_trial_ends_still_stops(tmp_path):
+    """The signal lands after the last trial, before training returns: the model is saved, and the
+    caller still hears of the stop (a sweep must not go on to evaluate; it once did)."""
+    import os
+    import signal
+
+    from pmrobot.learn.rollouts import Interrupted
+
+    def progress(done, total, episode, rate):
+        if done == total:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(Interrupted):
+        train(PAPER, dataclasses.replace(TINY, eval_every=0), tmp_path / "run", progress=progress)
+    assert (tmp_path / "run" / "model.pt").exists()
+
+
 def test_resume_equals_uninterrupted(tmp_path):
     whole = train(PAPER, TINY, tmp_path / "whole")
     part = train(PAPER, TINY, tmp_path / "part", stop_after=5)  # stopped after trial 5, between checkpoints

@@ -59,6 +59,8 @@ class StepOutcome(NamedTuple):
     slowness: float = 1.0
     """1/torque_scale of the ground under the wheels during the step (mean of the two wheels): the
     terrain field's price per metre there"""
+    energy: float = 0.0
+    """the step's increment of the energy metric (EnvConfig.energy_measure); used by the aligned recipe"""
 
 
 @dataclass(frozen=True)
@@ -122,9 +124,24 @@ class RewardConfig:
 # -- terms ------------------------------------------------------------------------------------
 
 
+ENERGY_MEASURES = ("torque", "electrical")
+
+
 def energy(u_r: float, u_l: float, dt: float) -> float:
-    """Commanded torque spent in a step, (|u_r| + |u_l|) dt: the energy metric's increment."""
+    """Commanded torque spent in a step, (|u_r| + |u_l|) dt: the 'torque' energy metric's increment."""
     return (abs(u_r) + abs(u_l)) * dt
+
+
+def electrical_energy(u_r: float, u_l: float, speed_r: float, speed_l: float, dt: float, drive_gain: float, wheel_radius: float, motor_constant: float) -> float:
+    """The motors' electrical energy over a step [J], the 'electrical' metric's increment: per wheel
+    max(0, k u w + (k u)^2 / K) dt, shaft power at the wheel's mean angular speed w = speed / r over
+    the step (its ground speed [m/s]; slip is not modelled) plus copper loss. Nothing is regenerated
+    when a motor brakes. At a steady speed v both terms grow with v, so that faster costs more per metre."""
+    total = 0.0
+    for u, speed in ((u_r, speed_r), (u_l, speed_l)):
+        torque = drive_gain * u
+        total += max(0.0, torque * speed / wheel_radius + torque * torque / motor_constant)
+    return total * dt
 
 
 def torque_reward(u_r: float, u_l: float, reading: str) -> float:
@@ -186,7 +203,7 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     """
     step = cfg.reference_speed * o.dt
     progress = (o.potential_before - o.potential) / step
-    spent = energy(o.u_r, o.u_l, o.dt) / cfg.energy_per_metre / step
+    spent = o.energy / cfg.energy_per_metre / step
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * o.travelled / step
     if cfg.safe_length_cost:
         exposure += o.slowness * o.travelled / step

@@ -56,6 +56,12 @@ class Readout(NamedTuple):
     """(distance, nearest point) per world region, in world order"""
 
 
+def wheel_speeds(readout: Readout, half_track: float) -> tuple[float, float]:
+    """(right, left) wheel ground speeds [m/s]: the forward speed plus and minus half the track times the yaw rate."""
+    forward = readout.velocity[0] * math.cos(readout.heading) + readout.velocity[1] * math.sin(readout.heading)
+    return forward + half_track * readout.yaw_rate, forward - half_track * readout.yaw_rate
+
+
 def nearest_of_kind(world: World, readout: Readout, kind: str, count: int = 1) -> list[tuple[float, tuple[float, float]]]:
     """The `count` nearest regions of `kind` as (distance, nearest point), nearest first."""
     d = readout.region_distances

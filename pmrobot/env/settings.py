@@ -56,6 +56,13 @@ class EnvConfig:
     [m]: the robot tracks its route only so closely, and a route that grazes danger pays for it"""
     qnet_torque_bound: float = 0.004
     """the action box U_q is [-bound, bound] on each wheel (the potential field cruises at 0.012)"""
+    energy_measure: str = "torque"
+    """what the energy metric adds up: 'torque', the commanded torque-seconds (|u_r| + |u_l|) dt (the
+    paper's eq. 6 prices |u|); or 'electrical', the motors' electrical energy [J], shaft power plus
+    copper loss (`electrical_energy`), in which driving faster costs more per metre"""
+    motor_constant: float = 0.15
+    """electrical only: K = K_t^2 / R of each motor [(N m)^2 / W]; copper loss is (k u)^2 / K. At the
+    default, the cruising torque 0.012 loses a third of its shaft power in the windings (75 % efficient)"""
     controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
     rewards: RewardConfig = field(default_factory=RewardConfig)
 
@@ -122,5 +129,15 @@ def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
     return dataclasses.replace(
         rewards,
         reference_speed=rewards.reference_speed or cruise,
-        energy_per_metre=rewards.energy_per_metre or 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius),
+        energy_per_metre=rewards.energy_per_metre or plain_energy_per_metre(cfg, robot, cruise),
     )
+
+
+def plain_energy_per_metre(cfg: EnvConfig, robot, cruise: float) -> float:
+    """The energy metric per metre of plain ground at the cruising speed `cruise` (steady, straight):
+    torque-seconds 2c/(k r), or the electrical joules 2 (c w^2 + (k u)^2 / K) / v."""
+    if cfg.energy_measure == "electrical":
+        omega = cruise / robot.wheel_radius
+        torque = robot.wheel_friction * omega  # the drive torque k u that holds the speed against c
+        return 2 * (torque * omega + torque**2 / cfg.motor_constant) / cruise
+    return 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius)

@@ -12,8 +12,8 @@ import numpy as np
 from gymnasium import spaces
 
 from pmrobot.env.controller import potential_field
-from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, energy, reward_vector
-from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wrap_angle
+from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, electrical_energy, energy, reward_vector
+from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wheel_speeds, wrap_angle
 from pmrobot.env.settings import FIELD_BEARINGS, EnvConfig, needs_fields, resolve_reward_units, time_limit, world_fields
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.physics.simulation import Simulation
@@ -108,7 +108,7 @@ class WorldEnv(gym.Env):
     without a display it warns once and draws nothing (`pmrobot.env.render`).
 
     ## Info
-    `energy` (this step's commanded torque-seconds), `u_c`, `u` (torques), `wheel_scales` and
+    `energy` (this step's energy metric: commanded torque-seconds, or joules with `energy_measure: electrical`), `u_c`, `u` (torques), `wheel_scales` and
     `terrain` (region name or None under the right and left wheel), `target_distance`,
     `obstacle_clearance`, `danger_distance` [m], `collisions` (contacts begun this episode),
     `time_s`. A reset's info has all but `energy`, `u_c` and `u`.
@@ -235,6 +235,15 @@ class WorldEnv(gym.Env):
         """u_c at the current state, for the behaviour `driving` (see PotentialFieldConfig.behaviour_fields)."""
         return potential_field(self.config.controller, self.world, self._readout, self.fields, self.driving)
 
+    def _energy(self, u_r: float, u_l: float, before: Readout, after: Readout) -> float:
+        """The step's energy metric (EnvConfig.energy_measure); electrical at the wheels' mean ground speeds."""
+        cfg = self.config
+        if cfg.energy_measure != "electrical":
+            return energy(u_r, u_l, cfg.dt)
+        robot = self.world.robot
+        right, left = (0.5 * (a + b) for a, b in zip(wheel_speeds(before, robot.half_track), wheel_speeds(after, robot.half_track)))
+        return electrical_energy(u_r, u_l, right, left, cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant)
+
     def step(self, action):
         if self._readout is None:
             raise RuntimeError("call reset() before step()")
@@ -244,7 +253,8 @@ class WorldEnv(gym.Env):
         u_ql = min(max(float(action[1]), -b), b)
         u_cr, u_cl = self.controller_torques()
         u_r, u_l = u_cr + u_qr, u_cl + u_ql
-        position_before, target_before = self._readout.position, self._target_distance
+        readout_before, target_before = self._readout, self._target_distance
+        position_before = readout_before.position
         potential_before = self._potential
         collisions_before = self.sim.collisions
         scales = self.sim.step(u_r, u_l)
@@ -275,11 +285,12 @@ class WorldEnv(gym.Env):
             potential_before.exposure_ahead,  # exposure_ahead_before
             potential.exposure_ahead,  # exposure_ahead
             0.5 / scales[0] + 0.5 / scales[1],  # slowness
+            self._energy(u_r, u_l, readout_before, self._readout),  # energy
         )
         reward = reward_vector(cfg.rewards, outcome)
         truncated = not reached and self._steps >= self._max_steps
         info = {
-            "energy": energy(u_r, u_l, cfg.dt),
+            "energy": outcome.energy,
             "u_c": (u_cr, u_cl),
             "u": (u_r, u_l),
             "wheel_scales": scales,

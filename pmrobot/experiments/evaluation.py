@@ -108,7 +108,7 @@ def format_evaluation(result: dict) -> str:
     rows = [head]
     def row(name: str, m: dict) -> str:
         return (
-            f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
+            f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4g}{m['danger_time_s']:>11.1f}"
             f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
             + (f"{m['top_action_share']:>8.0%}" if "top_action_share" in m else f"{'-':>8}")
         )
@@ -143,7 +143,7 @@ def format_gaps(result: dict) -> list[str]:
     opt = result.get("optimum")
     if not opt:
         return ["no reference optimum for this world and torque box: pmrobot optimum WORLD --config CONFIG -o FILE.json, then evaluate --optimum FILE.json"]
-    said = [f"least energy {opt['energy']['energy']:.4f}" if "energy" in opt else None, f"least time {opt['hasty']['time_s']:.1f} s" if "hasty" in opt else None,
+    said = [f"least energy {opt['energy']['energy']:.4g}" if "energy" in opt else None, f"least time {opt['hasty']['time_s']:.1f} s" if "hasty" in opt else None,
             f"farthest from danger {opt['safe']['min_danger_distance_m']:.2f} m" if "safe" in opt else None]
     width = max(16, *(len(name) + 1 for name in result["optimum_gaps"]))
     lines = [

@@ -29,12 +29,13 @@ field (`terrain` for energy and hasty, `safe` for safe).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from pmrobot.env.fields import clearance_of, danger_distance_of, grid_counts, terrain_scale_of
-from pmrobot.env.settings import EnvConfig, time_limit, world_fields
+from pmrobot.env.rewards import electrical_energy
+from pmrobot.env.settings import EnvConfig, plain_energy_per_metre, time_limit, world_fields
 from pmrobot.physics.reference import ReferenceModel, expm, state_matrices, steady_speed
 from pmrobot.physics.simulation import Simulation
 from pmrobot.world.worldfile import World
@@ -197,6 +198,10 @@ class _Problem:
         self._fixed_cache: dict[int, object] = {}
         self.start = np.array([*world.start_position, math.radians(world.start_heading_deg), 0.0, 0.0])
         self.per_torque = steady_speed(world.robot, 1.0, 1.0)[0]  # steady speed per unit torque on both wheels
+        # The objectives' weights were set for torque-seconds; another measure is scaled to them, a metre
+        # of plain ground at the cruising speed costing the same.
+        cruise = self.per_torque * cfg.controller.forward_torque
+        self.energy_scale = plain_energy_per_metre(replace(cfg, energy_measure="torque"), world.robot, cruise) / plain_energy_per_metre(cfg, world.robot, cruise)
 
     def _interval(self, length: int, fixed: bool):
         """I(X, U[, S]) -> (X after `length` steps, (5, length) states at each step's start, (2, length)
@@ -237,6 +242,23 @@ class _Problem:
             if lower_or_plain:
                 opti.subject_to(distance[lower_or_plain] >= margin)
 
+    def _energy(self, opti, Xv, Uv, Ev, starts, lengths: list[int]):
+        """The energy metric of the plan (EnvConfig.energy_measure): |u| dt held per interval; or the
+        electrical energy per step at the wheels' mean speeds, each wheel's positive part an epigraph."""
+        ca, dt = self.ca, self.dt
+        if self.cfg.energy_measure != "electrical":
+            return ca.sum1(ca.mtimes(Ev, ca.DM(np.array(lengths, dtype=float) * dt)))
+        robot, K = self.world.robot, len(lengths)
+        ends = ca.horzcat(starts[:, 1:], Xv[:, K])
+        speed, yaw = 0.5 * (starts[3, :] + ends[3, :]), 0.5 * (starts[4, :] + ends[4, :])
+        torques = robot.drive_gain * ca.horzcat(*[ca.repmat(Uv[:, k], 1, n) for k, n in enumerate(lengths)])
+        power = opti.variable(2, starts.shape[1])
+        for row, sign in ((0, 1.0), (1, -1.0)):
+            tau = torques[row, :]
+            opti.subject_to(power[row, :] >= tau * (speed + sign * robot.half_track * yaw) / robot.wheel_radius + tau**2 / self.cfg.motor_constant)
+        opti.subject_to(ca.vec(power) >= 0)
+        return ca.sum1(ca.sum2(power)) * dt
+
     def solve(self, objective: str, lengths: list[int], guess: Plan, schedule: np.ndarray | None = None) -> tuple[Plan, float]:
         """One solve; `objective` is 'energy', 'reach' (the least distance to the target at the end, no
         arrival constraint), or 'safe'. `schedule` (N, 2): the terrain scale under each wheel at each
@@ -265,8 +287,7 @@ class _Problem:
         opti.subject_to(ca.vec(self.rasters.clearance.map(done)(positions)) >= clear_min)
         if schedule is not None:
             self._hold_schedule(opti, starts, schedule)
-        weights = ca.DM(np.array(lengths, dtype=float) * self.dt)
-        energy = ca.sum1(ca.mtimes(Ev, weights))
+        energy = self._energy(opti, Xv, Uv, Ev, starts, lengths) * self.energy_scale
         miss = ca.sumsqr(Xv[:2, K] - ca.DM(world.target_position))
         reach = world.target_radius - st.arrival_margin_m - ARRIVAL_SLACK_M
         if objective == "reach":
@@ -364,9 +385,22 @@ class _Problem:
 # -- figures --------------------------------------------------------------------------------------
 
 
-def _figures(world: World, cfg: EnvConfig, torques: np.ndarray, positions: np.ndarray, collisions: int) -> dict:
+def trajectory_energy(world: World, cfg: EnvConfig, torques: np.ndarray, speeds: np.ndarray) -> float:
+    """The energy metric of `torques` (N, 2), as the environment adds it up; `speeds` (N + 1, 2) are
+    the forward speed and the yaw rate before each step and after the last (electrical only)."""
+    torques = np.asarray(torques, dtype=float)
+    if cfg.energy_measure != "electrical":
+        return float(np.abs(torques).sum() * cfg.dt)
+    robot = world.robot
+    wheels = np.stack([speeds[:, 0] + robot.half_track * speeds[:, 1], speeds[:, 0] - robot.half_track * speeds[:, 1]], axis=1)
+    mean = 0.5 * (wheels[1:] + wheels[:-1])
+    return float(sum(electrical_energy(u[0], u[1], m[0], m[1], cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant) for u, m in zip(torques, mean)))
+
+
+def _figures(world: World, cfg: EnvConfig, torques: np.ndarray, positions: np.ndarray, collisions: int, speeds: np.ndarray | None = None) -> dict:
     """Episode figures of a trajectory, as the environment measures them (arrival ends it; the exposure
-    is the path weighted by e^(-d / safe_danger_length_m), d the distance from danger after each step)."""
+    is the path weighted by e^(-d / safe_danger_length_m), d the distance from danger after each step;
+    `speeds`, see `trajectory_energy`)."""
     dt = cfg.dt
     target = np.asarray(world.target_position)
     arrived = np.nonzero(np.linalg.norm(positions[1:] - target, axis=1) <= world.target_radius)[0]
@@ -378,7 +412,7 @@ def _figures(world: World, cfg: EnvConfig, torques: np.ndarray, positions: np.nd
     return {
         "reached": bool(len(arrived)),
         "time_s": round(steps * dt, 6),
-        "energy": round(float(np.abs(torques[:steps]).sum() * dt), 6),
+        "energy": round(trajectory_energy(world, cfg, torques[:steps], None if speeds is None else speeds[: steps + 1]), 6),
         "danger_time_s": round(float((danger == 0.0).sum() * dt), 6),
         "min_danger_distance_m": round(float(danger.min()), 6) if np.isfinite(danger).all() else None,
         "collisions": int(collisions),
@@ -395,17 +429,18 @@ def replay(world: World, cfg: EnvConfig, torques: np.ndarray) -> dict:
 def replay_path(world: World, cfg: EnvConfig, torques) -> tuple[dict, np.ndarray]:
     """`replay`'s figures and the path it drove, (steps + 1, 2) positions."""
     sim = Simulation(world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
-    positions = [sim.position]
+    positions, speeds = [sim.position], [(sim.speed, sim.yaw_rate)]
     target = world.target_position
     used = 0
     for u_r, u_l in torques:
         sim.step(float(u_r), float(u_l))
         positions.append(sim.position)
+        speeds.append((sim.speed, sim.yaw_rate))
         used += 1
         if math.dist(sim.position, target) <= world.target_radius:
             break
     positions = np.array(positions)
-    return _figures(world, cfg, np.asarray(torques[:used]), positions, sim.collisions), positions
+    return _figures(world, cfg, np.asarray(torques[:used]), positions, sim.collisions, np.array(speeds)), positions
 
 
 def _score(objective: str, m: dict) -> tuple:
@@ -427,7 +462,7 @@ def _refine(problem: _Problem, objective: str, plan: Plan) -> tuple[Plan, dict] 
         candidate, _ = problem.solve(goal, plan.lengths, plan, schedule)
         torques = candidate.per_step()
         states, _ = problem.exact_rollout(torques)
-        figures = _figures(problem.world, problem.cfg, torques, states[:, :2], 0)
+        figures = _figures(problem.world, problem.cfg, torques, states[:, :2], 0, states[:, 3:5])
         if candidate.solved and figures["reached"] and (best is None or _score(objective, figures) < _score(objective, best[1])):
             best = (candidate, figures)
         if candidate.solved and np.array_equal(problem.schedule(candidate), schedule):
@@ -518,10 +553,10 @@ def optimum(world: World, cfg: EnvConfig, settings: OptimumSettings | None = Non
     """{"world", "settings", objective: its optimum} for each objective (safe only where there is danger)."""
     settings = settings or settings_for(cfg)
     problem = _Problem(world, cfg, settings)
-    from pmrobot.experiments.optimum_gaps import fingerprint
+    from pmrobot.experiments.optimum_gaps import energy_key, fingerprint
 
     limit = time_limit(cfg, world, world_fields(cfg, world))
-    out = {"world": world.name, "fingerprint": fingerprint(world), "settings": asdict(settings), "dt": cfg.dt, "time_limit_s": round(limit, 6)}
+    out = {"world": world.name, "fingerprint": fingerprint(world), "settings": asdict(settings), "dt": cfg.dt, "time_limit_s": round(limit, 6), **energy_key(cfg)}
     for objective in objectives:
         if objective == "safe" and problem.rasters.danger is None:
             continue
@@ -547,7 +582,7 @@ def format_optimum(result: dict) -> str:
         d_time = 100 * (m["time_s"] / model["time_s"] - 1)
         d_energy = 100 * (m["energy"] / model["energy"] - 1) if model["energy"] else 0.0
         lines.append(
-            f"{name:<10}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4f}{m['danger_time_s']:>11.1f}"
+            f"{name:<10}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4g}{m['danger_time_s']:>11.1f}"
             f"{'-' if d is None else f'{d:.2f}':>13}{m['collisions']:>11d}{m['path_length_m']:>9.2f}{d_time:>+15.2f}%{d_energy:>+7.2f}%"
         )
     bad = [name for name in OPTIMUM_OBJECTIVES if name in result and not result[name]["replay_agrees"]]

@@ -59,9 +59,15 @@ def torque_box(cfg: EnvConfig) -> float:
     return cfg.controller.forward_torque + cfg.qnet_torque_bound
 
 
+def energy_key(cfg: EnvConfig) -> dict:
+    """What an optimum file says of the energy measure it minimised (files without it: 'torque')."""
+    return {"energy_measure": cfg.energy_measure, **({"motor_constant": cfg.motor_constant} if cfg.energy_measure == "electrical" else {})}
+
+
 def matches(data: dict, world: World, cfg: EnvConfig) -> bool:
     bound = torque_box(cfg)
-    return data["fingerprint"] == fingerprint(world) and data["dt"] == cfg.dt and abs(data["settings"]["torque_bound"] - bound) < 1e-12
+    same_energy = {"energy_measure": data.get("energy_measure", "torque"), **({"motor_constant": data.get("motor_constant")} if "motor_constant" in data else {})} == energy_key(cfg)
+    return data["fingerprint"] == fingerprint(world) and data["dt"] == cfg.dt and abs(data["settings"]["torque_bound"] - bound) < 1e-12 and same_energy
 
 
 def optimum_for(world: World, cfg: EnvConfig, path: str | Path | None = None) -> dict | None:
@@ -71,8 +77,8 @@ def optimum_for(world: World, cfg: EnvConfig, path: str | Path | None = None) ->
         data = read_optimum(path)
         if not matches(data, world, cfg):
             raise OptimumFileError(
-                f"{path} is the optimum of '{data.get('world')}' with |u| <= {data['settings']['torque_bound']:g} and dt {data['dt']:g} s, "
-                f"not of this run's world '{world.name}' and torque box; make one with pmrobot optimum WORLD --config CONFIG -o FILE.json"
+                f"{path} is the optimum of '{data.get('world')}' with |u| <= {data['settings']['torque_bound']:g}, dt {data['dt']:g} s and the "
+                f"{data.get('energy_measure', 'torque')} energy measure, not of this run's world '{world.name}', torque box and energy measure; make one with pmrobot optimum WORLD --config CONFIG -o FILE.json"
             )
         return {**data, "source": str(path)}
     for candidate in shipped_optima():

@@ -31,19 +31,19 @@ def format_pareto(result: dict) -> str:
 
         lines.append(
             f"{row['method'][:16]:<17}{row['label'][:25]:<26}{str(row['reached']) + '/' + str(row['seeds']):>8}{cell('time_s', '.2f', 15)}"
-            f"{cell('energy', '.4f', 19)}{cell('exposure_m', '.3f', 16)}{cell('min_danger_distance_m', '.2f', 18)}"
+            f"{cell('energy', '.4g', 19)}{cell('exposure_m', '.3f', 16)}{cell('min_danger_distance_m', '.2f', 18)}"
         )
     if result.get("references"):
         lines += ["", "references, not counted in any hypervolume (best constant u_q per behaviour; reference optimum per objective):"]
         for p in result["references"]:
             exposure = "-" if p.get("exposure_m") is None else f"{p['exposure_m']:.3f}"
-            lines.append(f"  {p['label']:<24}{'yes' if p['reached'] else 'no':>5}{p['time_s']:>10.1f} s{p['energy']:>9.4f}{exposure:>10}")
+            lines.append(f"  {p['label']:<24}{'yes' if p['reached'] else 'no':>5}{p['time_s']:>10.1f} s{p['energy']:>9.4g}{exposure:>10}")
     lines += ["", f"{'seed':>4}  {'method':<14}{'point':<28}{'reached':>8}{'time [s]':>10}{'energy':>9}{'exposure':>10}  front"]
     for r in result["runs"]:
         for p in r["points"]:
             lines.append(
                 f"{r['seed']:>4}  {p['method'][:13]:<14}{p['label'][:27]:<28}{'yes' if p['reached'] else 'no':>8}{p['time_s']:>10.1f}"
-                f"{p['energy']:>9.4f}{p['exposure_m']:>10.3f}  {'*' if p['front'] else ''}"
+                f"{p['energy']:>9.4g}{p['exposure_m']:>10.3f}  {'*' if p['front'] else ''}"
             )
     return "\n".join(lines)
 

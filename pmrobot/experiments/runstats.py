@@ -135,7 +135,7 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
                 if o in optimum:
                     m = optimum[o]
                     lines.append(
-                        f"| optimum: {o} | {'1/1' if m['reached'] else '0/1'} | {m['time_s']:.2f} | {m['energy']:.4f} | {m['danger_time_s']:.2f} | "
+                        f"| optimum: {o} | {'1/1' if m['reached'] else '0/1'} | {m['time_s']:.2f} | {m['energy']:.4g} | {m['danger_time_s']:.2f} | "
                         f"{'-' if m['min_danger_distance_m'] is None else format(m['min_danger_distance_m'], '.2f')} | {m['collisions']} | - |"
                     )
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]

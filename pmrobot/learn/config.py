@@ -24,12 +24,12 @@ import yaml
 
 from pmrobot.env.controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
 from pmrobot.env.fields import TERRAIN_AT
-from pmrobot.env.rewards import ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
+from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
 from pmrobot.learn.learner_config import LearnerConfig
 
-CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
+CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
 
 
 
@@ -123,6 +123,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("env.field_margin_m", cfg.env.field_margin_m >= 0, "must be 0 or more"),
         ("env.field_danger_margin_m", cfg.env.field_danger_margin_m >= 0, "must be 0 or more"),
         ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
+        ("env.motor_constant", cfg.env.motor_constant > 0, "must be positive [(N m)^2 / W]"),
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
         ("learner.lr", cfg.learner.lr > 0, "must be positive"),

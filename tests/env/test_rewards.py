@@ -15,6 +15,7 @@ def outcome(**kw) -> StepOutcome:
     for name in ("potential", "safe_potential"):
         base.setdefault(f"{name}_before", base["target_distance_before"])
         base.setdefault(name, base["target_distance"])
+    base.setdefault("energy", R.energy(base["u_r"], base["u_l"], base["dt"]))
     return StepOutcome(**base)
 
 

@@ -94,3 +94,20 @@ def test_an_obstacle_is_driven_round_without_contact():
     positions = np.array(result["hasty"]["torques"])  # the plan's torques turn: not a straight run
     assert np.abs(positions[:, 0] - positions[:, 1]).max() > 1e-3
     assert hasty["path_length_m"] > 11.0 - world.target_radius + 0.05 and math.isfinite(hasty["time_s"])
+
+
+def test_electrical_energy_trades_time_against_energy():
+    """With the motors' electrical energy, the least-energy plan drives slowly and the least-time plan
+    pays for its speed; and no constant torque that arrives in time spends less than the optimum."""
+    from pmrobot.experiments.optimum import replay
+
+    world = load_world_text(STRAIGHT)
+    cfg = EnvConfig(time_limit_s=20.0, energy_measure="electrical")
+    result = optimum(world, cfg, OptimumSettings(torque_bound=BOUND, arrival_margin_m=0.0, max_intervals=60), objectives=("energy", "hasty"))
+    least, fastest = result["energy"], result["hasty"]
+    assert least["replay_agrees"] and fastest["replay_agrees"]
+    assert least["time_s"] > 1.5 * fastest["time_s"] and fastest["energy"] > 1.5 * least["energy"]
+    for u in np.linspace(0.005, BOUND, 12):
+        constant = replay(world, cfg, np.full((int(20.0 / DT), 2), u))
+        if constant["reached"]:
+            assert constant["energy"] >= least["energy"] * 0.98, u

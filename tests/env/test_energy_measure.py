@@ -1,0 +1,74 @@
+"""The energy measures: torque-seconds (the paper's) and the motors' electrical energy, by hand and on
+straight runs, where only the electrical one makes driving faster cost more per metre."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pmrobot.env.controller import PotentialFieldConfig
+from pmrobot.env.rewards import electrical_energy
+from pmrobot.env.settings import EnvConfig, plain_energy_per_metre
+from pmrobot.env.world_env import WorldEnv
+from pmrobot.learn.config import ConfigError, parse_config
+from pmrobot.physics.reference import steady_speed
+from pmrobot.world.worldfile import load_world_text
+
+STRAIGHT = """
+name: straight
+bounds: [[0, 0], [14, 4]]
+start: {position: [1, 2], heading_deg: 0}
+target: {position: [11.6, 2], radius: 0.3}
+regions: []
+"""
+
+
+def test_electrical_energy_by_hand():
+    # k = 90, r = 0.05, K = 0.15: torque 0.9 N m, shaft 0.9 x 1 / 0.05 = 18 W, copper 0.81 / 0.15 = 5.4 W a wheel
+    assert electrical_energy(0.01, 0.01, 1.0, 1.0, 0.1, 90.0, 0.05, 0.15) == pytest.approx(2 * 23.4 * 0.1)
+    # braking returns nothing: shaft -18 W + copper 5.4 W is below zero, so that wheel counts 0
+    assert electrical_energy(-0.01, 0.01, 1.0, 1.0, 0.1, 90.0, 0.05, 0.15) == pytest.approx(23.4 * 0.1)
+    assert electrical_energy(0.0, 0.0, 1.0, 1.0, 0.1, 90.0, 0.05, 0.15) == 0.0
+
+
+def straight_run(measure: str, torque: float) -> tuple[float, float, list]:
+    """The robot on a straight, both wheels at `torque` (the controller alone, aligned): (time, energy, per-step infos)."""
+    world = load_world_text(STRAIGHT)
+    cfg = EnvConfig(energy_measure=measure, time_limit_s=60.0, controller=PotentialFieldConfig(forward_torque=torque))
+    env = WorldEnv(world, cfg)
+    env.reset(seed=0)
+    infos, done = [], False
+    while not done:
+        _, _, terminated, truncated, info = env.step(np.zeros(2))
+        infos.append(info)
+        done = terminated or truncated
+    assert terminated and all(i["u"] == pytest.approx((torque, torque)) for i in infos)
+    return infos[-1]["time_s"], sum(i["energy"] for i in infos), infos
+
+
+def test_only_electrical_energy_makes_faster_cost_more():
+    """The issue's table, in the environment: 10.6 m from rest at 0.008 and at 0.016 per wheel."""
+    slow, fast = straight_run("torque", 0.008), straight_run("torque", 0.016)
+    assert fast[0] < 0.6 * slow[0]
+    assert fast[1] / slow[1] < 1.06  # torque-seconds: twice the speed for 5 % more
+    slow, fast = straight_run("electrical", 0.008), straight_run("electrical", 0.016)
+    assert fast[1] / slow[1] > 1.8  # joules: friction and copper both grow with the speed
+
+
+def test_plain_energy_per_metre_is_the_steady_cruise():
+    cfg = EnvConfig(energy_measure="electrical")
+    world = load_world_text(STRAIGHT)
+    cruise, _ = steady_speed(world.robot, 0.012, 0.012)
+    _, _, infos = straight_run("electrical", 0.012)
+    last = infos[-20:]  # settled at the cruising speed
+    per_metre = sum(i["energy"] for i in last) / (cruise * len(last) * cfg.dt)
+    assert per_metre == pytest.approx(plain_energy_per_metre(cfg, world.robot, cruise), rel=0.01)
+    torque = dataclasses.replace(cfg, energy_measure="torque")
+    assert plain_energy_per_metre(torque, world.robot, cruise) == pytest.approx(2 * 0.0479 / (90 * 0.05))
+
+
+@pytest.mark.parametrize("text, message", [("env:\n  energy_measure: joules\n", "torque, electrical"), ("env:\n  motor_constant: 0\n", "must be positive")])
+def test_energy_settings_are_checked(text, message):
+    with pytest.raises(ConfigError) as info:
+        parse_config(text, "c.yaml")
+    assert message in str(info.value.problems[0]) and info.value.problems[0].line == 2

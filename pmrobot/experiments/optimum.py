@@ -242,11 +242,11 @@ class _Problem:
             if lower_or_plain:
                 opti.subject_to(distance[lower_or_plain] >= margin)
 
-    def _energy(self, opti, Xv, Uv, Ev, starts, lengths: list[int]):
+    def _energy(self, opti, Xv, Uv, Ev, starts, lengths: list[int], measure: str):
         """The energy metric of the plan (EnvConfig.energy_measure): |u| dt held per interval; or the
         electrical energy per step at the wheels' mean speeds, each wheel's positive part an epigraph."""
         ca, dt = self.ca, self.dt
-        if self.cfg.energy_measure != "electrical":
+        if measure != "electrical":
             return ca.sum1(ca.mtimes(Ev, ca.DM(np.array(lengths, dtype=float) * dt)))
         robot, K = self.world.robot, len(lengths)
         ends = ca.horzcat(starts[:, 1:], Xv[:, K])
@@ -287,7 +287,10 @@ class _Problem:
         opti.subject_to(ca.vec(self.rasters.clearance.map(done)(positions)) >= clear_min)
         if schedule is not None:
             self._hold_schedule(opti, starts, schedule)
-        energy = self._energy(opti, Xv, Uv, Ev, starts, lengths) * self.energy_scale
+        # 'reach' only regularises with the energy (its plan is a warm start and a count of steps): the
+        # torque-seconds, whatever the measure, keep that solve as easy as it always was.
+        measure = "torque" if objective == "reach" else self.cfg.energy_measure
+        energy = self._energy(opti, Xv, Uv, Ev, starts, lengths, measure) * (1.0 if measure == "torque" else self.energy_scale)
         miss = ca.sumsqr(Xv[:2, K] - ca.DM(world.target_position))
         reach = world.target_radius - st.arrival_margin_m - ARRIVAL_SLACK_M
         if objective == "reach":
@@ -559,6 +562,7 @@ def optimum(world: World, cfg: EnvConfig, settings: OptimumSettings | None = Non
     out = {"world": world.name, "fingerprint": fingerprint(world), "settings": asdict(settings), "dt": cfg.dt, "time_limit_s": round(limit, 6), **energy_key(cfg)}
     for objective in objectives:
         if objective == "safe" and problem.rasters.danger is None:
+            out["no_danger"] = True
             continue
         out[objective] = solve_objective(problem, objective)
     return out
@@ -575,7 +579,8 @@ def format_optimum(result: dict) -> str:
     ]
     for name in OPTIMUM_OBJECTIVES:
         if name not in result:
-            lines.append(f"{name:<10}  (no danger in this world)")
+            if name == "safe" and result.get("no_danger"):
+                lines.append(f"{name:<10}  (no danger in this world)")
             continue
         m, model = result[name], result[name]["model"]
         d = m["min_danger_distance_m"]

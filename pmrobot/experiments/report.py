@@ -21,8 +21,9 @@ class ReportError(Exception):
 
 
 def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
-    """Per arm and objective: trials to threshold (median over seeds, never counting as latest; seeds
-    that reach it) and the final greedy return (mean ± 95 % CI of each seed's mean over the last 200 trials)."""
+    """Per arm and objective: trials to threshold (median over seeds, never counting as latest; how many
+    seeds reach it, and their mean ± 95 % CI) and the final greedy return (mean ± 95 % CI of each
+    seed's mean over the last 200 trials)."""
     head = "| arm | seeds | " + " | ".join(f"{o}: trials to threshold | {o}: final return" for o in OBJECTIVES) + " |"
     lines = [head, "|" + "---|" * (2 + 2 * len(OBJECTIVES))]
     for arm, results in groups.items():
@@ -30,7 +31,8 @@ def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
         for o in OBJECTIVES:
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
-            cells.append(f"{median_trials(values)} ({len(reached)}/{len(values)} reach it)")
+            spread = f"; {np.mean(reached):.0f} ± {float(ci95(np.array(reached, dtype=float))):.0f}" if reached else ""
+            cells.append(f"{median_trials(values)} ({len(reached)}/{len(values)} reach it{spread})")
             f = np.array([r["final_levels"][o] for r in results if r["final_levels"][o] is not None])
             cells.append(f"{f.mean():.1f} ± {float(ci95(f)):.1f}" if len(f) else "n/a")
         lines.append("| " + " | ".join(cells) + " |")

@@ -43,7 +43,22 @@ def test_the_shipped_optimum_is_found_by_geometry_and_torque_box():
     found = optimum_for(paper, EnvConfig())
     assert found is not None and found["fingerprint"] == fingerprint(paper)
     assert set(summary(found)) == {"energy", "hasty", "safe"}
-    assert optimum_for(paper, EnvConfig(qnet_torque_bound=0.008)) is None  # another torque box: another optimum
+    assert optimum_for(paper, EnvConfig(qnet_torque_bound=0.006)) is None  # another torque box: another optimum
+    assert optimum_for(paper, EnvConfig(energy_measure="electrical")) is None  # another energy measure: another optimum
+
+
+def test_an_optimum_names_its_energy_measure(tmp_path):
+    paper = load_world(world_path("paper"))
+    path = tmp_path / "opt.json"
+    document = {"world": "paper", "fingerprint": fingerprint(paper), "dt": 0.1, "settings": {"torque_bound": 0.016}, **OPTIMUM}
+    path.write_text(json.dumps(document))  # written before the measure was recorded: torque-seconds
+    assert optimum_for(paper, EnvConfig(), path)["source"] == str(path)
+    with pytest.raises(OptimumFileError, match="torque energy measure"):
+        optimum_for(paper, EnvConfig(energy_measure="electrical"), path)
+    path.write_text(json.dumps({**document, "energy_measure": "electrical", "motor_constant": 0.15}))
+    assert optimum_for(paper, EnvConfig(energy_measure="electrical"), path) is not None
+    with pytest.raises(OptimumFileError):
+        optimum_for(paper, EnvConfig(energy_measure="electrical", motor_constant=0.3), path)
 
 
 def test_another_worlds_optimum_is_refused_in_one_sentence(tmp_path):

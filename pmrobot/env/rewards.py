@@ -61,6 +61,8 @@ class StepOutcome(NamedTuple):
     terrain field's price per metre there"""
     energy: float = 0.0
     """the step's increment of the energy metric (EnvConfig.energy_measure); used by the aligned recipe"""
+    timed_out: bool = False
+    """the time limit ends the episode with this step, short of the target"""
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,9 @@ class RewardConfig:
     """added to every objective on reaching the target"""
     collision_penalty: float = 5.0
     """subtracted from every objective when a contact begins"""
+    timeout_penalty: float = 0.0
+    """aligned recipe: subtracted from every objective when the time limit ends an episode short of the
+    target (0: none; a crawl that never arrives otherwise costs nothing)"""
     safe_danger_cost: float = 5.0
     """safe's cost per step's length of path (at the reference speed) at the danger boundary and
     inside; decays as e^(-d/safe_danger_length_m) outside. Per metre, not per second: passing the
@@ -210,7 +215,7 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     safe_progress = (o.safe_potential_before - o.safe_potential) / step
     if cfg.safe_lookahead:
         safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step
-    common = (cfg.arrival_bonus if o.reached else 0.0) - (cfg.collision_penalty if o.collided else 0.0)
+    common = (cfg.arrival_bonus if o.reached else 0.0) - (cfg.collision_penalty if o.collided else 0.0) - (cfg.timeout_penalty if o.timed_out else 0.0)
     return progress - spent + common, progress - 1.0 + common, safe_progress - exposure + common
 
 

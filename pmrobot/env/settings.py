@@ -37,6 +37,11 @@ class EnvConfig:
     danger_inputs: bool = False
     """observations 15-16: distance and angle to the nearest danger region (the paper's 14 inputs say
     nothing of danger but through x and y)"""
+    time_input: bool = False
+    """an observation after the danger inputs: the fraction of the time limit still left (1 at the
+    start, 0 when it ends the episode). Without it the limit is invisible, and an objective that gains
+    by going slowly (energy) cannot tell when slow becomes too slow; with it, an episode the limit ends
+    is terminal to the learner (nothing lies beyond it)"""
     field_inputs: bool = False
     """observations after those: the bearing (relative to the heading) of the steepest descent of the
     terrain and of the safe cost-to-go fields, where each objective's route goes next"""

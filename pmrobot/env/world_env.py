@@ -75,8 +75,8 @@ class WorldEnv(gym.Env):
     | 13 | azimuth rate | rad/s | |
 
     A region the world lacks reads as the world's diagonal away, angle 0. Then, if set:
-    `danger_inputs` adds the distance and angle to the nearest danger region; `field_inputs` adds
-    the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
+    `danger_inputs` adds the distance and angle to the nearest danger region; `time_input` the
+    fraction of the time limit left, [0, 1]; `field_inputs` the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
     safe cost-to-go fields (`pmrobot.env.fields`).
 
     ## Rewards
@@ -143,6 +143,8 @@ class WorldEnv(gym.Env):
         b = cfg.qnet_torque_bound
         self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
         low, high = observation_bounds(self.world, danger=cfg.danger_inputs)
+        if cfg.time_input:
+            low, high = np.append(low, np.float32(0.0)), np.append(high, np.float32(1.0))
         if cfg.field_inputs:
             pi = np.full(len(FIELD_BEARINGS), np.pi, dtype=np.float32)
             low, high = np.append(low, -pi), np.append(high, pi)
@@ -197,6 +199,8 @@ class WorldEnv(gym.Env):
 
     def _observe(self) -> np.ndarray:
         obs = observe(self.world, self._readout, self._danger_inputs)
+        if self.config.time_input:
+            obs = np.append(obs, np.float32(1.0 - self._steps / self._max_steps))
         if not self.config.field_inputs:
             return obs
         readout = self._readout
@@ -265,6 +269,7 @@ class WorldEnv(gym.Env):
         reached = target <= self.world.target_radius
         self._potential = self._potentials(self._readout)
         potential = self._potential
+        truncated = not reached and self._steps >= self._max_steps
         # Positional, one field a line: keyword arguments made the whole step 4-8 % slower (measured in
         # alternation against the previous layout); the names are StepOutcome's, in its order.
         outcome = StepOutcome(
@@ -286,9 +291,9 @@ class WorldEnv(gym.Env):
             potential.exposure_ahead,  # exposure_ahead
             0.5 / scales[0] + 0.5 / scales[1],  # slowness
             self._energy(u_r, u_l, readout_before, self._readout),  # energy
+            truncated,  # timed_out
         )
         reward = reward_vector(cfg.rewards, outcome)
-        truncated = not reached and self._steps >= self._max_steps
         info = {
             "energy": outcome.energy,
             "u_c": (u_cr, u_cl),

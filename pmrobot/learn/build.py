@@ -24,6 +24,8 @@ from pmrobot.world.worldfile import load_world
 def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> Learner:
     """The learner of `cfg` (its seed, or each of `seeds` side by side)."""
     offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
+    if cfg.env.time_input:
+        offset, scale = np.append(offset, 0.5), np.append(scale, 0.5)  # the fraction of time left, to [-1, 1]
     if cfg.env.field_inputs:
         offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
     controllers = tuple(steered_field(cfg.env.controller, name) for name in OBJECTIVES)

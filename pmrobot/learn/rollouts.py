@@ -193,6 +193,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
         if stop is not None and stop.now:
             raise Interrupted(stop.now, now=True)
         terminal = np.zeros(seeds, dtype=bool)
+        reached = np.zeros(seeds, dtype=bool)
         ended: dict[int, dict] = {}
         mask[:] = 0.0
         for i, rollout in enumerate(rollouts):
@@ -200,7 +201,8 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
                 continue
             o, reward, terminated, truncated, info = rollout.env.step(u_q[i])
             rollout.add(o, reward, info, u_q[i])
-            obs[i], rewards[i], terminal[i] = o, reward, terminated
+            obs[i], rewards[i], terminal[i] = o, reward, terminated or (truncated and rollout.env.config.time_input)  # time left is seen: the limit ends it
+            reached[i] = terminated
             if rollout.spec.mode == "learn":
                 mask[i] = learner.masks[rollout.spec.behaviour]
             if terminated or truncated:
@@ -213,7 +215,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
             if rollout is None:
                 continue
             if i in ended:
-                if start(i, rollout.finish(bool(terminal[i]), ended[i])):
+                if start(i, rollout.finish(bool(reached[i]), ended[i])):
                     started.append(i)
             else:
                 behaviour = rollout.spec.behaviour

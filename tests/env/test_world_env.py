@@ -69,6 +69,26 @@ def test_truncated_at_the_time_limit():
     assert ends[-1] == (False, True) and all(e == (False, False) for e in ends[:-1])
 
 
+def test_the_time_input_counts_down_and_the_timeout_is_priced():
+    """`time_input` adds the fraction of the time limit left (after the danger inputs, before the field
+    bearings); `timeout_penalty` is subtracted from every objective on the step the limit ends."""
+    from pmrobot.env.rewards import RewardConfig
+
+    def run(**kw):
+        env = WorldEnv("paper", EnvConfig(time_limit_s=1.0, danger_inputs=True, field_inputs=True, **kw))
+        obs, _ = env.reset(seed=0)
+        steps = [env.step(np.zeros(2)) for _ in range(10)]
+        return env, obs, steps
+
+    env, obs, steps = run(time_input=True, rewards=RewardConfig(recipe="aligned", timeout_penalty=7.0))
+    assert env.observation_space.shape == (19,) and env.observation_space.contains(obs)
+    assert [round(float(o[16]), 6) for o, *_ in steps] == [round(0.9 - 0.1 * k, 6) for k in range(10)]
+    assert obs[16] == 1.0 and steps[-1][3]
+    _, plain, plain_steps = run(rewards=RewardConfig(recipe="aligned"))
+    assert plain.shape == (18,)
+    assert np.allclose(steps[-1][1], plain_steps[-1][1] - 7.0) and np.allclose(steps[-2][1], plain_steps[-2][1])
+
+
 def test_terrain_and_danger_in_info():
     env = WorldEnv("paper")
     env.reset(options={"position": (6.5, 6.5), "heading_deg": 45})

@@ -7,7 +7,8 @@ from hypothesis import strategies as st
 from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config
 from tests.paths import ROOT
 
-SWEEPS = ("ablation.yaml", "worlds.yaml", "inputs.yaml", "recipe-steps.yaml", "danger-margin.yaml", "baselines.yaml")
+SWEEPS = {p.name for p in (ROOT / "train").glob("*.yaml") if "\nconfigs:" in p.read_text(encoding="utf-8")}
+"""the sweep files among train/*.yaml (tests/experiments/test_sweep.py loads them)"""
 
 
 _config_keys = st.sampled_from(["seed", "trials", "env", "learner", "rewards", "controller", "dt", "gamma", "recipe", "lr", "grid_size", "walls", "x"])

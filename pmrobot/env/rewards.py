@@ -112,6 +112,10 @@ class RewardConfig:
     """aligned, `progress: straight | terrain`: safe's potential also counts the danger exposure along the
     straight line to the target, so that the danger ahead is seen before it is near (the `field`
     potential holds the exposure of the whole route already)"""
+    safe_dwell_cost: bool = False
+    """aligned: inside danger a step costs safe at least the exposure of a step at the reference
+    speed, so that lingering there pays as if crossing at cruising speed (the exposure is otherwise
+    per metre of path, and a robot that stops in the mud pays nothing while its danger time grows)"""
     safe_length_cost: bool = False
     """aligned: safe also pays the terrain price of its path (1/torque_scale per metre), so that its
     reward is minus the safe field's own cost per step: zero along the safe field's descent at any
@@ -209,7 +213,8 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     step = cfg.reference_speed * o.dt
     progress = (o.potential_before - o.potential) / step
     spent = o.energy / cfg.energy_per_metre / step
-    exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * o.travelled / step
+    path = max(o.travelled, step) if cfg.safe_dwell_cost and o.danger_distance <= 0.0 else o.travelled
+    exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * path / step
     if cfg.safe_length_cost:
         exposure += o.slowness * o.travelled / step
     safe_progress = (o.safe_potential_before - o.safe_potential) / step

@@ -218,3 +218,16 @@ def test_the_environment_builds_step_outcomes_in_their_field_order():
     source = (ROOT / "pmrobot" / "env" / "world_env.py").read_text(encoding="utf-8")
     call = source[source.index("outcome = StepOutcome(") : source.index("reward = reward_vector(")]
     assert tuple(re.findall(r"#\s*(\w+)\n", call)) == R.StepOutcome._fields
+
+
+def test_the_dwell_cost_prices_standing_in_danger():
+    """safe_dwell_cost: a step inside danger costs at least a reference step's exposure; outside, or off, the path's."""
+    cfg = RewardConfig(recipe="aligned", reference_speed=1.0, energy_per_metre=0.02, progress="straight", safe_lookahead=False)
+    still_in = outcome(danger_distance=0.0, target_distance=5.0, travelled=0.0)
+    still_out = outcome(danger_distance=2.0, target_distance=5.0, travelled=0.0)
+    assert aligned_rewards(cfg, still_in)[2] == pytest.approx(0.0)  # off: standing in the mud is free
+    dwell = RewardConfig(**{**cfg.__dict__, "safe_dwell_cost": True})
+    assert aligned_rewards(dwell, still_in)[2] == pytest.approx(-cfg.safe_danger_cost)
+    assert aligned_rewards(dwell, still_out)[2] == pytest.approx(0.0)
+    moving = outcome(danger_distance=0.0, target_distance=4.8, travelled=0.2)  # twice the reference step: the path's
+    assert aligned_rewards(dwell, moving)[2] == pytest.approx(aligned_rewards(cfg, moving)[2])

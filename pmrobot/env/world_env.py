@@ -13,7 +13,16 @@ from gymnasium import spaces
 
 from pmrobot.env.controller import potential_field
 from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, electrical_energy, energy, reward_vector
-from pmrobot.env.sensors import Readout, exposure_ahead, far_distance, observation_bounds, observe, terrain_distance, wheel_speeds, wrap_angle
+from pmrobot.env.sensors import (
+    Readout,
+    exposure_ahead,
+    far_distance,
+    observation_bounds,
+    observe,
+    terrain_distance,
+    wheel_speeds,
+    wrap_angle,
+)
 from pmrobot.env.settings import FIELD_BEARINGS, EnvConfig, needs_fields, resolve_reward_units, time_limit, world_fields
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.physics.simulation import Simulation

@@ -131,6 +131,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.grid_size", 2 <= cfg.learner.grid_size <= MAX_GRID_SIZE, f"must be in [2, {MAX_GRID_SIZE}] ({MAX_GRID_SIZE}: {MAX_GRID_SIZE ** 2} torque pairs per argmax; the paper's 5)"),
         ("learner.hidden", 1 <= cfg.learner.hidden <= MAX_HIDDEN, f"must be in [1, {MAX_HIDDEN}] (the paper's 50)"),
         ("learner.sigma_max_factor", cfg.learner.sigma_max_factor >= 0, "must be 0 or more"),
+        ("learner.target_tau", 0 <= cfg.learner.target_tau <= 1, "must be in [0, 1] (0: no target network)"),
     ]
     for path, ok, message in checks:
         if not ok:

@@ -31,6 +31,7 @@ class Learner:
         self.objectives = objectives
         self.seeds = tuple(seeds)
         self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds, state_inputs=len(input_offset))
+        self.target = self.net.copy() if cfg.target_tau > 0 else None
         self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
         self._offset = np.asarray(input_offset, dtype=np.float32)
         self._scale = np.asarray(input_scale, dtype=np.float32)
@@ -116,7 +117,8 @@ class Learner:
         hidden, q = self._forward(next_states)
         q_next = q[:, :, self._candidates]
         if mask.any():
-            bootstrapped = rewards + self._gammas * q_next.max(axis=2)
+            ahead = q_next if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
+            bootstrapped = rewards + self._gammas * ahead.max(axis=2)
             targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
             td = targets - q[:, :, 0]
             if self.track_td:
@@ -124,6 +126,8 @@ class Learner:
                 self._td_count += mask
             step = (self._lr * td * mask).astype(np.float32)
             self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
+            if self.target is not None:
+                self.target.follow(self.net, self.cfg.target_tau)
         return q_next
 
     def take_td_error(self, seed: int = 0) -> np.ndarray:
@@ -140,8 +144,13 @@ class Learner:
 
     def state_dict(self, seed: int = 0) -> dict:
         """One seed's weights and random stream (`seed`: index into the seeds)."""
-        return {"net": self.net.parameters(seed), "rng": self.rngs[seed].bit_generator.state}
+        state = {"net": self.net.parameters(seed), "rng": self.rngs[seed].bit_generator.state}
+        if self.target is not None:
+            state["target"] = self.target.parameters(seed)
+        return state
 
     def load_state_dict(self, state: dict, seed: int = 0) -> None:
         self.net.load_parameters(state["net"], seed)
         self.rngs[seed].bit_generator.state = state["rng"]
+        if self.target is not None:  # a final model has no target: it starts from the nets
+            self.target.load_parameters(state.get("target", state["net"]), seed)

@@ -34,4 +34,8 @@ class LearnerConfig:
     sigma_max_factor: float = 2.0
     """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""
     cross_criticism: bool = True
+    target_tau: float = 0.0
+    """a target network: the bootstrap max_a Q_k(s', a) comes from a copy of the nets that follows
+    them by Polyak averaging, target <- (1 - tau) target + tau net after every update (0: none, the
+    paper's learner bootstraps from the nets themselves)"""
     """every component learns at every step; false: component k learns only in behaviour k's trials"""

@@ -137,6 +137,8 @@ def load_checkpoint(path: Path) -> dict:
     if not isinstance(data.get("trials"), list) or not isinstance(data.get("evals"), list):
         raise RunFileError(f"{path}: not a pmrobot checkpoint (no metrics rows)")
     _check_net(path, learner.get("net"))
+    if "target" in learner:
+        _check_net(path, learner["target"])
     return data
 
 

@@ -61,6 +61,22 @@ def test_a_ctrl_c_as_the_last_trial_ends_still_stops(tmp_path):
     assert (tmp_path / "run" / "model.pt").exists()
 
 
+def test_a_target_network_of_tau_one_is_no_target_network_and_resumes_exactly(tmp_path):
+    """target_tau 1: the target is the nets as they were before each update, which is what the paper's
+    learner bootstraps from, so the runs are the same; a smaller tau differs, and its target survives
+    a resume (it is in the checkpoint)."""
+    plain = train(PAPER, TINY, tmp_path / "plain")
+    one = train(PAPER, dataclasses.replace(TINY, learner=dataclasses.replace(TINY.learner, target_tau=1.0)), tmp_path / "one")
+    assert (plain / "metrics.csv").read_text() == (one / "metrics.csv").read_text()
+    slow = dataclasses.replace(TINY, learner=dataclasses.replace(TINY.learner, target_tau=0.01))
+    whole = train(PAPER, slow, tmp_path / "whole")
+    assert (whole / "metrics.csv").read_text() != (plain / "metrics.csv").read_text()
+    part = train(PAPER, slow, tmp_path / "part", stop_after=3)
+    assert "target" in torch.load(part / "checkpoint.pt", weights_only=False)["learner"]
+    train(None, None, part, resume=True)
+    assert (whole / "metrics.csv").read_text() == (part / "metrics.csv").read_text()
+
+
 def test_resume_equals_uninterrupted(tmp_path):
     whole = train(PAPER, TINY, tmp_path / "whole")
     part = train(PAPER, TINY, tmp_path / "part", stop_after=5)  # stopped after trial 5, between checkpoints

@@ -88,19 +88,17 @@ class VectorQNet:
 
     def copy(self) -> VectorQNet:
         """Another net with these weights (a target network)."""
-        other = VectorQNet.__new__(VectorQNet)
-        other.state_inputs, other.inputs = self.state_inputs, self.inputs
-        other.w1, other.b1, other.w2 = self.w1.clone(), self.b1.clone(), self.w2.clone()
-        s, o, h = other.w2.shape
-        other._w1_rows = other.w1.view(s, o * h, other.inputs)
-        other._b1_rows = other.b1.view(s, o * h, 1)
-        other._w2_rows = other.w2.unsqueeze(2)
+        other = VectorQNet(self.objectives, self.hidden, 0.0, tuple(range(self.seeds)), self.state_inputs)
+        other.follow(self, 1.0)
         return other
 
     def follow(self, net: VectorQNet, tau: float) -> None:
         """Polyak averaging towards `net`: every weight w <- (1 - tau) w + tau w_net (in place)."""
         for mine, theirs in ((self.w1, net.w1), (self.b1, net.b1), (self.w2, net.w2)):
-            mine.lerp_(theirs, tau)
+            if tau == 1.0:
+                mine.copy_(theirs)
+            else:
+                mine.lerp_(theirs, tau)
 
     # -- forward ----------------------------------------------------------------------------
 

@@ -20,6 +20,48 @@ from pmrobot.learn.qnet import VectorQNet
 from pmrobot.physics.torques import torque_grid
 
 
+class ReplayMemory:
+    """The last `capacity` learning transitions of each seed (state and action inputs, rewards, next
+    state inputs, terminal, which components learn), as tensors, and a sampling stream per seed."""
+
+    def __init__(self, seeds: tuple[int, ...], capacity: int, state_inputs: int, objectives: int):
+        n = len(seeds)
+        self.capacity = capacity
+        self.states = torch.zeros(n, capacity, state_inputs)
+        self.actions = torch.zeros(n, capacity, 2)
+        self.rewards = torch.zeros(n, capacity, objectives)
+        self.next_states = torch.zeros(n, capacity, state_inputs)
+        self.terminal = torch.zeros(n, capacity, dtype=torch.bool)
+        self.masks = torch.zeros(n, capacity, objectives)
+        self.count = [0] * n
+        self.rngs = [np.random.default_rng([seed, 1]) for seed in seeds]
+
+    def push(self, seed: int, state, action, reward, next_state, terminal: bool, mask) -> None:
+        i = self.count[seed] % self.capacity
+        self.states[seed, i] = torch.from_numpy(state)
+        self.actions[seed, i] = torch.from_numpy(action)
+        self.rewards[seed, i] = torch.from_numpy(reward)
+        self.next_states[seed, i] = torch.from_numpy(next_state)
+        self.terminal[seed, i] = bool(terminal)
+        self.masks[seed, i] = torch.from_numpy(mask)
+        self.count[seed] += 1
+
+    def sample(self, seed: int, size: int) -> torch.Tensor:
+        return torch.from_numpy(self.rngs[seed].integers(0, min(self.count[seed], self.capacity), size=size))
+
+    def state_dict(self, seed: int) -> dict:
+        n = min(self.count[seed], self.capacity)
+        tensors = {k: getattr(self, k)[seed, :n].clone() for k in ("states", "actions", "rewards", "next_states", "terminal", "masks")}
+        return {**tensors, "count": self.count[seed], "rng": self.rngs[seed].bit_generator.state}
+
+    def load_state_dict(self, state: dict, seed: int) -> None:
+        n = len(state["states"])
+        for k in ("states", "actions", "rewards", "next_states", "terminal", "masks"):
+            getattr(self, k)[seed, :n] = state[k]
+        self.count[seed] = state["count"]
+        self.rngs[seed].bit_generator.state = state["rng"]
+
+
 class Learner:
     """The vector Q-nets of one or more seeds (a leading seed axis), their action grid, and the
     update and exploration rules. Each seed has its own weights and random stream: a seed's
@@ -32,6 +74,7 @@ class Learner:
         self.seeds = tuple(seeds)
         self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds, state_inputs=len(input_offset))
         self.target = self.net.copy() if cfg.target_tau > 0 else None
+        self.replay = ReplayMemory(self.seeds, cfg.replay_capacity, self.net.state_inputs, objectives) if cfg.replay else None
         self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
         self._offset = np.asarray(input_offset, dtype=np.float32)
         self._scale = np.asarray(input_scale, dtype=np.float32)
@@ -126,9 +169,44 @@ class Learner:
                 self._td_count += mask
             step = (self._lr * td * mask).astype(np.float32)
             self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
+            if self.replay is not None:
+                self._replayed(states, u_q, rewards, next_states, terminal, mask)
             if self.target is not None:
                 self.target.follow(self.net, self.cfg.target_tau)
         return q_next
+
+    def _replayed(self, states, u_q, rewards, next_states, terminal, mask) -> None:
+        """Remember this step's learning transitions, then one SGD step per seed on the mean TD error of
+        `replay` transitions drawn from its memory (seeds with fewer remembered sit this one out)."""
+        memory, size = self.replay, self.cfg.replay
+        actions = self.action_inputs(u_q)
+        for s in range(len(self.seeds)):
+            if mask[s].any():
+                memory.push(s, states[s], actions[s], rewards[s].astype(np.float32), next_states[s], terminal[s], mask[s])
+        ready = [s for s in range(len(self.seeds)) if memory.count[s] >= size]
+        if not ready:
+            return
+        seeds, candidates, n_in = len(self.seeds), len(self.grid), self.net.inputs
+        inputs = torch.zeros(seeds, n_in, self.net.columns(size * (1 + candidates)))
+        picks = {s: memory.sample(s, size) for s in ready}
+        grid = torch.from_numpy(self.action_inputs(self.grid))  # (candidates, 2)
+        for s, idx in picks.items():
+            inputs[s, : self._states, :size] = memory.states[s, idx].T
+            inputs[s, self._states :, :size] = memory.actions[s, idx].T
+            ahead = inputs[s, :, size : size * (1 + candidates)].view(n_in, size, candidates)
+            ahead[: self._states] = memory.next_states[s, idx].T.unsqueeze(-1)
+            ahead[self._states :] = grid.T.unsqueeze(1)
+        hidden, q = self.net.forward(inputs)
+        net_ahead = self.target if self.target is not None else self.net
+        q_ahead = (q if net_ahead is self.net else net_ahead.forward(inputs)[1])[:, :, size : size * (1 + candidates)]
+        best = q_ahead.reshape(seeds, self.objectives, size, candidates).amax(-1)  # (seeds, objectives, size)
+        step = torch.zeros(seeds, self.objectives, size)
+        gammas = torch.from_numpy(self._gammas).view(1, -1, 1)
+        for s, idx in picks.items():
+            rewards_b = memory.rewards[s, idx].T  # (objectives, size)
+            target = torch.where(memory.terminal[s, idx].unsqueeze(0), rewards_b, rewards_b + gammas[0] * best[s])
+            step[s] = float(self._lr[s, 0]) / size * (target - q[s, :, :size]) * memory.masks[s, idx].T
+        self.net.sgd_batch(hidden[..., :size], inputs[:, :, :size], step)
 
     def take_td_error(self, seed: int = 0) -> np.ndarray:
         """Seed `seed`'s mean |TD error| per component over the updates since the last call (NaN where
@@ -147,6 +225,8 @@ class Learner:
         state = {"net": self.net.parameters(seed), "rng": self.rngs[seed].bit_generator.state}
         if self.target is not None:
             state["target"] = self.target.parameters(seed)
+        if self.replay is not None:
+            state["replay"] = self.replay.state_dict(seed)
         return state
 
     def load_state_dict(self, state: dict, seed: int = 0) -> None:
@@ -154,3 +234,5 @@ class Learner:
         self.rngs[seed].bit_generator.state = state["rng"]
         if self.target is not None:  # a final model has no target: it starts from the nets
             self.target.load_parameters(state.get("target", state["net"]), seed)
+        if self.replay is not None and "replay" in state:
+            self.replay.load_state_dict(state["replay"], seed)

@@ -34,6 +34,12 @@ class LearnerConfig:
     sigma_max_factor: float = 2.0
     """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""
     cross_criticism: bool = True
+    replay: int = 0
+    """experience replay: after each step's own update, one more SGD step on the mean TD error of
+    this many transitions drawn uniformly from the last `replay_capacity` (0: none, the paper's
+    learner learns from each transition once, as it happens)"""
+    replay_capacity: int = 50_000
+    """transitions the replay memory keeps per seed (the oldest go first)"""
     target_tau: float = 0.0
     """a target network: the bootstrap max_a Q_k(s', a) comes from a copy of the nets that follows
     them by Polyak averaging, target <- (1 - tau) target + tau net after every update (0: none, the

@@ -125,6 +125,14 @@ class VectorQNet:
 
     # -- learning ---------------------------------------------------------------------------
 
+    def sgd_batch(self, hidden: torch.Tensor, inputs: torch.Tensor, step: torch.Tensor) -> None:
+        """`sgd_step` for B transitions per seed at once: `hidden` (seeds, objectives, hidden, B),
+        `inputs` (seeds, 16, B), `step` (seeds, objectives, B); the B gradients are summed."""
+        d_pre = step.unsqueeze(2) * self.w2.unsqueeze(-1) * hidden * (1 - hidden)  # before w2 moves
+        self.w2.add_(torch.einsum("sob,sohb->soh", step, hidden))
+        self.b1.add_(d_pre.sum(-1))
+        self.w1.add_(torch.einsum("sohb,sib->sohi", d_pre, inputs))
+
     def sgd_step(self, hidden: torch.Tensor, inputs: torch.Tensor, step: torch.Tensor) -> None:
         """Move each seed's component k by `step[s, k]` (lr x TD error, 0 where it does not learn)
         along dQ_k/dθ_k at `inputs` (seeds, 16), whose hidden activations are `hidden` (seeds,

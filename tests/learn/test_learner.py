@@ -150,3 +150,21 @@ def test_targets_bootstrap_with_each_objectives_discount_unless_terminal(termina
     learner.step(states, u, reward, next_states, np.array([terminal]), np.ones((1, 3), np.float32))
     for name, value in learner.net.parameters(0).items():
         torch.testing.assert_close(value, net.parameters(0)[name], rtol=0, atol=1e-7)
+
+
+def test_sgd_batch_equals_an_autograd_sgd_step_on_the_summed_loss():
+    """The replay's update: B transitions' gradients summed, at the weights before the step."""
+    net = VectorQNet(3, 50, init_scale=0.5, seeds=(4,))
+    g = torch.Generator().manual_seed(5)
+    pairs = [(torch.randn(14, generator=g), torch.rand(2, generator=g) * 2 - 1) for _ in range(4)]
+    targets, lr = torch.randn(4, 3, generator=g), 0.01
+    before = net.parameters(0)
+    hidden, q = net.forward(columns(net, pairs))
+    inputs = torch.stack([torch.cat(p) for p in pairs], dim=1).unsqueeze(0)  # (1, 16, 4)
+    step = (lr * (targets.T - q[0, :, :4])).unsqueeze(0)  # (1, 3, 4)
+    net.sgd_batch(hidden[..., :4], inputs, step)
+    params = {k: v.clone().requires_grad_(True) for k, v in before.items()}
+    loss = sum(0.5 * ((targets[b] - reference_q(params, *pairs[b])) ** 2).sum() for b in range(4))
+    grads = dict(zip(params, torch.autograd.grad(loss, list(params.values()))))
+    for name, value in net.parameters(0).items():
+        torch.testing.assert_close(value, before[name] - lr * grads[name], rtol=1e-5, atol=1e-6, msg=name)

@@ -77,6 +77,21 @@ def test_a_target_network_of_tau_one_is_no_target_network_and_resumes_exactly(tm
     assert (whole / "metrics.csv").read_text() == (part / "metrics.csv").read_text()
 
 
+def test_experience_replay_learns_otherwise_and_resumes_exactly(tmp_path):
+    """learner.replay: each step adds a replayed update, so the run differs from the paper's learner;
+    the memory is in the checkpoint, so that a resumed run equals an uninterrupted one."""
+    plain = train(PAPER, TINY, tmp_path / "plain")
+    replayed = dataclasses.replace(TINY, learner=dataclasses.replace(TINY.learner, replay=8, replay_capacity=500))
+    whole = train(PAPER, replayed, tmp_path / "whole")
+    assert (whole / "metrics.csv").read_text() != (plain / "metrics.csv").read_text()
+    part = train(PAPER, replayed, tmp_path / "part", stop_after=3)
+    memory = torch.load(part / "checkpoint.pt", weights_only=True)["learner"]["replay"]
+    assert 0 < memory["count"] and len(memory["states"]) == min(memory["count"], 500)
+    train(None, None, part, resume=True)
+    assert (whole / "metrics.csv").read_text() == (part / "metrics.csv").read_text()
+    assert (whole / "evals.csv").read_text() == (part / "evals.csv").read_text()
+
+
 def test_resume_equals_uninterrupted(tmp_path):
     whole = train(PAPER, TINY, tmp_path / "whole")
     part = train(PAPER, TINY, tmp_path / "part", stop_after=5)  # stopped after trial 5, between checkpoints

@@ -1,6 +1,6 @@
 # The learned recipe (train/learned.yaml) on seeds never used while designing it (10-14), on the world
 # it was designed on (paper, seed 100) and two it was not (gap, overlap), with and without
-# cross-criticism (30 cells of 1000 trials; about 35 minutes on 2 cores).
+# cross-criticism (30 cells of 1000 trials; about 55 minutes on 2 cores, measured with other work running).
 #   pmrobot sweep train/learned-sweep.yaml      (-> runs/learned-sweep; run it again to finish a stopped sweep)
 #   pmrobot report runs/learned-sweep           (-> runs/learned-sweep/report.md and figures)
 name: learned-sweep

@@ -68,6 +68,10 @@ class EnvConfig:
     motor_constant: float = 0.15
     """electrical only: K = K_t^2 / R of each motor [(N m)^2 / W]; copper loss is (k u)^2 / K. At the
     default, the cruising torque 0.012 loses a third of its shaft power in the windings (75 % efficient)"""
+    standby_power: float = 0.0
+    """electrical only: the power [W] the robot draws whenever it is on (onboard computer, sensors,
+    motor drivers), added to every step's energy. With it a slow metre costs more than a brisk one,
+    so there is a most economical speed between a crawl and the fastest (docs/deviations.md)"""
     controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
     rewards: RewardConfig = field(default_factory=RewardConfig)
 
@@ -138,11 +142,21 @@ def resolve_reward_units(cfg: EnvConfig, world: World) -> RewardConfig:
     )
 
 
+def economical_speed(cfg: EnvConfig, robot) -> float:
+    """The steady speed [m/s] on plain ground that spends the least electrical energy per metre with a
+    standby draw P: per metre (both wheels) 2 (c / r^2)(1 + c / K) v + P / v, least at
+    v = sqrt(P / (2 (c / r^2)(1 + c / K))). Infinite without a standby draw (then slower is cheaper)."""
+    if cfg.standby_power <= 0:
+        return math.inf
+    c, r = robot.wheel_friction, robot.wheel_radius
+    return math.sqrt(cfg.standby_power / (2 * c / r**2 * (1 + c / cfg.motor_constant)))
+
+
 def plain_energy_per_metre(cfg: EnvConfig, robot, cruise: float) -> float:
     """The energy metric per metre of plain ground at the cruising speed `cruise` (steady, straight):
-    torque-seconds 2c/(k r), or the electrical joules 2 (c w^2 + (k u)^2 / K) / v."""
+    torque-seconds 2c/(k r), or the electrical joules (2 (c w^2 + (k u)^2 / K) + standby) / v."""
     if cfg.energy_measure == "electrical":
         omega = cruise / robot.wheel_radius
         torque = robot.wheel_friction * omega  # the drive torque k u that holds the speed against c
-        return 2 * (torque * omega + torque**2 / cfg.motor_constant) / cruise
+        return (2 * (torque * omega + torque**2 / cfg.motor_constant) + cfg.standby_power) / cruise
     return 2 * robot.wheel_friction / (robot.drive_gain * robot.wheel_radius)

@@ -255,7 +255,7 @@ class WorldEnv(gym.Env):
             return energy(u_r, u_l, cfg.dt)
         robot = self.world.robot
         right, left = (0.5 * (a + b) for a, b in zip(wheel_speeds(before, robot.half_track), wheel_speeds(after, robot.half_track)))
-        return electrical_energy(u_r, u_l, right, left, cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant)
+        return electrical_energy(u_r, u_l, right, left, cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant) + cfg.standby_power * cfg.dt
 
     def step(self, action):
         if self._readout is None:

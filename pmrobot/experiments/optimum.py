@@ -14,7 +14,8 @@ Direct multiple shooting over the environment's own discretisation:
 - the last step ends inside the target disc, `arrival_margin_m` within its edge.
 
 The objectives: `hasty`, the fewest control steps (a bisection over the horizon; the least energy
-among them); `energy`, the least energy, sum of (|u_r| + |u_l|) dt, within the time limit; `safe`,
+among them); `energy`, the least energy, sum of (|u_r| + |u_l|) dt, within the time limit (with a
+standby draw, which charges every step, the best of a few horizons around the economical speed); `safe`,
 the largest minimum distance from danger within the time limit (negative: the deepest point inside
 danger made as shallow as it can be; then the least time in danger).
 
@@ -35,7 +36,7 @@ import numpy as np
 
 from pmrobot.env.fields import clearance_of, danger_distance_of, grid_counts, terrain_scale_of
 from pmrobot.env.rewards import electrical_energy
-from pmrobot.env.settings import EnvConfig, plain_energy_per_metre, time_limit, world_fields
+from pmrobot.env.settings import EnvConfig, economical_speed, plain_energy_per_metre, time_limit, world_fields
 from pmrobot.physics.reference import ReferenceModel, expm, state_matrices, steady_speed
 from pmrobot.physics.simulation import Simulation
 from pmrobot.world.worldfile import World
@@ -397,7 +398,8 @@ def trajectory_energy(world: World, cfg: EnvConfig, torques: np.ndarray, speeds:
     robot = world.robot
     wheels = np.stack([speeds[:, 0] + robot.half_track * speeds[:, 1], speeds[:, 0] - robot.half_track * speeds[:, 1]], axis=1)
     mean = 0.5 * (wheels[1:] + wheels[:-1])
-    return float(sum(electrical_energy(u[0], u[1], m[0], m[1], cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant) for u, m in zip(torques, mean)))
+    motors = sum(electrical_energy(u[0], u[1], m[0], m[1], cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant) for u, m in zip(torques, mean))
+    return float(motors + cfg.standby_power * cfg.dt * len(torques))
 
 
 def _figures(world: World, cfg: EnvConfig, torques: np.ndarray, positions: np.ndarray, collisions: int, speeds: np.ndarray | None = None) -> dict:
@@ -512,6 +514,27 @@ def _fewest_steps(problem: _Problem, route: np.ndarray, limit_steps: int) -> Pla
     return best
 
 
+ECONOMY_FACTORS = (0.7, 0.85, 1.0, 1.2, 1.45)
+"""with a standby draw, the least-energy horizons tried: the route's length at these multiples of the
+most economical speed (`economical_speed`), each solved and refined, the best kept"""
+
+
+def _most_economical(problem: _Problem, route: np.ndarray, limit_steps: int) -> tuple[Plan, dict] | None:
+    """The least energy with a standby draw, which charges every step: not at the time limit, so the
+    best of the horizons ECONOMY_FACTORS give (the best found among them, not a search to the step)."""
+    length = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum())
+    speed = economical_speed(problem.cfg, problem.world.robot)
+    horizons = sorted({min(limit_steps, max(2, math.ceil((length / (speed * f) + 1.0) / problem.dt))) for f in ECONOMY_FACTORS})
+    best = None
+    for steps in horizons:
+        lengths = _lengths(steps, problem.settings.max_intervals)
+        plan, _ = problem.solve("energy", lengths, problem.guess(route, lengths))
+        refined = _refine(problem, "energy", plan)
+        if refined is not None and (best is None or _score("energy", refined[1]) < _score("energy", best[1])):
+            best = refined
+    return best
+
+
 def solve_objective(problem: _Problem, objective: str) -> dict:
     """One objective's optimum: its figures in pymunk (`replay`) and in the exact model (`model`)."""
     world, cfg = problem.world, problem.cfg
@@ -527,6 +550,8 @@ def solve_objective(problem: _Problem, objective: str) -> dict:
             refined = _refine(problem, objective, plan)
             if refined is not None:
                 break
+    elif objective == "energy" and cfg.standby_power > 0:
+        refined = _most_economical(problem, route, limit_steps)
     else:
         lengths = _lengths(limit_steps, problem.settings.max_intervals)
         plan, _ = problem.solve(objective, lengths, problem.guess(route, lengths))

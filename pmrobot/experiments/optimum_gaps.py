@@ -61,12 +61,13 @@ def torque_box(cfg: EnvConfig) -> float:
 
 def energy_key(cfg: EnvConfig) -> dict:
     """What an optimum file says of the energy measure it minimised (files without it: 'torque')."""
-    return {"energy_measure": cfg.energy_measure, **({"motor_constant": cfg.motor_constant} if cfg.energy_measure == "electrical" else {})}
+    key = {"energy_measure": cfg.energy_measure, **({"motor_constant": cfg.motor_constant} if cfg.energy_measure == "electrical" else {})}
+    return {**key, "standby_power": cfg.standby_power} if cfg.standby_power else key
 
 
 def matches(data: dict, world: World, cfg: EnvConfig) -> bool:
     bound = torque_box(cfg)
-    same_energy = {"energy_measure": data.get("energy_measure", "torque"), **({"motor_constant": data.get("motor_constant")} if "motor_constant" in data else {})} == energy_key(cfg)
+    same_energy = {"energy_measure": data.get("energy_measure", "torque"), **{k: data[k] for k in ("motor_constant", "standby_power") if data.get(k)}} == energy_key(cfg)
     return data["fingerprint"] == fingerprint(world) and data["dt"] == cfg.dt and abs(data["settings"]["torque_bound"] - bound) < 1e-12 and same_energy
 
 

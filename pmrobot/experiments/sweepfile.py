@@ -133,6 +133,9 @@ def load_sweep(path: str | Path) -> Sweep:
             entries = reader.keys(node, "grid", named)  # any config key; checked value by value below
         except Invalid:
             entries = {}
+        # each value is checked on the first config with the earlier keys' first values applied, so that
+        # a key that depends on another (env.standby_power on env.energy_measure) can follow it
+        context = configs[0][1]
         for key, node in entries.items():
             try:
                 items = reader.sequence(node, f"grid.{key}")
@@ -142,7 +145,7 @@ def load_sweep(path: str | Path) -> Sweep:
             for i, item in enumerate(items):
                 value = yaml.SafeLoader("").construct_object(item) if isinstance(item, yaml.ScalarNode) else None
                 try:
-                    _override(TrainConfig(), key, value)
+                    _override(context, key, value)
                     values.append(value)
                 except ConfigError as exc:
                     reader.report(item, f"grid.{key}[{i}]", "; ".join(p.message for p in exc.problems))
@@ -151,6 +154,8 @@ def load_sweep(path: str | Path) -> Sweep:
                 reader.report(node, f"grid.{key}", f"give {own} with the sweep file's own '{own}' key, not in the grid")
             elif not values and not reader.problems:
                 reader.report(node, f"grid.{key}", "must list at least one value")
+            if values:
+                context = _override(context, key, values[0])
             grid.append((key, values))
     count = len(worlds) * len(configs) * len(seeds) * math.prod(len(values) for _, values in grid)
     if count > MAX_SWEEP_CELLS:
@@ -167,10 +172,16 @@ def load_sweep(path: str | Path) -> Sweep:
             base = dataclasses.replace(base, trials=trials)
         for combo in itertools.product(*[[(key, v) for v in values] for key, values in grid]):
             cfg = base
-            for key, value in combo:
-                cfg = _override(cfg, key, value)
+            try:
+                for key, value in combo:
+                    cfg = _override(cfg, key, value)
+            except ConfigError as exc:
+                reader.report(top["grid"], "grid", f"{Path(config_file).name} with {dict(combo)}: " + "; ".join(p.message for p in exc.problems))
+                continue
             family = f"{world.name}-{Path(config_file).stem}"
             arm = "-".join([family] + [f"{key.rpartition('.')[2]}={_value_text(v)}" for key, v in combo])
             for seed in seeds:
                 cells.append(Cell(f"{arm}-seed{seed}", arm, family, world_file, dataclasses.replace(cfg, seed=seed), tuple(combo)))
+    if reader.problems:
+        raise SweepError(reader.sorted_problems())
     return Sweep(name, path, tuple(cells))

@@ -128,6 +128,8 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("env.field_danger_margin_m", cfg.env.field_danger_margin_m >= 0, "must be 0 or more"),
         ("env.qnet_torque_bound", cfg.env.qnet_torque_bound > 0, "must be positive"),
         ("env.motor_constant", cfg.env.motor_constant > 0, "must be positive [(N m)^2 / W]"),
+        ("env.standby_power", cfg.env.standby_power >= 0, "must be 0 or more [W]"),
+        ("env.standby_power", cfg.env.standby_power == 0 or cfg.env.energy_measure == "electrical", "counts only in joules: set env.energy_measure: electrical, or standby_power: 0"),
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
         ("learner.lr", cfg.learner.lr > 0, "must be positive"),

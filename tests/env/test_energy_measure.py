@@ -8,7 +8,7 @@ import pytest
 
 from pmrobot.env.controller import PotentialFieldConfig
 from pmrobot.env.rewards import electrical_energy
-from pmrobot.env.settings import EnvConfig, plain_energy_per_metre
+from pmrobot.env.settings import EnvConfig, economical_speed, plain_energy_per_metre
 from pmrobot.env.world_env import WorldEnv
 from pmrobot.learn.config import ConfigError, parse_config
 from pmrobot.physics.reference import steady_speed
@@ -31,10 +31,10 @@ def test_electrical_energy_by_hand():
     assert electrical_energy(0.0, 0.0, 1.0, 1.0, 0.1, 90.0, 0.05, 0.15) == 0.0
 
 
-def straight_run(measure: str, torque: float) -> tuple[float, float, list]:
+def straight_run(measure: str, torque: float, standby: float = 0.0) -> tuple[float, float, list]:
     """The robot on a straight, both wheels at `torque` (the controller alone, aligned): (time, energy, per-step infos)."""
     world = load_world_text(STRAIGHT)
-    cfg = EnvConfig(energy_measure=measure, time_limit_s=60.0, controller=PotentialFieldConfig(forward_torque=torque))
+    cfg = EnvConfig(energy_measure=measure, standby_power=standby, time_limit_s=60.0, controller=PotentialFieldConfig(forward_torque=torque))
     env = WorldEnv(world, cfg)
     env.reset(seed=0)
     infos, done = [], False
@@ -67,8 +67,30 @@ def test_plain_energy_per_metre_is_the_steady_cruise():
     assert plain_energy_per_metre(torque, world.robot, cruise) == pytest.approx(2 * 0.0479 / (90 * 0.05))
 
 
-@pytest.mark.parametrize("text, message", [("env:\n  energy_measure: joules\n", "torque, electrical"), ("env:\n  motor_constant: 0\n", "must be positive")])
+def test_a_standby_draw_makes_a_crawl_cost_more_than_a_brisk_pace():
+    """With 30 W drawn whenever the robot is on, the straight's energy is least near the economical
+    speed (0.77 m/s): both a crawl and the fastest pace cost more, and each step pays 30 W x dt."""
+    world = load_world_text(STRAIGHT)
+    cfg = EnvConfig(energy_measure="electrical", standby_power=30.0)
+    assert economical_speed(cfg, world.robot) == pytest.approx(0.770, abs=0.001)
+    assert economical_speed(dataclasses.replace(cfg, standby_power=0.0), world.robot) == float("inf")
+    runs = {torque: straight_run("electrical", torque, 30.0) for torque in (0.004, 0.008, 0.016)}
+    crawl, brisk, fast = (runs[t][1] for t in (0.004, 0.008, 0.016))
+    assert brisk < 0.8 * crawl and brisk < 0.9 * fast
+    time_s, total, infos = runs[0.008]
+    without = sum(i["energy"] for i in straight_run("electrical", 0.008)[2])
+    assert total - without == pytest.approx(30.0 * 0.1 * len(infos))
+    assert len(infos) * 0.1 == pytest.approx(time_s)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("env:\n  energy_measure: joules\n", "torque, electrical"),
+    ("env:\n  motor_constant: 0\n", "must be positive"),
+    ("env:\n  standby_power: 30\n", "energy_measure: electrical"),
+    ("env:\n  energy_measure: electrical\n  standby_power: -1\n", "must be 0 or more"),
+])
 def test_energy_settings_are_checked(text, message):
     with pytest.raises(ConfigError) as info:
         parse_config(text, "c.yaml")
-    assert message in str(info.value.problems[0]) and info.value.problems[0].line == 2
+    assert message in str(info.value.problems[0]) and info.value.problems[0].line == text.count("\n")  # the last key
+    assert len(info.value.problems) == 1

@@ -67,6 +67,25 @@ def test_sweep_file_problems_have_line_and_key(tmp_path):
     assert proc.returncode == 1 and "Traceback" not in proc.stderr and "unknown key 'colour'" in proc.stderr
 
 
+def test_a_grid_key_may_depend_on_an_earlier_one(tmp_path):
+    """env.standby_power needs env.energy_measure: electrical: given after it in the grid, it loads; on
+    its own, or where a combination breaks the rule, the file's problem names the key."""
+    world = ROOT / "worlds" / "paper.yaml"
+    good = tmp_path / "good.yaml"
+    good.write_text(f"name: s\nworlds: [{world}]\nseeds: [0]\ngrid:\n  env.energy_measure: [electrical]\n  env.standby_power: [30.0]\n")
+    (cell,) = load_sweep(good).cells
+    assert (cell.config.env.energy_measure, cell.config.env.standby_power) == ("electrical", 30.0)
+    for grid, fragment in [
+        ("  env.standby_power: [30.0]\n", "grid.env.standby_power[0]: counts only in joules"),
+        ("  env.energy_measure: [electrical, torque]\n  env.standby_power: [30.0]\n", "grid: defaults with {'env.energy_measure': 'torque', 'env.standby_power': 30.0}: counts only in joules"),
+    ]:
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(f"name: s\nworlds: [{world}]\nseeds: [0]\ngrid:\n{grid}")
+        with pytest.raises(SweepError) as caught:
+            load_sweep(bad)
+        assert fragment in "\n".join(map(str, caught.value.problems))
+
+
 @pytest.mark.parametrize(
     "text,fragment",
     [

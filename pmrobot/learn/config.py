@@ -102,6 +102,7 @@ MAX_SUBSTEPS = 64
 MAX_GRID_SIZE = 21
 """441 torque pairs: the argmax costs a forward pass per pair, about 18 x the default 5 x 5 grid"""
 MAX_HIDDEN = 1024
+MAX_N_STEP = 100
 MAX_REPLAY = 256
 """transitions per replayed update: 256 makes each step's forward pass about 250 times the paper's"""
 MAX_REPLAY_CAPACITY = 2_000_000
@@ -138,6 +139,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.hidden", 1 <= cfg.learner.hidden <= MAX_HIDDEN, f"must be in [1, {MAX_HIDDEN}] (the paper's 50)"),
         ("learner.sigma_max_factor", cfg.learner.sigma_max_factor >= 0, "must be 0 or more"),
         ("learner.target_tau", 0 <= cfg.learner.target_tau <= 1, "must be in [0, 1] (0: no target network)"),
+        ("learner.n_step", 1 <= cfg.learner.n_step <= MAX_N_STEP, f"must be in [1, {MAX_N_STEP}] (steps summed before bootstrapping; 1: the paper's)"),
         ("learner.replay", 0 <= cfg.learner.replay <= MAX_REPLAY, f"must be in [0, {MAX_REPLAY}] (transitions per replayed update; 0: none)"),
         ("learner.replay_capacity", 1 <= cfg.learner.replay_capacity <= MAX_REPLAY_CAPACITY, f"must be in [1, {MAX_REPLAY_CAPACITY:,}] (about 200 bytes a transition per seed)"),
     ]

@@ -89,6 +89,7 @@ class Learner:
         self.sigma_max = cfg.sigma_max_factor * bound
         self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
+        self._pending: list[list] | None = [[] for _ in self.seeds] if cfg.n_step > 1 else None  # n-step: (s, a), r, mask
         # Which components learn in behaviour p's trials: all of them, or only p (the ablation); and of
         # those only the ones whose behaviour drives on p's controller (`controllers[k]`, one per
         # behaviour; None: one controller for all): a torque u_q means the same only on the same u_c.
@@ -148,14 +149,18 @@ class Learner:
         """A random-behaviour trial's torque: uniform over the box."""
         return self.rngs[seed].uniform(-self.bound, self.bound, size=2)
 
-    def step(self, states: np.ndarray, u_q: np.ndarray, rewards: np.ndarray, next_states: np.ndarray, terminal: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    def step(self, states: np.ndarray, u_q: np.ndarray, rewards: np.ndarray, next_states: np.ndarray, terminal: np.ndarray, mask: np.ndarray, ended: np.ndarray | None = None) -> np.ndarray:
         """Steps 6-7 for every seed's last transition (s, u_q, r, s') and every component where `mask`
         (seeds, objectives) is 1; the target bootstraps from max_a Q_k(s', a) unless `terminal`.
+        `ended` (seeds,): the episode ended at s' (terminal, or cut off by the time limit; default:
+        `terminal`), which n-step returns need to know.
 
         One forward pass gives Q(s, u_q) and the grid at s'; returns the grid Q at s' (seeds,
         objectives, candidates), as it was before the update.
         """
         transition = np.concatenate([states, self.action_inputs(u_q)], axis=1)  # (seeds, 16)
+        if self._pending is not None:
+            return self._n_step(transition, states, u_q, rewards, next_states, terminal, mask, terminal if ended is None else ended)
         self._inputs[:, :, 0] = transition
         hidden, q = self._forward(next_states)
         q_next = q[:, :, self._candidates]
@@ -173,6 +178,52 @@ class Learner:
                 self._replayed(states, u_q, rewards, next_states, terminal, mask)
             if self.target is not None:
                 self.target.follow(self.net, self.cfg.target_tau)
+        return q_next
+
+    def _n_step(self, transition, states, u_q, rewards, next_states, terminal, mask, ended) -> np.ndarray:
+        """`step` with n-step returns: this step's transition joins each seed's pending ones; a seed
+        with n pending moves its oldest towards sum_i gamma^i r_i + gamma^n max_a Q(s', a); a seed
+        whose episode ended moves them all, oldest first (no bootstrap if `terminal`), and starts afresh."""
+        n, terminal = self.cfg.n_step, np.asarray(terminal, dtype=bool)
+        ended = np.asarray(ended, dtype=bool) | terminal
+        for s, pending in enumerate(self._pending):
+            if mask[s].any():
+                pending.append((transition[s].copy(), np.asarray(rewards[s], dtype=np.float64), mask[s].copy()))
+        q_next = None
+        while True:
+            due = [s for s, p in enumerate(self._pending) if p and (ended[s] or len(p) >= n)]
+            if q_next is not None and not due:
+                break
+            step_mask = np.zeros((len(self.seeds), self.objectives), dtype=np.float32)
+            returns = np.zeros((len(self.seeds), self.objectives))
+            reach = np.ones((len(self.seeds), self.objectives))
+            for s in due:
+                pending = self._pending[s]
+                self._inputs[s, :, 0] = pending[0][0]
+                step_mask[s] = pending[0][2]
+                powers = self._gammas[None, :].astype(np.float64) ** np.arange(len(pending))[:, None]
+                returns[s] = (powers * np.stack([r for _, r, _ in pending])).sum(axis=0)
+                reach[s] = self._gammas.astype(np.float64) ** len(pending)
+            hidden, q = self._forward(next_states)
+            if q_next is None:
+                q_next = q[:, :, self._candidates].copy()  # before any update: what the next action sees
+            if not due:
+                break
+            ahead = q[:, :, self._candidates] if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
+            targets = np.where(terminal[:, None], returns, returns + reach * ahead.max(axis=2)).astype(np.float32)
+            td = targets - q[:, :, 0]
+            if self.track_td:
+                self._td_sum += np.abs(td) * step_mask
+                self._td_count += step_mask
+            self.net.sgd_step(hidden[..., 0], torch.from_numpy(self._inputs[:, :, 0].copy()), torch.from_numpy((self._lr * td * step_mask).astype(np.float32)))
+            if self.target is not None:
+                self.target.follow(self.net, self.cfg.target_tau)
+            for s in due:
+                self._pending[s].pop(0)
+        for s in np.flatnonzero(ended):
+            self._pending[s].clear()
+        if self.replay is not None and mask.any():
+            self._replayed(states, u_q, rewards, next_states, terminal, mask)
         return q_next
 
     def _replayed(self, states, u_q, rewards, next_states, terminal, mask) -> None:

@@ -34,6 +34,7 @@ class LearnerConfig:
     sigma_max_factor: float = 2.0
     """sigma_max = sigma_max_factor x the torque bound (the paper's sigma is unitless)"""
     cross_criticism: bool = True
+    """every component learns at every step; false: component k learns only in behaviour k's trials"""
     replay: int = 0
     """experience replay: after each step's own update, one more SGD step on the mean TD error of
     this many transitions drawn uniformly from the last `replay_capacity` (0: none, the paper's
@@ -44,4 +45,8 @@ class LearnerConfig:
     """a target network: the bootstrap max_a Q_k(s', a) comes from a copy of the nets that follows
     them by Polyak averaging, target <- (1 - tau) target + tau net after every update (0: none, the
     paper's learner bootstraps from the nets themselves)"""
-    """every component learns at every step; false: component k learns only in behaviour k's trials"""
+    n_step: int = 1
+    """n-step returns: each (s, a) moves towards the next n rewards, discounted, plus gamma^n
+    max_a Q_k at the state n steps on (fewer at an episode's end, where the last ones are updated
+    together); 1: the paper's one-step target. Every component still learns from every behaviour's
+    steps, so for another behaviour's objective the n rewards are those of the behaviour that drove"""

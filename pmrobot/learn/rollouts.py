@@ -208,7 +208,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
             if terminated or truncated:
                 ended[i] = info
         next_states = learner.state_inputs(obs) if learner is not None else None
-        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask) if learner is not None else None
+        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask, np.array([i in ended for i in range(seeds)])) if learner is not None else None
         states = next_states
         started = []
         for i, rollout in enumerate(rollouts):

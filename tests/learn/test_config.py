@@ -31,6 +31,8 @@ def test_config_errors_name_line_and_key():
     assert any("did you mean 'paper'?" in m for m in messages)
     with pytest.raises(ConfigError, match="must be in"):
         parse_config("learner: {gamma: 1.0}")
+    with pytest.raises(ConfigError, match=r"learner.n_step: must be in \[1, 100\]"):
+        parse_config("learner: {n_step: 0}")
 
 
 @pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)

@@ -168,3 +168,35 @@ def test_sgd_batch_equals_an_autograd_sgd_step_on_the_summed_loss():
     grads = dict(zip(params, torch.autograd.grad(loss, list(params.values()))))
     for name, value in net.parameters(0).items():
         torch.testing.assert_close(value, before[name] - lr * grads[name], rtol=1e-5, atol=1e-6, msg=name)
+
+
+@pytest.mark.parametrize("ended_by", ["terminal", "time limit"])
+def test_n_step_targets_equal_one_step_updates_of_the_summed_rewards(ended_by):
+    """n = 2 over a three-step episode: (s0, a0) moves towards r1 + g r2 + g^2 max Q(s2) at the second
+    step; at the episode's end (s1, a1) towards r2 + g r3 and (s2, a2) towards r3, each plus the
+    bootstrap from s3 unless it is terminal. A one-step learner given those sums and discounts makes
+    the same updates, and what each step returns is the grid at s' before that step's update."""
+    cfg = dict(gamma=0.8, gamma_energy=0.95)
+    learner, reference = _learner(n_step=2, **cfg), _learner(**cfg)
+    rng = np.random.default_rng(3)
+    states = rng.normal(size=(4, 1, 14)).astype(np.float32)
+    actions = rng.uniform(-0.004, 0.004, size=(3, 1, 2))
+    rewards = rng.normal(size=(3, 1, 3))
+    mask = np.ones((1, 3), np.float32)
+    gammas = np.array(LearnerConfig(**cfg).gammas(), dtype=np.float32)
+    terminal = ended_by == "terminal"
+    expected_grid = reference.q_grid(states[1])
+    assert np.array_equal(learner.step(states[0], actions[0], rewards[0].astype(np.float32), states[1], np.array([False]), mask, np.array([False])), expected_grid)
+    assert all(torch.equal(v, reference.net.parameters(0)[k]) for k, v in learner.net.parameters(0).items()), "one pending: no update yet"
+    reference._gammas = gammas**2
+    reference.step(states[0], actions[0], (rewards[0] + gammas * rewards[1]).astype(np.float32), states[2], np.array([False]), mask)
+    reference._gammas = gammas
+    learner.step(states[1], actions[1], rewards[1].astype(np.float32), states[2], np.array([False]), mask, np.array([False]))
+    reference._gammas = gammas**2
+    reference.step(states[1], actions[1], (rewards[1] + gammas * rewards[2]).astype(np.float32), states[3], np.array([terminal]), mask)
+    reference._gammas = gammas
+    reference.step(states[2], actions[2], rewards[2].astype(np.float32), states[3], np.array([terminal]), mask)
+    learner.step(states[2], actions[2], rewards[2].astype(np.float32), states[3], np.array([terminal]), mask, np.array([True]))
+    for name, value in learner.net.parameters(0).items():
+        torch.testing.assert_close(value, reference.net.parameters(0)[name], rtol=0, atol=1e-6)
+    assert learner._pending == [[]], "the episode's end leaves nothing pending (checkpoints fall between trials)"

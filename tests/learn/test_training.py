@@ -419,3 +419,15 @@ def test_seed_lists_are_bounded():
     assert len(parse_seeds("0-999")) == 1000
     with pytest.raises(ValueError, match="more than 1,000 seeds"):
         parse_seeds("0-100000000")
+
+
+def test_n_step_returns_learn_otherwise_and_resume_exactly(tmp_path):
+    """learner.n_step: the run differs from the one-step learner's; nothing is pending between trials,
+    so a run stopped between checkpoints and resumed equals an uninterrupted one."""
+    plain = train(PAPER, TINY, tmp_path / "plain")
+    n_step = dataclasses.replace(TINY, learner=dataclasses.replace(TINY.learner, n_step=5))
+    whole = train(PAPER, n_step, tmp_path / "whole")
+    assert (whole / "metrics.csv").read_text() != (plain / "metrics.csv").read_text()
+    part = train(PAPER, n_step, tmp_path / "part", stop_after=3)
+    train(None, None, part, resume=True)
+    _same_run(whole, part)

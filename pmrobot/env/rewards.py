@@ -63,6 +63,8 @@ class StepOutcome(NamedTuple):
     """the step's increment of the energy metric (EnvConfig.energy_measure); used by the aligned recipe"""
     timed_out: bool = False
     """the time limit ends the episode with this step, short of the target"""
+    stored: float = 0.0
+    """the robot's kinetic energy after the step minus before it [J] (`rewards.energy_credits_motion`; 0 otherwise)"""
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,11 @@ class RewardConfig:
     """aligned: inside danger a step costs safe at least the exposure of a step at the reference
     speed, so that lingering there pays as if crossing at cruising speed (the exposure is otherwise
     per metre of path, and a robot that stops in the mud pays nothing while its danger time grows)"""
+    energy_credits_motion: bool = False
+    """aligned, electrical energy only: the energy objective is credited the kinetic energy a step
+    stores and charged what it releases (potential-based shaping: a return changes by the kinetic
+    energy at the end, less that at the start, nothing else). Without it a step that speeds the
+    robot up pays at once for what it buys later"""
     safe_length_cost: bool = False
     """aligned: safe also pays the terrain price of its path (1/torque_scale per metre), so that its
     reward is minus the safe field's own cost per step: zero along the safe field's descent at any
@@ -212,7 +219,7 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     """
     step = cfg.reference_speed * o.dt
     progress = (o.potential_before - o.potential) / step
-    spent = o.energy / cfg.energy_per_metre / step
+    spent = (o.energy - o.stored) / cfg.energy_per_metre / step
     path = max(o.travelled, step) if cfg.safe_dwell_cost and o.danger_distance <= 0.0 else o.travelled
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * path / step
     if cfg.safe_length_cost:

@@ -257,6 +257,13 @@ class WorldEnv(gym.Env):
         right, left = (0.5 * (a + b) for a, b in zip(wheel_speeds(before, robot.half_track), wheel_speeds(after, robot.half_track)))
         return electrical_energy(u_r, u_l, right, left, cfg.dt, robot.drive_gain, robot.wheel_radius, cfg.motor_constant) + cfg.standby_power * cfg.dt
 
+    def _kinetic(self, readout: Readout) -> float:
+        """The robot's kinetic energy [J]: the body's translation and turning, and the wheels' spin."""
+        robot = self.world.robot
+        right, left = wheel_speeds(readout, robot.half_track)
+        speed = 0.5 * (right + left)
+        return 0.5 * (robot.mass * speed**2 + robot.inertia * readout.yaw_rate**2 + robot.wheel_inertia * (right**2 + left**2) / robot.wheel_radius**2)
+
     def step(self, action):
         if self._readout is None:
             raise RuntimeError("call reset() before step()")
@@ -301,6 +308,7 @@ class WorldEnv(gym.Env):
             0.5 / scales[0] + 0.5 / scales[1],  # slowness
             self._energy(u_r, u_l, readout_before, self._readout),  # energy
             truncated,  # timed_out
+            self._kinetic(self._readout) - self._kinetic(readout_before) if cfg.rewards.energy_credits_motion else 0.0,  # stored
         )
         reward = reward_vector(cfg.rewards, outcome)
         info = {

@@ -131,6 +131,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("env.motor_constant", cfg.env.motor_constant > 0, "must be positive [(N m)^2 / W]"),
         ("env.standby_power", cfg.env.standby_power >= 0, "must be 0 or more [W]"),
         ("env.standby_power", cfg.env.standby_power == 0 or cfg.env.energy_measure == "electrical", "counts only in joules: set env.energy_measure: electrical, or standby_power: 0"),
+        ("rewards.energy_credits_motion", not cfg.env.rewards.energy_credits_motion or cfg.env.energy_measure == "electrical", "credits joules of motion: set env.energy_measure: electrical, or energy_credits_motion: false"),
         ("learner.gamma", 0 <= cfg.learner.gamma < 1, "must be in [0, 1)"),
         *((f"learner.gamma_{o}", 0 <= getattr(cfg.learner, f"gamma_{o}") < 1, "must be in [0, 1) (0: learner.gamma)") for o in ("energy", "hasty", "safe")),
         ("learner.lr", cfg.learner.lr > 0, "must be positive"),

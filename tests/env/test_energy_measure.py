@@ -88,9 +88,37 @@ def test_a_standby_draw_makes_a_crawl_cost_more_than_a_brisk_pace():
     ("env:\n  motor_constant: 0\n", "must be positive"),
     ("env:\n  standby_power: 30\n", "energy_measure: electrical"),
     ("env:\n  energy_measure: electrical\n  standby_power: -1\n", "must be 0 or more"),
+    ("rewards:\n  energy_credits_motion: true\n", "credits joules of motion"),
 ])
 def test_energy_settings_are_checked(text, message):
     with pytest.raises(ConfigError) as info:
         parse_config(text, "c.yaml")
     assert message in str(info.value.problems[0]) and info.value.problems[0].line == text.count("\n")  # the last key
     assert len(info.value.problems) == 1
+
+
+def test_crediting_motion_changes_the_energy_return_by_the_kinetic_energy_only():
+    """rewards.energy_credits_motion: the same straight run, the energy rewards summed differ by the
+    kinetic energy at the end (from rest), (m + 2 I_w / r^2) v^2 / 2, in the reward's unit; the other
+    objectives' rewards do not change."""
+    world = load_world_text(STRAIGHT)
+
+    def run(credit: bool):
+        rewards = dataclasses.replace(EnvConfig().rewards, recipe="aligned", energy_credits_motion=credit)
+        env = WorldEnv(world, EnvConfig(energy_measure="electrical", standby_power=30.0, time_limit_s=60.0, rewards=rewards))
+        env.reset(seed=0)
+        total, done = np.zeros(3), False
+        while not done:
+            _, reward, terminated, truncated, info = env.step(np.zeros(2))
+            total += reward
+            done = terminated or truncated
+        return total, env
+
+    plain, _ = run(False)
+    credited, env = run(True)
+    robot, units = world.robot, env.config.rewards
+    speed = float(np.hypot(*env._readout.velocity))
+    kinetic = 0.5 * (robot.mass + 2 * robot.wheel_inertia / robot.wheel_radius**2) * speed**2
+    step = units.reference_speed * env.config.dt
+    assert credited[0] - plain[0] == pytest.approx(kinetic / (units.energy_per_metre * step), rel=0.01)
+    assert credited[1:] == pytest.approx(plain[1:])

@@ -119,11 +119,11 @@ def test_a_standby_draw_moves_the_least_energy_off_the_time_limit():
     from pmrobot.experiments.optimum import replay
 
     world = load_world_text(STRAIGHT)
-    cfg = EnvConfig(time_limit_s=40.0, energy_measure="electrical", standby_power=30.0)
-    least = optimum(world, cfg, OptimumSettings(torque_bound=BOUND, arrival_margin_m=0.0, max_intervals=60), objectives=("energy",))["energy"]
+    cfg = EnvConfig(time_limit_s=30.0, energy_measure="electrical", standby_power=30.0)
+    least = optimum(world, cfg, OptimumSettings(torque_bound=BOUND, arrival_margin_m=0.0, max_intervals=30), objectives=("energy",))["energy"]
     assert least["replay_agrees"]
-    assert 11.0 / 1.2 < least["time_s"] < 30.0  # the economical 0.77 m/s takes 14 s; the limit is 40 s
+    assert 11.0 / 1.2 < least["time_s"] < 22.0  # the economical 0.77 m/s takes 14 s; the limit is 30 s
     for u in np.linspace(0.004, BOUND, 13):
-        constant = replay(world, cfg, np.full((int(40.0 / DT), 2), u))
+        constant = replay(world, cfg, np.full((int(30.0 / DT), 2), u))
         if constant["reached"]:
             assert constant["energy"] >= least["energy"] * 0.98, u

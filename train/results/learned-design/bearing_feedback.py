@@ -20,16 +20,15 @@ from pmrobot.world.worldfile import load_world
 
 def run(env: WorldEnv, bound: float, index: int, forward: float, gain: float) -> dict:
     obs, _ = env.reset(seed=0)
-    energy, danger_time, nearest, contacts, done = 0.0, 0.0, np.inf, 0, False
+    energy, danger_time, nearest, done = 0.0, 0.0, np.inf, False
     while not done:
         turn = gain * float(obs[index])
         obs, _, terminated, truncated, info = env.step(np.clip([forward + turn, forward - turn], -bound, bound))
         energy += info["energy"]
-        contacts += int(bool(info.get("collided")))
         nearest = min(nearest, info["danger_distance"])
         danger_time += env.config.dt * (info["danger_distance"] <= 0)
         done = terminated or truncated
-    return {"time_s": info["time_s"], "energy": energy, "danger_time_s": danger_time, "min_danger_distance_m": nearest, "contacts": contacts, "reached": bool(terminated)}
+    return {"time_s": info["time_s"], "energy": energy, "danger_time_s": danger_time, "min_danger_distance_m": nearest, "contacts": info["collisions"], "reached": bool(terminated)}
 
 
 def main(world_path: str, config_path: str) -> None:

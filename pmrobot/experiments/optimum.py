@@ -519,20 +519,15 @@ ECONOMY_FACTORS = (0.7, 0.85, 1.0, 1.2, 1.45)
 most economical speed (`economical_speed`), each solved and refined, the best kept"""
 
 
-def _most_economical(problem: _Problem, route: np.ndarray, limit_steps: int) -> tuple[Plan, dict] | None:
-    """The least energy with a standby draw, which charges every step: not at the time limit, so the
-    best of the horizons ECONOMY_FACTORS give (the best found among them, not a search to the step)."""
+def _horizons(problem: _Problem, objective: str, route: np.ndarray, limit_steps: int) -> list[int]:
+    """The horizons an objective within the time limit is solved over: the limit; or, for the least
+    energy with a standby draw, which charges every step and so is not least at the limit, those
+    ECONOMY_FACTORS give (the best found among them, not a search to the step)."""
+    if objective != "energy" or problem.cfg.standby_power <= 0:
+        return [limit_steps]
     length = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum())
     speed = economical_speed(problem.cfg, problem.world.robot)
-    horizons = sorted({min(limit_steps, max(2, math.ceil((length / (speed * f) + 1.0) / problem.dt))) for f in ECONOMY_FACTORS})
-    best = None
-    for steps in horizons:
-        lengths = _lengths(steps, problem.settings.max_intervals)
-        plan, _ = problem.solve("energy", lengths, problem.guess(route, lengths))
-        refined = _refine(problem, "energy", plan)
-        if refined is not None and (best is None or _score("energy", refined[1]) < _score("energy", best[1])):
-            best = refined
-    return best
+    return sorted({min(limit_steps, max(2, math.ceil((length / (speed * f) + 1.0) / problem.dt))) for f in ECONOMY_FACTORS})
 
 
 def solve_objective(problem: _Problem, objective: str) -> dict:
@@ -550,12 +545,13 @@ def solve_objective(problem: _Problem, objective: str) -> dict:
             refined = _refine(problem, objective, plan)
             if refined is not None:
                 break
-    elif objective == "energy" and cfg.standby_power > 0:
-        refined = _most_economical(problem, route, limit_steps)
     else:
-        lengths = _lengths(limit_steps, problem.settings.max_intervals)
-        plan, _ = problem.solve(objective, lengths, problem.guess(route, lengths))
-        refined = _refine(problem, objective, plan)
+        for steps in _horizons(problem, objective, route, limit_steps):
+            lengths = _lengths(steps, problem.settings.max_intervals)
+            plan, _ = problem.solve(objective, lengths, problem.guess(route, lengths))
+            candidate = _refine(problem, objective, plan)
+            if candidate is not None and (refined is None or _score(objective, candidate[1]) < _score(objective, refined[1])):
+                refined = candidate
     if refined is None:
         raise NoPlan(f"{world.name}: no {objective} plan arrives on the exact terrain")
     plan, model = refined

@@ -49,14 +49,16 @@ class ReplayMemory:
     def sample(self, seed: int, size: int) -> torch.Tensor:
         return torch.from_numpy(self.rngs[seed].integers(0, min(self.count[seed], self.capacity), size=size))
 
+    FIELDS = ("states", "actions", "rewards", "next_states", "terminal", "masks")
+
     def state_dict(self, seed: int) -> dict:
         n = min(self.count[seed], self.capacity)
-        tensors = {k: getattr(self, k)[seed, :n].clone() for k in ("states", "actions", "rewards", "next_states", "terminal", "masks")}
+        tensors = {k: getattr(self, k)[seed, :n].clone() for k in self.FIELDS}
         return {**tensors, "count": self.count[seed], "rng": self.rngs[seed].bit_generator.state}
 
     def load_state_dict(self, state: dict, seed: int) -> None:
         n = len(state["states"])
-        for k in ("states", "actions", "rewards", "next_states", "terminal", "masks"):
+        for k in self.FIELDS:
             getattr(self, k)[seed, :n] = state[k]
         self.count[seed] = state["count"]
         self.rngs[seed].bit_generator.state = state["rng"]
@@ -165,20 +167,24 @@ class Learner:
         hidden, q = self._forward(next_states)
         q_next = q[:, :, self._candidates]
         if mask.any():
-            ahead = q_next if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
-            bootstrapped = rewards + self._gammas * ahead.max(axis=2)
-            targets = np.where(np.asarray(terminal, dtype=bool)[:, None], rewards, bootstrapped).astype(np.float32)
-            td = targets - q[:, :, 0]
-            if self.track_td:
-                self._td_sum += np.abs(td) * mask
-                self._td_count += mask
-            step = (self._lr * td * mask).astype(np.float32)
-            self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy(step))
+            self._td_step(hidden, q, transition, rewards, self._gammas, terminal, mask)
             if self.replay is not None:
                 self._replayed(states, u_q, rewards, next_states, terminal, mask)
             if self.target is not None:
                 self.target.follow(self.net, self.cfg.target_tau)
         return q_next
+
+    def _td_step(self, hidden, q, transition, returns, reach, terminal, mask) -> None:
+        """One SGD step of every seed's column-0 transition `(s, a)` (its inputs `transition`) towards
+        `returns + reach * max_a Q(s', a)`, or `returns` alone where `terminal`: the max over the grid
+        at s' from the forward pass (`q`), or from the target network if there is one."""
+        ahead = q[:, :, self._candidates] if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
+        targets = np.where(np.asarray(terminal, dtype=bool)[:, None], returns, returns + reach * ahead.max(axis=2)).astype(np.float32)
+        td = targets - q[:, :, 0]
+        if self.track_td:
+            self._td_sum += np.abs(td) * mask
+            self._td_count += mask
+        self.net.sgd_step(hidden[..., 0], torch.from_numpy(transition), torch.from_numpy((self._lr * td * mask).astype(np.float32)))
 
     def _n_step(self, transition, states, u_q, rewards, next_states, terminal, mask, ended) -> np.ndarray:
         """`step` with n-step returns: this step's transition joins each seed's pending ones; a seed
@@ -209,13 +215,7 @@ class Learner:
                 q_next = q[:, :, self._candidates].copy()  # before any update: what the next action sees
             if not due:
                 break
-            ahead = q[:, :, self._candidates] if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
-            targets = np.where(terminal[:, None], returns, returns + reach * ahead.max(axis=2)).astype(np.float32)
-            td = targets - q[:, :, 0]
-            if self.track_td:
-                self._td_sum += np.abs(td) * step_mask
-                self._td_count += step_mask
-            self.net.sgd_step(hidden[..., 0], torch.from_numpy(self._inputs[:, :, 0].copy()), torch.from_numpy((self._lr * td * step_mask).astype(np.float32)))
+            self._td_step(hidden, q, self._inputs[:, :, 0].copy(), returns, reach, terminal, step_mask)
             if self.target is not None:
                 self.target.follow(self.net, self.cfg.target_tau)
             for s in due:

@@ -194,6 +194,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
             raise Interrupted(stop.now, now=True)
         terminal = np.zeros(seeds, dtype=bool)
         reached = np.zeros(seeds, dtype=bool)
+        finished = np.zeros(seeds, dtype=bool)
         ended: dict[int, dict] = {}
         mask[:] = 0.0
         for i, rollout in enumerate(rollouts):
@@ -206,9 +207,9 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
             if rollout.spec.mode == "learn":
                 mask[i] = learner.masks[rollout.spec.behaviour]
             if terminated or truncated:
-                ended[i] = info
+                ended[i], finished[i] = info, True
         next_states = learner.state_inputs(obs) if learner is not None else None
-        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask, np.array([i in ended for i in range(seeds)])) if learner is not None else None
+        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask, finished) if learner is not None else None
         states = next_states
         started = []
         for i, rollout in enumerate(rollouts):

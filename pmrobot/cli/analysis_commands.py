@@ -207,7 +207,14 @@ def run_bench(args) -> int:
     from pmrobot.experiments.bench import bench, format_bench
 
     world = load_world(args.world)
-    result = bench(world, options.train_config(args), repeats=args.repeats, seeds=args.seeds)
+    cfg = options.train_config(args)
+    if args.learners:
+        from pmrobot.experiments.bench import compare_learners, format_learners
+
+        result = compare_learners(world, cfg, args.learners, rounds=args.repeats)
+        print(json.dumps(result, indent=2) if args.json else format_learners(result))
+        return 0
+    result = bench(world, cfg, repeats=args.repeats, seeds=args.seeds)
     print(json.dumps(result, indent=2) if args.json else format_bench(result))
     return 0
 
@@ -224,6 +231,11 @@ def register_bench(sub) -> None:
     options.add_config(p, "training configuration (default: train/paper.yaml's)")
     p.add_argument("--repeats", type=options.int_in(1, 100), default=5, help="repeats of each measurement (default 5)")
     p.add_argument("--seeds", type=options.int_in(1, 256), default=8, help="seeds trained side by side for the many-seeds rate (default 8)")
+    p.add_argument(
+        "--learners", type=options.int_in(1, 100_000), default=0, metavar="TRIALS",
+        help="instead: that many trials of training with the online and the fitted learner on the config, in alternation "
+        "(--repeats rounds), each split into environment, acting and refits, and their ratio of wall time",
+    )
     options.add_json(p, "print one JSON object")
     p.set_defaults(run=run_bench)
 

@@ -65,6 +65,9 @@ class StepOutcome(NamedTuple):
     """the time limit ends the episode with this step, short of the target"""
     stored: float = 0.0
     """the robot's kinetic energy after the step minus before it [J] (`rewards.energy_credits_motion`; 0 otherwise)"""
+    nearest_before: float = 0.0
+    nearest: float = 0.0
+    """the nearest the robot's centre has come to danger this episode [m], before and after the step"""
 
 
 @dataclass(frozen=True)
@@ -123,6 +126,10 @@ class RewardConfig:
     stores and charged what it releases (potential-based shaping: a return changes by the kinetic
     energy at the end, less that at the start, nothing else). Without it a step that speeds the
     robot up pays at once for what it buys later"""
+    safe_approach_cost: float = 0.0
+    """aligned: safe also pays this many reference steps for every metre by which the episode's nearest
+    approach to danger shrinks (a return of minus cost x (the start's danger distance - the episode's
+    minimum distance from danger): the safe score itself, as a sum of steps); 0: none"""
     safe_length_cost: bool = False
     """aligned: safe also pays the terrain price of its path (1/torque_scale per metre), so that its
     reward is minus the safe field's own cost per step: zero along the safe field's descent at any
@@ -224,6 +231,8 @@ def aligned_rewards(cfg: RewardConfig, o: StepOutcome) -> tuple[float, float, fl
     exposure = cfg.safe_danger_cost * math.exp(-o.danger_distance / cfg.safe_danger_length_m) * path / step
     if cfg.safe_length_cost:
         exposure += o.slowness * o.travelled / step
+    if cfg.safe_approach_cost:
+        exposure += cfg.safe_approach_cost * (o.nearest_before - o.nearest)
     safe_progress = (o.safe_potential_before - o.safe_potential) / step
     if cfg.safe_lookahead:
         safe_progress += cfg.safe_danger_cost * (o.exposure_ahead_before - o.exposure_ahead) / step

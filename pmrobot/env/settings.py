@@ -45,6 +45,10 @@ class EnvConfig:
     field_inputs: bool = False
     """observations after those: the bearing (relative to the heading) of the steepest descent of the
     terrain and of the safe cost-to-go fields, where each objective's route goes next"""
+    nearest_input: bool = False
+    """an observation after those: the nearest the robot has come to danger so far this episode [m]
+    (the safe score is the episode's minimum distance from danger; `rewards.safe_approach_cost` pays
+    for every metre it shrinks, and a learner needs to see how far it stands to know what a step costs)"""
     field_resolution_m: float = 0.05
     """node spacing of the cost-to-go fields (pmrobot.env.fields) [m]"""
     field_max_nodes: int = 2_000_000

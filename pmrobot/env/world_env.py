@@ -86,7 +86,8 @@ class WorldEnv(gym.Env):
     A region the world lacks reads as the world's diagonal away, angle 0. Then, if set:
     `danger_inputs` adds the distance and angle to the nearest danger region; `time_input` the
     fraction of the time limit left, [0, 1]; `field_inputs` the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
-    safe cost-to-go fields (`pmrobot.env.fields`).
+    safe cost-to-go fields (`pmrobot.env.fields`); `nearest_input` the nearest the robot has come to
+    danger so far this episode [m].
 
     ## Rewards
     A vector `[r_energy, r_hasty, r_safe]` (float32), `reward_space = Box(-inf, inf, (3,))`,
@@ -157,6 +158,8 @@ class WorldEnv(gym.Env):
         if cfg.field_inputs:
             pi = np.full(len(FIELD_BEARINGS), np.pi, dtype=np.float32)
             low, high = np.append(low, -pi), np.append(high, pi)
+        if cfg.nearest_input:
+            low, high = np.append(low, np.float32(0.0)), np.append(high, np.float32(far_distance(self.world)))
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
         self.fields = world_fields(cfg, self.world) if needs_fields(cfg) else None
@@ -210,14 +213,16 @@ class WorldEnv(gym.Env):
         obs = observe(self.world, self._readout, self._danger_inputs)
         if self.config.time_input:
             obs = np.append(obs, np.float32(1.0 - self._steps / self._max_steps))
-        if not self.config.field_inputs:
-            return obs
-        readout = self._readout
-        bearings = []
-        for name in FIELD_BEARINGS:
-            _, gx, gy = self.fields.sample(name, readout.position)
-            bearings.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
-        return np.append(obs, np.asarray(bearings, dtype=np.float32))
+        if self.config.field_inputs:
+            readout = self._readout
+            bearings = []
+            for name in FIELD_BEARINGS:
+                _, gx, gy = self.fields.sample(name, readout.position)
+                bearings.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
+            obs = np.append(obs, np.asarray(bearings, dtype=np.float32))
+        if self.config.nearest_input:
+            obs = np.append(obs, np.float32(self._nearest))
+        return obs
 
     # -- gymnasium API ---------------------------------------------------------------------------
 
@@ -231,6 +236,7 @@ class WorldEnv(gym.Env):
         self._potential = self._potentials(self._readout)
         target, clearance, danger = self._distances(self._readout)
         self._target_distance = target
+        self._nearest = danger
         terrain = self.sim.last_terrain
         info = {
             "wheel_scales": tuple(1.0 if r is None else r.torque_scale for r in terrain),
@@ -282,6 +288,8 @@ class WorldEnv(gym.Env):
         self._readout = self._read()
         target, clearance, danger = self._distances(self._readout)
         self._target_distance = target
+        nearest_before = self._nearest
+        self._nearest = min(nearest_before, danger)
         reached = target <= self.world.target_radius
         self._potential = self._potentials(self._readout)
         potential = self._potential
@@ -309,6 +317,8 @@ class WorldEnv(gym.Env):
             self._energy(u_r, u_l, readout_before, self._readout),  # energy
             truncated,  # timed_out
             self._kinetic(self._readout) - self._kinetic(readout_before) if cfg.rewards.energy_credits_motion else 0.0,  # stored
+            nearest_before,  # nearest_before
+            self._nearest,  # nearest
         )
         reward = reward_vector(cfg.rewards, outcome)
         info = {

@@ -132,6 +132,67 @@ def _frames(render_env: WorldEnv, redraw_world: bool, count: int = 60) -> tuple[
     return count, time.perf_counter() - start
 
 
+def learner_split(world: World, cfg: TrainConfig, trials: int) -> dict:
+    """Seconds of `trials` trials of training in the paper's schedule with the greedy evaluations
+    (training's episodes, without run folders, cross-check or checkpoints), split into the
+    environment's steps, the fitted learner's refits and the rest (acting: the Q-net's choices,
+    learning steps or storing, bookkeeping)."""
+    env = WorldEnv(world, cfg.env)
+    learner = make_learner(cfg, env)
+    env_s = 0.0
+    step = env.step
+
+    def timed_step(action):
+        nonlocal env_s
+        began = time.perf_counter()
+        out = step(action)
+        env_s += time.perf_counter() - began
+        return out
+
+    env.step = timed_step
+    greedy = [EpisodeSpec(b, "greedy") for b in range(learner.objectives)]
+
+    def program():
+        for trial in range(trials):
+            behaviour, random = schedule(trial)
+            learner.set_schedule(trial, trials)
+            yield EpisodeSpec(behaviour, "learn", random)
+            count = trial + 1
+            if cfg.eval_every and (count % cfg.eval_every == 0 or count == trials):
+                for spec in greedy:
+                    _ = yield spec  # the episode comes back; it is not needed here
+
+    start = time.perf_counter()
+    run_programs([env], learner, [program()])
+    total = time.perf_counter() - start
+    refits = getattr(learner, "fit_seconds", 0.0)
+    return {"kind": cfg.learner.kind, "trials": trials, "total_s": total, "environment_s": env_s, "refits_s": refits, "acting_s": total - env_s - refits}
+
+
+def compare_learners(world: World, cfg: TrainConfig, trials: int, rounds: int = 1) -> dict:
+    """The online and the fitted learner on `cfg` (its learner section otherwise as it is), `trials`
+    trials each, in alternation over `rounds`; the ratio of their wall times is the median of the rounds'."""
+    import dataclasses
+
+    torch.set_num_threads(1)
+    kinds = {k: dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, kind=k)) for k in ("online", "fitted")}
+    runs = [{k: learner_split(world, c, trials) for k, c in kinds.items()} for _ in range(rounds)]
+    median = {k: {f: statistics.median(r[k][f] for r in runs) for f in ("total_s", "environment_s", "refits_s", "acting_s")} for k in kinds}
+    return {"trials": trials, "rounds": rounds, **median, "fitted_over_online": statistics.median(r["fitted"]["total_s"] / r["online"]["total_s"] for r in runs)}
+
+
+def format_learners(result: dict) -> str:
+    lines = [f"{result['trials']} trials of training with the greedy evaluations, one core (medians of {result['rounds']} alternating round(s))"]
+    for k in ("online", "fitted"):
+        r = result[k]
+        lines.append(
+            f"  {k:<7} learner  {r['total_s']:>8.1f} s: environment {r['environment_s']:.1f} s, acting and learning steps "
+            f"{r['acting_s']:.1f} s, refits {r['refits_s']:.1f} s"
+        )
+    lines.append(f"  fitted over online   {result['fitted_over_online']:>6.2f}x wall time")
+    return "\n".join(lines)
+
+
 def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6, seeds: int = 8) -> dict:
     """Measure pymunk, environment and training step rates and the time of a full run, single core."""
     torch.set_num_threads(1)

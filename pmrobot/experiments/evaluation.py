@@ -12,7 +12,8 @@ from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_for, summary
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
-from pmrobot.learn.runfolder import read_csv
+from pmrobot.learn.runfolder import PHYSICS_NAME, RunFileError, read_csv
+from pmrobot.physics.crosscheck import certificate_line
 
 
 def episode_metrics(ep: Episode) -> dict:
@@ -72,6 +73,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
         chosen = selector_from(selector)
         selected = run_policy(env, Policy(learner, chosen, cfg, env.world), record=figures)
     result = {
+        "physics": _certificate(run_dir),
         "world": env.world.name,
         "run": str(run_dir),
         "recipe": cfg.recipe,
@@ -100,6 +102,19 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
             pf_returns = behaviours["potential_field"]["returns"]
             plot_learning_curves(read_csv(run_dir / "evals.csv"), read_csv(run_dir / "metrics.csv"), pf_returns, run_dir / "learning_curves.png")
     return result
+
+
+def _certificate(run_dir: Path) -> dict | None:
+    """The run folder's physics certificate, or None (a run trained before they were written)."""
+    path = run_dir / PHYSICS_NAME
+    if not path.exists():
+        return None
+    try:
+        cert = json.loads(path.read_text(encoding="utf-8"))
+        certificate_line(cert)  # every field it needs is there
+    except (ValueError, KeyError, TypeError) as exc:
+        raise RunFileError(f"{path}: not a physics certificate of pmrobot ({type(exc).__name__}: {exc})") from None
+    return cert
 
 
 def format_evaluation(result: dict) -> str:
@@ -135,6 +150,8 @@ def format_evaluation(result: dict) -> str:
             f"danger and spends {said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it",
         ]
     rows += ["", *format_gaps(result)]
+    cert = result.get("physics")
+    rows += ["", certificate_line(cert) if cert else "physics: no certificate in this run folder (trained before runs kept one)"]
     return "\n".join(rows)
 
 

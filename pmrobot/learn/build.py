@@ -16,23 +16,40 @@ from pmrobot.env.sensors import input_scale
 from pmrobot.env.settings import FIELD_BEARINGS
 from pmrobot.env.world_env import WorldEnv
 from pmrobot.learn.config import TrainConfig, load_config
-from pmrobot.learn.learner import Learner
+from pmrobot.learn.learner import GridActing, Learner
 from pmrobot.learn.runfolder import RunFileError, TrainingRefused, load_checkpoint, load_model
 from pmrobot.world.worldfile import load_world
 
+STORE_BYTES_LIMIT = 8 * 2**30
+"""the most memory the fitted learner's stores may take, all seeds together: a third of this machine's"""
 
-def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> Learner:
-    """The learner of `cfg` (its seed, or each of `seeds` side by side)."""
+
+def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> GridActing:
+    """The learner of `cfg` (its seed, or each of `seeds` side by side): the paper's online `Learner`,
+    or the `FittedLearner` (`learner.kind`). TrainingRefused if the fitted stores could outgrow memory."""
     offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
     if cfg.env.time_input:
         offset, scale = np.append(offset, 0.5), np.append(scale, 0.5)  # the fraction of time left, to [-1, 1]
     if cfg.env.field_inputs:
         offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
+    if cfg.env.nearest_input:
+        offset, scale = np.append(offset, 0.0), np.append(scale, 2.0)  # over 2 m, as the danger distance
     controllers = tuple(steered_field(cfg.env.controller, name) for name in OBJECTIVES)
-    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds or (cfg.seed,), controllers)
+    seeds = seeds or (cfg.seed,)
+    if cfg.learner.kind == "fitted":
+        from pmrobot.learn.fitted import FittedLearner, store_bytes
+
+        need = len(seeds) * store_bytes(cfg.learner, len(offset), len(OBJECTIVES))
+        if need > STORE_BYTES_LIMIT:
+            raise TrainingRefused(
+                f"learner.store_capacity {cfg.learner.store_capacity:,} x {len(seeds)} seed(s) could take {need / 2**30:.1f} GiB, "
+                f"past the limit of {STORE_BYTES_LIMIT / 2**30:.0f} GiB; lower store_capacity or train fewer seeds at once"
+            )
+        return FittedLearner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds, controllers)
+    return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds, controllers)
 
 
-def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
+def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, GridActing]:
     """The config, environment and trained learner of a run folder (final model, else last checkpoint);
     RunFileError if a file is unusable."""
     run_dir = Path(run_dir)
@@ -42,7 +59,7 @@ def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, Learner]:
     model, checkpoint = run_dir / "model.pt", run_dir / "checkpoint.pt"
     try:
         if model.exists():
-            learner.net.load_parameters(load_model(model))
+            learner.load_net(load_model(model))
         elif checkpoint.exists():
             learner.load_state_dict(load_checkpoint(checkpoint)["learner"])
         else:

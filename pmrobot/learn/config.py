@@ -27,9 +27,9 @@ from pmrobot.env.fields import TERRAIN_AT
 from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
-from pmrobot.learn.learner_config import LearnerConfig
+from pmrobot.learn.learner_config import FIT_LOSSES, LEARNER_KINDS, LearnerConfig
 
-CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS}
+CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES}
 
 
 
@@ -107,6 +107,14 @@ MAX_REPLAY = 256
 """transitions per replayed update: 256 makes each step's forward pass about 250 times the paper's"""
 MAX_REPLAY_CAPACITY = 2_000_000
 """transitions kept per seed: about 400 MB a seed"""
+MAX_STORE_CAPACITY = 5_000_000
+"""fitted: transitions stored per seed: about 1 GB a seed at 18 state inputs (see STORE_BYTES_LIMIT)"""
+MAX_FIT_WORK = 200_000
+"""fitted: fit_iterations x fit_batches per refit: about a minute of optimiser steps at a batch of 256"""
+MAX_FIT_BATCH = 65_536
+MAX_FIT_HIDDEN = 1024
+MAX_FIT_LAYERS = 8
+MAX_ACTION_HOLD = 100
 MIN_FIELD_RESOLUTION_M = 0.005
 MAX_FIELD_NODES = 20_000_000
 """about 5 GB and minutes to compute (250 bytes and 9 us per node, measured)"""
@@ -143,6 +151,19 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.n_step", 1 <= cfg.learner.n_step <= MAX_N_STEP, f"must be in [1, {MAX_N_STEP}] (steps summed before bootstrapping; 1: the paper's)"),
         ("learner.replay", 0 <= cfg.learner.replay <= MAX_REPLAY, f"must be in [0, {MAX_REPLAY}] (transitions per replayed update; 0: none)"),
         ("learner.replay_capacity", 1 <= cfg.learner.replay_capacity <= MAX_REPLAY_CAPACITY, f"must be in [1, {MAX_REPLAY_CAPACITY:,}] (about 200 bytes a transition per seed)"),
+        ("learner.fit_every", cfg.learner.fit_every >= 1, "must be at least 1 (trials between refits)"),
+        ("learner.fit_iterations", cfg.learner.fit_iterations >= 1, "must be at least 1"),
+        ("learner.fit_batches", cfg.learner.fit_batches >= 1, "must be at least 1"),
+        ("learner.fit_batches", cfg.learner.fit_iterations * cfg.learner.fit_batches <= MAX_FIT_WORK, f"fit_iterations x fit_batches must be at most {MAX_FIT_WORK:,} per refit (about a minute of optimiser steps)"),
+        ("learner.fit_batch_size", 1 <= cfg.learner.fit_batch_size <= MAX_FIT_BATCH, f"must be in [1, {MAX_FIT_BATCH:,}]"),
+        ("learner.fit_lr", cfg.learner.fit_lr > 0, "must be positive"),
+        ("learner.fit_lr_final_factor", 0 <= cfg.learner.fit_lr_final_factor <= 1, "must be in [0, 1] (1: constant)"),
+        ("learner.fit_hidden", 1 <= cfg.learner.fit_hidden <= MAX_FIT_HIDDEN, f"must be in [1, {MAX_FIT_HIDDEN}]"),
+        ("learner.fit_layers", 1 <= cfg.learner.fit_layers <= MAX_FIT_LAYERS, f"must be in [1, {MAX_FIT_LAYERS}]"),
+        ("learner.action_hold", 1 <= cfg.learner.action_hold <= MAX_ACTION_HOLD, f"must be in [1, {MAX_ACTION_HOLD}] control steps (1: chosen every step)"),
+        ("learner.epsilon_start", 0 <= cfg.learner.epsilon_start <= 1, "must be in [0, 1]"),
+        ("learner.epsilon_end", 0 <= cfg.learner.epsilon_end <= 1, "must be in [0, 1]"),
+        ("learner.store_capacity", 1 <= cfg.learner.store_capacity <= MAX_STORE_CAPACITY, f"must be in [1, {MAX_STORE_CAPACITY:,}] transitions per seed (about 200 bytes each)"),
     ]
     for path, ok, message in checks:
         if not ok:

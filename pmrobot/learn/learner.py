@@ -64,45 +64,29 @@ class ReplayMemory:
         self.rngs[seed].bit_generator.state = state["rng"]
 
 
-class Learner:
-    """The vector Q-nets of one or more seeds (a leading seed axis), their action grid, and the
-    update and exploration rules. Each seed has its own weights and random stream: a seed's
-    results do not depend on which other seeds share the learner."""
+class GridActing:
+    """What every learner of the vector Q-net shares: one or more seeds (a leading seed axis), each
+    with its own random stream, the inputs' normalisation, the action grid, which components learn in
+    each behaviour's trials, and the choice rules over the grid. A seed's results do not depend on
+    which other seeds share the learner."""
 
     def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,), controllers: tuple | None = None):
         self.cfg = cfg
         self.bound = bound
         self.objectives = objectives
         self.seeds = tuple(seeds)
-        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds, state_inputs=len(input_offset))
-        self.target = self.net.copy() if cfg.target_tau > 0 else None
-        self.replay = ReplayMemory(self.seeds, cfg.replay_capacity, self.net.state_inputs, objectives) if cfg.replay else None
         self.rngs = [np.random.default_rng(seed) for seed in self.seeds]
         self._offset = np.asarray(input_offset, dtype=np.float32)
         self._scale = np.asarray(input_scale, dtype=np.float32)
         self.grid = torque_grid(bound, cfg.grid_size)  # (candidates, 2) as [u_qr, u_ql]
-        # Input columns of the batched forward pass: 0 is a transition's (s, a); 1..C are s' with each
-        # candidate of the grid (rows 14-15 hold the grid for good); the rest pad (see VectorQNet.columns).
-        candidates = len(self.grid)
-        self._states = self.net.state_inputs
-        self._inputs = np.zeros((len(self.seeds), self.net.inputs, self.net.columns(1 + candidates)), dtype=np.float32)
-        self._inputs[:, self._states :, 1 : 1 + candidates] = self.action_inputs(self.grid).T
-        self._candidates = slice(1, 1 + candidates)
-        self.sigma_max = cfg.sigma_max_factor * bound
-        self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
-        self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
-        self._pending: list[list] | None = [[] for _ in self.seeds] if cfg.n_step > 1 else None  # n-step: (s, a), r, mask
         # Which components learn in behaviour p's trials: all of them, or only p (the ablation); and of
         # those only the ones whose behaviour drives on p's controller (`controllers[k]`, one per
         # behaviour; None: one controller for all): a torque u_q means the same only on the same u_c.
         self.masks = np.ones((objectives, objectives), np.float32) if cfg.cross_criticism else np.eye(objectives, dtype=np.float32)
         if controllers is not None:
             self.masks *= np.array([[a == b for b in controllers] for a in controllers], dtype=np.float32)
-        # Sum of |TD error| and count of updates per seed and component, since `take_td_error`; kept
-        # only when `track_td` is set (live logs), so that a plain run does not pay for it.
         self.track_td = False
-        self._td_sum = np.zeros((len(self.seeds), objectives))
-        self._td_count = np.zeros((len(self.seeds), objectives))
+        """report TD errors (`take_td_error`; live logs), so that a plain run does not pay for them"""
 
     @property
     def input_offset(self) -> np.ndarray:
@@ -123,6 +107,50 @@ class Learner:
         u_q = np.asarray(u_q, dtype=np.float32)
         return u_q[..., ::-1] / self.bound
 
+    def greedy(self, q_grid: np.ndarray, behaviour: int) -> np.ndarray:
+        """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
+        return self.grid[int(np.argmax(q_grid[behaviour]))]
+
+    def random_action(self, seed: int = 0) -> np.ndarray:
+        """A random-behaviour trial's torque: uniform over the box."""
+        return self.rngs[seed].uniform(-self.bound, self.bound, size=2)
+
+    hold = 1
+    """control steps a chosen torque pair is kept (the paper's learner chooses every step)"""
+
+    def holding(self, seed: int) -> bool:
+        """Seed `seed` keeps last step's torque pair this step (the paper's learner chooses every step)."""
+        return False
+
+    def load_net(self, params: dict, seed: int = 0) -> None:
+        """Seed `seed`'s Q-net weights, as saved in a model.pt (`self.net.parameters`)."""
+        self.net.load_parameters(params, seed)
+
+
+class Learner(GridActing):
+    """The paper's online learner: the vector Q-nets of one or more seeds, and the update and
+    exploration rules of Steps 6-8."""
+
+    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,), controllers: tuple | None = None):
+        super().__init__(cfg, bound, input_offset, input_scale, objectives, seeds, controllers)
+        self.net = VectorQNet(objectives, cfg.hidden, cfg.init_scale, self.seeds, state_inputs=len(input_offset))
+        self.target = self.net.copy() if cfg.target_tau > 0 else None
+        self.replay = ReplayMemory(self.seeds, cfg.replay_capacity, self.net.state_inputs, objectives) if cfg.replay else None
+        # Input columns of the batched forward pass: 0 is a transition's (s, a); 1..C are s' with each
+        # candidate of the grid (rows 14-15 hold the grid for good); the rest pad (see VectorQNet.columns).
+        candidates = len(self.grid)
+        self._states = self.net.state_inputs
+        self._inputs = np.zeros((len(self.seeds), self.net.inputs, self.net.columns(1 + candidates)), dtype=np.float32)
+        self._inputs[:, self._states :, 1 : 1 + candidates] = self.action_inputs(self.grid).T
+        self._candidates = slice(1, 1 + candidates)
+        self.sigma_max = cfg.sigma_max_factor * bound
+        self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
+        self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
+        self._pending: list[list] | None = [[] for _ in self.seeds] if cfg.n_step > 1 else None  # n-step: (s, a), r, mask
+        # Sum of |TD error| and count of updates per seed and component, since `take_td_error`.
+        self._td_sum = np.zeros((len(self.seeds), objectives))
+        self._td_count = np.zeros((len(self.seeds), objectives))
+
     def _forward(self, states: np.ndarray) -> tuple[torch.Tensor, np.ndarray]:
         """The forward pass over the input columns, with `states` (seeds, 14) beside every grid torque."""
         self._inputs[:, : self._states, self._candidates] = states[:, :, None]
@@ -133,10 +161,6 @@ class Learner:
         """(seeds, objectives, candidates) Q values over the action grid at states (seeds, 14)."""
         return self._forward(states)[1][:, :, self._candidates]
 
-    def greedy(self, q_grid: np.ndarray, behaviour: int) -> np.ndarray:
-        """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
-        return self.grid[int(np.argmax(q_grid[behaviour]))]
-
     def set_schedule(self, trial: int, trials: int, seed: int = 0) -> None:
         """Seed `seed`'s step size for its 0-based `trial` of `trials` (see `lr_final_factor`)."""
         cfg = self.cfg
@@ -146,10 +170,6 @@ class Learner:
         """Step 8: u_opt + N(0, sigma_max / (1 + e^r)), clipped to the box (`seed`: index into the seeds)."""
         sigma = self.sigma_max / (1.0 + math.exp(min(reward, 50.0)))
         return np.clip(u_opt + self.rngs[seed].normal(0.0, sigma, size=2), -self.bound, self.bound)
-
-    def random_action(self, seed: int = 0) -> np.ndarray:
-        """A random-behaviour trial's torque: uniform over the box."""
-        return self.rngs[seed].uniform(-self.bound, self.bound, size=2)
 
     def step(self, states: np.ndarray, u_q: np.ndarray, rewards: np.ndarray, next_states: np.ndarray, terminal: np.ndarray, mask: np.ndarray, ended: np.ndarray | None = None) -> np.ndarray:
         """Steps 6-7 for every seed's last transition (s, u_q, r, s') and every component where `mask`

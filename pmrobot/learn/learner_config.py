@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+LEARNER_KINDS = ("online", "fitted")
+FIT_LOSSES = ("mse", "huber")
+
 
 @dataclass(frozen=True)
 class LearnerConfig:
@@ -50,3 +53,40 @@ class LearnerConfig:
     max_a Q_k at the state n steps on (fewer at an episode's end, where the last ones are updated
     together); 1: the paper's one-step target. Every component still learns from every behaviour's
     steps, so for another behaviour's objective the n rewards are those of the behaviour that drove"""
+    kind: str = "online"
+    """which learner: `online`, the paper's (one SGD step per control step on the sigmoid nets, as
+    the keys above say), or `fitted`, batch fitted vector Q-iteration (the `fit_*` keys below): every
+    transition is stored and, every `fit_every` trials, a tanh network over (state, action) with one
+    output per objective is refitted on the whole store towards targets from its frozen self"""
+    fit_every: int = 30
+    """fitted: refit after every this many trials (before the next one starts)"""
+    fit_iterations: int = 2
+    """fitted: Q-iterations per refit, each against a frozen copy of the net (the target changes
+    only here, at refits)"""
+    fit_batches: int = 250
+    """fitted: minibatch steps of the optimiser per iteration"""
+    fit_batch_size: int = 256
+    """fitted: transitions per minibatch, drawn uniformly from the store"""
+    fit_lr: float = 0.001
+    """fitted: the Adam step size"""
+    fit_lr_final_factor: float = 1.0
+    """fitted: the step size falls linearly over the trials to this fraction of fit_lr (1: constant)"""
+    fit_loss: str = "mse"
+    """fitted: `mse`, or `huber` (quadratic within one normalised unit of the target, linear beyond)"""
+    fit_hidden: int = 64
+    """fitted: tanh units per hidden layer, shared by the objectives' outputs"""
+    fit_layers: int = 2
+    """fitted: hidden layers"""
+    fit_normalise_targets: bool = True
+    """fitted: each objective's outputs are fitted to its targets standardised (mean and spread of
+    that objective's targets at each iteration; the last layer is rescaled so that the net's values
+    do not jump), so that every objective weighs alike in the loss whatever its reward's scale"""
+    action_hold: int = 3
+    """fitted: the Q-net's torque pair is chosen every this many control steps and held between
+    (a transition spans the hold: its rewards summed with their discounts); 1: chosen every step"""
+    epsilon_start: float = 0.2
+    """fitted: in a behaviour's (not random) trials, the chance of a uniformly random grid torque pair
+    at each choice instead of the greedy one, falling linearly over the trials to epsilon_end"""
+    epsilon_end: float = 0.02
+    store_capacity: int = 500_000
+    """fitted: transitions the store keeps per seed (the oldest go first); it grows as filled"""

@@ -15,7 +15,8 @@ A policy sets `driving` on the environments it made (`make_env`): with the navig
 an environment made otherwise, set `env.driving = policy.driving` after each call.
 
 The policy keeps the episode's energy so far (for rules on `energy_used`); it starts again when it is
-given the info of a reset (time 0), or on `reset()`.
+given the info of a reset (time 0), or on `reset()`. A fitted run chooses every `learner.action_hold`
+calls, as it did in training, and returns the same torque pair in between.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ class Policy:
     def __init__(self, learner, selector: Selector, cfg, world):
         self.learner, self.selector, self.config, self.world = learner, selector, cfg, world
         self.energy_used = 0.0
+        self._held, self._u_q = 0, None  # calls since the last choice, and that choice (the learner's hold)
         self._env: WorldEnv | None = None  # the last environment made, whose `driving` the policy sets
 
     @property
@@ -41,14 +43,19 @@ class Policy:
     def reset(self) -> None:
         self.selector.reset()
         self.energy_used = 0.0
+        self._held, self._u_q = 0, None
 
     def __call__(self, obs, info: dict) -> np.ndarray:
         if info.get("time_s", 0.0) == 0.0:
             self.reset()
         else:
             self.energy_used += info.get("energy", 0.0)
+        if self._u_q is not None and self._held < self.learner.hold:
+            self._held += 1
+            return self._u_q
         q = self.learner.q_grid(self.learner.state_inputs(np.asarray(obs)[None]))[0]
-        u_q = self.learner.grid[self.selector.choose(q, situation(obs, info, self.energy_used))]
+        u_q = self._u_q = self.learner.grid[self.selector.choose(q, situation(obs, info, self.energy_used))]
+        self._held = 1
         if self._env is not None:
             self._env.driving = self.driving
         return u_q

@@ -17,7 +17,7 @@ import numpy as np
 from pmrobot.env.controller import steered_field
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.world_env import WorldEnv
-from pmrobot.learn.learner import Learner
+from pmrobot.learn.learner import GridActing
 
 METRIC_FIELDS = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m")
 
@@ -145,7 +145,7 @@ class Interrupted(KeyboardInterrupt):
         self.signum, self.now = signum, now
 
 
-def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, stop=None) -> None:
+def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: list, stop=None) -> None:
     """Run seeds side by side: seed i steps `envs[i]` and learns in the learner's seed i.
 
     `programs[i]` is a generator that yields the EpisodeSpec to run next and is sent each finished
@@ -162,6 +162,8 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
         spec = rollouts[i].spec
         if spec.mode == "controller":
             return np.zeros(2)
+        if learner.holding(i):  # within the fitted learner's action hold
+            return u_q[i]
         if spec.random:
             return learner.random_action(i)
         u_opt = learner.greedy(q[i], spec.behaviour)
@@ -225,7 +227,7 @@ def run_programs(envs: list[WorldEnv], learner: Learner | None, programs: list, 
             states = first_actions(started)  # with the weights after this step's update
 
 
-def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:
+def run_episode(env: WorldEnv, learner: GridActing | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:
     """One trial of one seed (see EpisodeSpec for the modes)."""
     done: list[Episode] = []
 
@@ -238,7 +240,7 @@ def run_episode(env: WorldEnv, learner: Learner | None, behaviour: int | None, m
 
 
 
-def evaluate_greedy(env: WorldEnv, learner: Learner, record: bool = False) -> list[Episode]:
+def evaluate_greedy(env: WorldEnv, learner: GridActing, record: bool = False) -> list[Episode]:
     """Greedy rollouts of every behaviour, then of the potential field alone; with
     `controller.behaviour_fields`, also of the controller alone as it steers for each behaviour whose
     field is not the default one ('potential_field_safe': what the safe behaviour owes its controller)."""

@@ -1,6 +1,6 @@
 """Run folders on disk, in one place: what a training run writes, how it is read back, who may write.
 
-A run folder holds `config.yaml`, `world.yaml`, `metrics.csv` and `evals.csv` (text), and
+A run folder holds `config.yaml`, `world.yaml`, `physics.json`, `metrics.csv` and `evals.csv` (text), and
 `checkpoint.pt` and `model.pt` (torch files). The torch files are read with `weights_only=True`:
 tensors and plain values only, so opening a run folder someone sent can never run code. A file
 that holds anything else, is truncated, is not a pmrobot file or was written by a newer format is
@@ -28,7 +28,10 @@ FORMAT = "pmrobot-run"
 FORMAT_VERSION = 1
 """written into checkpoint.pt and model.pt; files without it are the same layout from before it existed"""
 LOCK_NAME = ".lock"
+PHYSICS_NAME = "physics.json"
+"""the physics certificate: the dynamics cross-check's figures at the run's settings (text)"""
 NET_KEYS = ("w1s", "w1a", "b1", "w2")
+FITTED_NET_KEY = "fit.out_mean"
 
 
 class RunFileError(Exception):
@@ -118,8 +121,11 @@ def _load(path: Path) -> dict:
 def _check_net(path: Path, net) -> dict:
     import torch
 
+    fitted = isinstance(net, dict) and FITTED_NET_KEY in net  # the fitted learner's net (pmrobot.learn.fitted)
+    if fitted and all(isinstance(v, torch.Tensor) for v in net.values()):
+        return net
     if not isinstance(net, dict) or any(not isinstance(net.get(k), torch.Tensor) for k in NET_KEYS):
-        raise RunFileError(f"{path}: not a pmrobot file (no Q-net weights {', '.join(NET_KEYS)})")
+        raise RunFileError(f"{path}: not a pmrobot file (no Q-net weights {', '.join(NET_KEYS)}, nor a fitted net's)")
     return net
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import json
 import math
 import os
 import signal
@@ -28,10 +29,11 @@ from pmrobot.env.world_env import WorldEnv
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import make_learner
 from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
-from pmrobot.learn.learner import Learner
+from pmrobot.learn.learner import GridActing
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, Interrupted, run_programs
 from pmrobot.learn.runfolder import (
     LOCK_NAME,
+    PHYSICS_NAME,
     RunFileError,
     RunLock,
     TrainingRefused,
@@ -106,7 +108,7 @@ class _TrialWatch:
                     )
 
 
-def _save_checkpoint(run_dir: Path, trial: int, learner: Learner, index: int, trials: list[dict], evals: list[dict]) -> None:
+def _save_checkpoint(run_dir: Path, trial: int, learner: GridActing, index: int, trials: list[dict], evals: list[dict]) -> None:
     atomic_write_text(run_dir / "metrics.csv", csv_text(trials, TRIAL_FIELDS))
     atomic_write_text(run_dir / "evals.csv", csv_text(evals, EVAL_FIELDS))
     save_checkpoint(run_dir / "checkpoint.pt", trial, learner.state_dict(index), trials, evals)
@@ -173,15 +175,17 @@ ProgressFn = Callable[[int, int, Episode, float], None]
 """progress(trials finished, trials in all, the finished trial, trials per second)"""
 
 
-def check_dynamics(world: World, cfg: TrainConfig) -> None:
-    """Refuse to train if pymunk and the paper's model disagree on this world's robot and terrain."""
-    from pmrobot.physics.crosscheck import format_table, validate_dynamics
+def check_dynamics(world: World, cfg: TrainConfig) -> dict:
+    """Refuse to train if pymunk and the paper's model disagree on this world's robot and terrain;
+    else the cross-check's certificate (`pmrobot.physics.crosscheck.certificate`)."""
+    from pmrobot.physics.crosscheck import certificate, format_table, validate_dynamics
 
     results = validate_dynamics(world, dt=cfg.env.dt, substeps=cfg.env.substeps, adaptive=cfg.env.adaptive_substeps)
     if not all(r.passed for r in results):
         raise TrainingRefused(
             "the dynamics cross-check failed, so training would not learn the paper's robot:\n" + format_table(results)
         )
+    return certificate(results, cfg.env.dt, cfg.env.substeps, cfg.env.adaptive_substeps)
 
 
 @dataclass
@@ -215,7 +219,7 @@ def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) 
     return _SeedRun(cfg or TrainConfig(), run_dir, world_path, False), load_world(world_path)
 
 
-def _program(run: _SeedRun, learner: Learner, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
+def _program(run: _SeedRun, learner: GridActing, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
     """One seed's training as a sequence of episodes (see `run_programs`): the initial greedy
     evaluation of a new run, then trials in the paper's schedule, with greedy evaluations and
     checkpoints along the way."""
@@ -300,7 +304,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
     for run, run_world in opened[1:]:
         if dataclasses.replace(run.cfg, seed=first.seed) != first or dataclasses.replace(run_world, source=world.source) != world:
             raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world and every setting but the seed")
-    check_dynamics(world, first)
+    physics = json.dumps(check_dynamics(world, first), indent=2) + "\n"
     torch.set_num_threads(1)
     envs = [WorldEnv(world, run.cfg.env) for run in runs]
     learner = make_learner(first, envs[0], tuple(run.cfg.seed for run in runs))
@@ -318,6 +322,8 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
             run.run_dir.mkdir(parents=True, exist_ok=True)
             atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
             atomic_write_text(run.run_dir / "world.yaml", run.world_path.read_text(encoding="utf-8"))
+        if not run.resume or not (run.run_dir / PHYSICS_NAME).exists():
+            atomic_write_text(run.run_dir / PHYSICS_NAME, physics)
 
     if tensorboard is not None:
         from pmrobot.learn.livelog import TensorBoardLog
@@ -342,7 +348,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
             except Interrupted:
                 for run in runs:  # a new folder stopped before its first checkpoint holds nothing to resume: gone again
                     if not run.resume and not (run.run_dir / "checkpoint.pt").exists():
-                        for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv"):
+                        for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv", PHYSICS_NAME):
                             (run.run_dir / name).unlink(missing_ok=True)
                 raise
     if any(run.interrupted for run in runs) or interrupt.asked:  # asked as the last trial ended: the models are saved, but stop

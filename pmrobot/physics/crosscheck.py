@@ -140,6 +140,26 @@ def report(results: list[ScenarioResult]) -> dict:
     return {"scenarios": [r.as_dict() for r in results], "passed": all(r.passed for r in results)}
 
 
+def certificate(results: list[ScenarioResult], dt: float, substeps: int, adaptive: bool) -> dict:
+    """The cross-check's figures as a run folder keeps them (physics.json): the settings it ran
+    at, the pymunk version, and the worst errors and tolerances of every scenario."""
+    import pymunk
+
+    return {"pymunk": pymunk.version, "dt": dt, "substeps": substeps, "adaptive_substeps": adaptive, "duration_s": DURATION_S, **report(results)}
+
+
+def certificate_line(cert: dict) -> str:
+    """One line of a certificate: scenarios within tolerance, the worst position and speed errors, the settings."""
+    scenarios = cert["scenarios"]
+    worst = {k: max(s["max_errors"][k] for s in scenarios) for k in ERROR_ORDER}
+    passed = sum(s["passed"] for s in scenarios)
+    steps = f"{cert['substeps']} substeps{' (1 when no solid is near)' if cert['adaptive_substeps'] else ''}"
+    return (
+        f"physics: pymunk {cert['pymunk']} against the paper's model, {passed}/{len(scenarios)} scenarios within tolerance; "
+        f"worst |x|,|y| {max(worst['x'], worst['y']):.1e} m, |v| {worst['v']:.1e} m/s, |phi| {worst['phi']:.1e} rad; dt {cert['dt']:g} s, {steps}"
+    )
+
+
 def format_table(results: list[ScenarioResult]) -> str:
     head = f"{'scenario':<18}" + "".join(f"{'|d' + k + '|':>12}" for k in ERROR_ORDER) + "  result"
     unit = {"v": "m/s", "phi": "rad", "phidot": "rad/s", "x": "m", "y": "m"}

@@ -231,3 +231,34 @@ def test_the_dwell_cost_prices_standing_in_danger():
     assert aligned_rewards(dwell, still_out)[2] == pytest.approx(0.0)
     moving = outcome(danger_distance=0.0, target_distance=4.8, travelled=0.2)  # twice the reference step: the path's
     assert aligned_rewards(dwell, moving)[2] == pytest.approx(aligned_rewards(cfg, moving)[2])
+
+
+def test_the_approach_cost_is_the_safe_score_as_a_sum_of_steps(paper_path):
+    """safe_approach_cost: over an episode the safe returns with and without it differ by exactly minus
+    the cost times (the start's danger distance - the episode's minimum distance from danger), and the
+    nearest-approach input is that running minimum."""
+    import dataclasses
+
+    import numpy as np
+
+    from pmrobot.env.settings import EnvConfig
+    from pmrobot.env.world_env import WorldEnv
+
+    base = EnvConfig(rewards=RewardConfig(recipe="aligned", progress="straight"), time_limit_s=12.0, nearest_input=True)
+    returns, nearest = {}, []
+    for cost in (0.0, 7.0):
+        env = WorldEnv(paper_path, dataclasses.replace(base, rewards=dataclasses.replace(base.rewards, safe_approach_cost=cost)))
+        obs, info = env.reset()
+        start, least, total = info["danger_distance"], info["danger_distance"], 0.0
+        while True:
+            obs, reward, terminated, truncated, info = env.step(np.zeros(2))
+            least = min(least, info["danger_distance"])
+            total += float(reward[2])
+            if cost:
+                nearest.append((float(obs[-1]), least))
+            if terminated or truncated:
+                break
+        returns[cost] = total
+    assert start - least > 1.0, "the drive comes nearer danger than it starts"
+    assert returns[7.0] - returns[0.0] == pytest.approx(-7.0 * (start - least), rel=1e-4)
+    assert all(o == pytest.approx(m, abs=1e-6) for o, m in nearest)

@@ -1,0 +1,330 @@
+"""Fitted vector Q-iteration: the batch learner made for a (state, action)-input Q-net.
+
+Neural fitted Q-iteration (Riedmiller, ECML 2005) keeps every transition and, every so often, refits
+the net on the whole store towards targets computed from a frozen copy of itself; multi-objective
+fitted Q-iteration (Castelletti, Pianosi & Restelli) does the same with one target per objective.
+With a vector Q-net this is cross-criticism: every component is fitted to its own target
+`R_k + gamma_k^n max_a Q_k(s', a)` on every stored transition, whichever behaviour drove it (with
+cross-criticism off, a component is fitted only on its own behaviour's transitions).
+
+The net is one tanh network over [state, action] with one output per objective (`FittedQNet`).
+Between refits its weights do not change, so acting runs on numpy copies of them: one small matrix
+product per choice. A refit is `fit_iterations` rounds of: the targets of the whole store from the
+net as it is (one batched product over the grid), then `fit_batches` Adam minibatches on them.
+
+The chosen torque pair is held for `action_hold` control steps; a stored transition spans the hold,
+its rewards summed with their discounts (a semi-Markov step), so that the bootstrap reaches further.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+
+from pmrobot.learn.learner import GridActing
+from pmrobot.learn.learner_config import LearnerConfig
+
+STORE_FIELDS = ("states", "actions", "returns", "next_states", "reach", "masks")
+"""a stored transition: the state and action inputs at the hold's start, the discounted sum of its
+rewards per objective, the state inputs at its end, gamma^steps per objective (0: terminal), and
+which components learn from it"""
+
+TARGET_CHUNK = 4096
+"""transitions whose grid targets are computed in one product (4096 x 25 candidates x 64 units: 26 MB)"""
+
+
+def store_bytes(cfg: LearnerConfig, state_inputs: int, objectives: int) -> int:
+    """The most memory one seed's store can take [bytes], float32 throughout."""
+    return cfg.store_capacity * 4 * (2 * state_inputs + 2 + 3 * objectives)
+
+
+class TransitionStore:
+    """One seed's transitions in numpy arrays that grow (doubling) up to `capacity`, after which the
+    oldest are overwritten."""
+
+    def __init__(self, capacity: int, state_inputs: int, objectives: int):
+        self.capacity = capacity
+        self.widths = {"states": state_inputs, "actions": 2, "returns": objectives, "next_states": state_inputs, "reach": objectives, "masks": objectives}
+        self.arrays = {k: np.zeros((0, w), dtype=np.float32) for k, w in self.widths.items()}
+        self.count = 0
+        """transitions pushed in all (the store holds the last min(count, capacity))"""
+
+    def __len__(self) -> int:
+        return min(self.count, self.capacity)
+
+    def push(self, **row) -> None:
+        i = self.count % self.capacity
+        if i >= len(self.arrays["states"]):
+            size = min(self.capacity, max(1024, 2 * len(self.arrays["states"])))
+            for k, a in self.arrays.items():
+                grown = np.zeros((size, self.widths[k]), dtype=np.float32)
+                grown[: len(a)] = a
+                self.arrays[k] = grown
+        for k in STORE_FIELDS:
+            self.arrays[k][i] = row[k]
+        self.count += 1
+
+    def filled(self, name: str) -> np.ndarray:
+        return self.arrays[name][: len(self)]
+
+    def state_dict(self) -> dict:
+        return {**{k: torch.from_numpy(self.filled(k).copy()) for k in STORE_FIELDS}, "count": self.count}
+
+    def load_state_dict(self, state: dict) -> None:
+        n = len(state["states"])
+        self.arrays = {k: np.zeros((max(n, 1024) if n < self.capacity else n, self.widths[k]), dtype=np.float32) for k in STORE_FIELDS}
+        for k in STORE_FIELDS:
+            self.arrays[k][:n] = state[k].numpy()
+        self.count = int(state["count"])
+
+
+class FittedQNet:
+    """Each seed's network: `fit_layers` tanh layers of `fit_hidden` units over the state and action
+    inputs, a linear output per objective, and per objective the mean and spread that the outputs are
+    in units of (Q = output x spread + mean)."""
+
+    def __init__(self, cfg: LearnerConfig, state_inputs: int, objectives: int, seeds: tuple[int, ...]):
+        self.state_inputs, self.objectives = state_inputs, objectives
+        widths = [state_inputs + 2] + [cfg.fit_hidden] * cfg.fit_layers + [objectives]
+        self.nets = [self._initial(widths, seed) for seed in seeds]
+        self.out_mean = [torch.zeros(objectives) for _ in seeds]
+        self.out_std = [torch.ones(objectives) for _ in seeds]
+
+    @staticmethod
+    def _initial(widths: list[int], seed: int) -> torch.nn.Sequential:
+        """torch's default initialisation (uniform within 1/sqrt(fan-in)), drawn from the seed's own
+        generator, but for a last layer of zeros: every Q is 0 until the first refit, so that the first
+        targets' units (`restandardise`) do not magnify a random output."""
+        g = torch.Generator().manual_seed(seed)
+        layers: list[torch.nn.Module] = []
+        for i, (n_in, n_out) in enumerate(zip(widths[:-1], widths[1:])):
+            linear = torch.nn.Linear(n_in, n_out)
+            bound = 1.0 / math.sqrt(n_in)
+            with torch.no_grad():
+                linear.weight.copy_((torch.rand(n_out, n_in, generator=g) * 2 - 1) * bound)
+                linear.bias.copy_((torch.rand(n_out, generator=g) * 2 - 1) * bound)
+            if i == len(widths) - 2:
+                with torch.no_grad():
+                    linear.weight.zero_()
+                    linear.bias.zero_()
+            layers.append(linear)
+            if i < len(widths) - 2:
+                layers.append(torch.nn.Tanh())
+        return torch.nn.Sequential(*layers)
+
+    def linears(self, seed: int) -> list[torch.nn.Linear]:
+        return [m for m in self.nets[seed] if isinstance(m, torch.nn.Linear)]
+
+    def parameters(self, seed: int = 0) -> dict[str, torch.Tensor]:
+        """Seed `seed`'s tensors in the saved format: fit.layerI.weight / .bias, fit.out_mean, fit.out_std."""
+        out = {}
+        for i, linear in enumerate(self.linears(seed)):
+            out[f"fit.layer{i}.weight"] = linear.weight.detach().clone()
+            out[f"fit.layer{i}.bias"] = linear.bias.detach().clone()
+        out["fit.out_mean"], out["fit.out_std"] = self.out_mean[seed].clone(), self.out_std[seed].clone()
+        return out
+
+    def load_parameters(self, params: dict[str, torch.Tensor], seed: int = 0) -> None:
+        linears = self.linears(seed)
+        if set(params) != set(self.parameters(seed)):
+            raise KeyError(f"fitted net tensors {sorted(params)} are not those of this config's net")
+        with torch.no_grad():
+            for i, linear in enumerate(linears):
+                linear.weight.copy_(params[f"fit.layer{i}.weight"])
+                linear.bias.copy_(params[f"fit.layer{i}.bias"])
+        self.out_mean[seed] = params["fit.out_mean"].clone().float()
+        self.out_std[seed] = params["fit.out_std"].clone().float()
+
+    def values(self, seed: int, inputs: torch.Tensor) -> torch.Tensor:
+        """Q (rows, objectives) in reward units for input rows (rows, state + 2)."""
+        return self.nets[seed](inputs) * self.out_std[seed] + self.out_mean[seed]
+
+    def restandardise(self, seed: int, mean: torch.Tensor, std: torch.Tensor) -> None:
+        """Change the output units to (mean, std) and rescale the last layer so that Q does not change."""
+        last = self.linears(seed)[-1]
+        old_mean, old_std = self.out_mean[seed], self.out_std[seed]
+        with torch.no_grad():
+            last.weight.mul_((old_std / std).unsqueeze(1))
+            last.bias.copy_((last.bias * old_std + old_mean - mean) / std)
+        self.out_mean[seed], self.out_std[seed] = mean.clone(), std.clone()
+
+
+class FittedLearner(GridActing):
+    """The fitted learner of one or more seeds, with the online `Learner`'s interface to the rollouts:
+    `q_grid`, `greedy`, `explore`, `random_action`, `holding`, `step`, `set_schedule`, checkpoints."""
+
+    def __init__(self, cfg: LearnerConfig, bound: float, input_offset: np.ndarray, input_scale: np.ndarray, objectives: int, seeds: tuple[int, ...] = (0,), controllers: tuple | None = None):
+        super().__init__(cfg, bound, input_offset, input_scale, objectives, seeds, controllers)
+        self.hold = cfg.action_hold
+        states = len(self._offset)
+        self.net = FittedQNet(cfg, states, objectives, self.seeds)
+        self.stores = [TransitionStore(cfg.store_capacity, states, objectives) for _ in self.seeds]
+        self.fit_rngs = [np.random.default_rng([seed, 2]) for seed in self.seeds]
+        self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float64)
+        self._epsilon = np.full(len(self.seeds), cfg.epsilon_start)
+        self._grid_actions = self.action_inputs(self.grid)  # (candidates, 2)
+        n = len(self.seeds)
+        # The running hold of each seed: steps so far, its start's inputs and action, its discounted rewards.
+        self._held = np.zeros(n, dtype=int)
+        self._start = np.zeros((n, states), dtype=np.float32)
+        self._action = np.zeros((n, 2), dtype=np.float32)
+        self._returns = np.zeros((n, objectives))
+        self._fit_td = [np.full(objectives, np.nan) for _ in self.seeds]
+        self.fit_seconds = 0.0
+        """wall time spent in refits (for `pmrobot bench`)"""
+        self._acting = [self._numpy_weights(s) for s in range(n)]
+
+    # -- acting ---------------------------------------------------------------------------------
+
+    def _numpy_weights(self, seed: int) -> tuple:
+        """The frozen net of `seed` for acting: the grid's share of the first layer computed once."""
+        linears = self.net.linears(seed)
+        w = [lin.weight.detach().numpy().astype(np.float32) for lin in linears]
+        b = [lin.bias.detach().numpy().astype(np.float32) for lin in linears]
+        states = self.net.state_inputs
+        first_grid = self._grid_actions @ w[0][:, states:].T + b[0]  # (candidates, hidden)
+        return w, b, first_grid, self.net.out_mean[seed].numpy(), self.net.out_std[seed].numpy()
+
+    def _grid_values(self, seed: int, state: np.ndarray) -> np.ndarray:
+        w, b, first_grid, mean, std = self._acting[seed]
+        h = np.tanh(first_grid + state @ w[0][:, : self.net.state_inputs].T)
+        for wi, bi in zip(w[1:-1], b[1:-1]):
+            h = np.tanh(h @ wi.T + bi)
+        return ((h @ w[-1].T + b[-1]) * std + mean).T  # (objectives, candidates)
+
+    def q_grid(self, states: np.ndarray) -> np.ndarray:
+        """(seeds, objectives, candidates) Q values over the action grid at states (seeds, inputs)."""
+        return np.stack([self._grid_values(s, states[s]) for s in range(len(self.seeds))])
+
+    def explore(self, u_opt: np.ndarray, reward: float, seed: int = 0) -> np.ndarray:
+        """epsilon-greedy: a uniformly random grid torque pair with the trial's epsilon, else u_opt."""
+        rng = self.rngs[seed]
+        if rng.random() < self._epsilon[seed]:
+            return self.grid[int(rng.integers(len(self.grid)))]
+        return u_opt
+
+    def holding(self, seed: int) -> bool:
+        """Seed `seed` keeps its torque pair this step (within a hold)."""
+        return bool(self._held[seed])
+
+    def step(self, states: np.ndarray, u_q: np.ndarray, rewards: np.ndarray, next_states: np.ndarray, terminal: np.ndarray, mask: np.ndarray, ended: np.ndarray | None = None) -> np.ndarray:
+        """Add every seed's step to its running hold; a hold that is full, or whose episode ended,
+        becomes one stored transition (where `mask` has a learning component). Returns the grid Q at
+        s' (seeds, objectives, candidates) of the seeds that choose next (zeros for those holding)."""
+        ended = np.asarray(terminal if ended is None else ended, dtype=bool) | np.asarray(terminal, dtype=bool)
+        q_next = np.zeros((len(self.seeds), self.objectives, len(self.grid)), dtype=np.float32)
+        for s in range(len(self.seeds)):
+            k = self._held[s]
+            if k == 0:
+                self._start[s], self._action[s] = states[s], self.action_inputs(u_q[s])
+                self._returns[s] = 0.0
+            self._returns[s] += self._gammas**k * rewards[s]
+            k += 1
+            if ended[s] or k >= self.cfg.action_hold:
+                if mask[s].any():
+                    reach = np.zeros(self.objectives) if terminal[s] else self._gammas**k
+                    self.stores[s].push(states=self._start[s], actions=self._action[s], returns=self._returns[s], next_states=next_states[s], reach=reach, masks=mask[s])
+                k = 0
+                if not ended[s]:
+                    q_next[s] = self._grid_values(s, next_states[s])
+            self._held[s] = k
+        return q_next
+
+    # -- fitting --------------------------------------------------------------------------------
+
+    def set_schedule(self, trial: int, trials: int, seed: int = 0) -> None:
+        """Before seed `seed`'s 0-based `trial` of `trials`: its epsilon, and a refit every fit_every trials."""
+        cfg = self.cfg
+        frac = trial / max(trials - 1, 1)
+        self._epsilon[seed] = cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * frac
+        if trial > 0 and trial % cfg.fit_every == 0 and len(self.stores[seed]):
+            self.refit(seed, cfg.fit_lr * (1.0 - (1.0 - cfg.fit_lr_final_factor) * frac))
+
+    def _best_next(self, seed: int, next_states: torch.Tensor) -> torch.Tensor:
+        """max over the grid of Q(s', a) per objective (transitions, objectives), from the net as it is."""
+        linears = self.net.linears(seed)
+        states = self.net.state_inputs
+        w0 = linears[0].weight
+        grid_part = torch.from_numpy(self._grid_actions) @ w0[:, states:].T + linears[0].bias  # (candidates, hidden)
+        out = []
+        for i in range(0, len(next_states), TARGET_CHUNK):
+            h = torch.tanh((next_states[i : i + TARGET_CHUNK] @ w0[:, :states].T).unsqueeze(1) + grid_part)  # (chunk, C, H)
+            for lin in linears[1:-1]:
+                h = torch.tanh(torch.nn.functional.linear(h, lin.weight, lin.bias))
+            q = torch.nn.functional.linear(h, linears[-1].weight, linears[-1].bias) * self.net.out_std[seed] + self.net.out_mean[seed]
+            out.append(q.amax(dim=1))
+        return torch.cat(out)
+
+    def refit(self, seed: int, lr: float) -> None:
+        """fit_iterations rounds of fitted Q-iteration on seed `seed`'s whole store."""
+        import time
+
+        began = time.perf_counter()
+        cfg, store, net = self.cfg, self.stores[seed], self.net.nets[seed]
+        inputs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1))
+        returns, reach = torch.from_numpy(store.filled("returns")), torch.from_numpy(store.filled("reach"))
+        masks, next_states = torch.from_numpy(store.filled("masks")), torch.from_numpy(store.filled("next_states"))
+        n, rng = len(store), self.fit_rngs[seed]
+        counts = masks.sum(0)
+        for _ in range(cfg.fit_iterations):
+            with torch.no_grad():
+                targets = returns + reach * self._best_next(seed, next_states)
+                if cfg.fit_normalise_targets:
+                    mean = (targets * masks).sum(0) / counts.clamp(min=1)
+                    var = (((targets - mean) ** 2) * masks).sum(0) / counts.clamp(min=1)
+                    std = var.sqrt().clamp(min=1e-3)
+                    keep = counts == 0  # a component with nothing to learn keeps its units
+                    mean = torch.where(keep, self.net.out_mean[seed], mean)
+                    std = torch.where(keep, self.net.out_std[seed], std)
+                    self.net.restandardise(seed, mean, std)
+                scaled = (targets - self.net.out_mean[seed]) / self.net.out_std[seed]
+            optimiser = torch.optim.Adam(net.parameters(), lr=lr)
+            td = torch.zeros(self.objectives)
+            for b in range(cfg.fit_batches):
+                idx = torch.from_numpy(rng.integers(0, n, size=cfg.fit_batch_size))
+                m = masks[idx]
+                error = net(inputs[idx]) - scaled[idx]
+                if cfg.fit_loss == "huber":
+                    per = torch.nn.functional.huber_loss(error, torch.zeros_like(error), reduction="none", delta=1.0)
+                else:
+                    per = 0.5 * error**2
+                loss = (per * m).sum() / m.sum().clamp(min=1)
+                optimiser.zero_grad(set_to_none=True)
+                loss.backward()
+                optimiser.step()
+                if b == cfg.fit_batches - 1:
+                    td = ((error.detach().abs() * m).sum(0) / m.sum(0).clamp(min=1)) * self.net.out_std[seed]
+        self._fit_td[seed] = np.where(counts.numpy() > 0, td.numpy(), np.nan)
+        self._acting[seed] = self._numpy_weights(seed)
+        self.fit_seconds += time.perf_counter() - began
+
+    def take_td_error(self, seed: int = 0) -> np.ndarray:
+        """Seed `seed`'s mean |target - Q| per component on the last refit's last minibatch (NaN where
+        there was none since the last call)."""
+        out, self._fit_td[seed] = self._fit_td[seed], np.full(self.objectives, np.nan)
+        return out
+
+    # -- checkpoints ----------------------------------------------------------------------------
+
+    def state_dict(self, seed: int = 0) -> dict:
+        """One seed's net, store and random streams (checkpoints are written between trials, when no hold runs)."""
+        return {
+            "net": self.net.parameters(seed),
+            "store": self.stores[seed].state_dict(),
+            "rng": self.rngs[seed].bit_generator.state,
+            "fit_rng": self.fit_rngs[seed].bit_generator.state,
+        }
+
+    def load_net(self, params: dict, seed: int = 0) -> None:
+        self.net.load_parameters(params, seed)
+        self._acting[seed] = self._numpy_weights(seed)
+
+    def load_state_dict(self, state: dict, seed: int = 0) -> None:
+        self.net.load_parameters(state["net"], seed)
+        self.rngs[seed].bit_generator.state = state["rng"]
+        if "store" in state:
+            self.stores[seed].load_state_dict(state["store"])
+            self.fit_rngs[seed].bit_generator.state = state["fit_rng"]
+        self._acting[seed] = self._numpy_weights(seed)

@@ -28,9 +28,49 @@ def beats(behaviour: str, learned: dict, baseline: dict) -> bool:
     return learned["reached"] and own_score(behaviour, learned) < own_score(behaviour, baseline)
 
 
-def learning_claims(behaviours: dict[str, dict]) -> dict[str, bool]:
-    """'<behaviour>_beats_best_constant' for each behaviour whose baseline was evaluated."""
-    return {f"{b}_beats_best_constant": beats(b, behaviours[b], behaviours[PREFIX + b]) for b in OBJECTIVES if PREFIX + b in behaviours}
+MARGINS = {"energy": 2.0, "hasty": 5.0, "safe": 0.5}
+"""what counts as learning that matters, on each behaviour's own objective: energy and time saved [%]
+over the best constant, and for safe 0.5 m more of minimum distance from danger or 0.5 s less in it"""
+
+
+def by_margin(behaviour: str, learned: dict, reference: dict, sign: int = 1) -> bool:
+    """Whether `learned` (arriving, with no more contacts) is better than `reference` on its own
+    objective by MARGINS (sign 1), or at most MARGINS worse (sign -1: within the margin of it)."""
+    if not learned["reached"] or learned["collisions"] > reference.get("collisions", 0):
+        return False
+    m = MARGINS[behaviour]
+    if behaviour == "energy":
+        return 100 * (reference["energy"] - learned["energy"]) / reference["energy"] >= sign * m
+    if behaviour == "hasty":
+        return 100 * (reference["time_s"] - learned["time_s"]) / reference["time_s"] >= sign * m
+    farther = learned["min_danger_distance_m"] - reference["min_danger_distance_m"]
+    less_in = reference["danger_time_s"] - learned["danger_time_s"]
+    if sign > 0:  # less time in danger by the margin, or no more of it and farther by the margin
+        return less_in >= m or (less_in >= 0 and farther >= m)
+    return less_in >= -m and farther >= -m  # within the margin on both
+
+
+def learning_claims(behaviours: dict[str, dict], optimum: dict | None = None) -> dict[str, bool]:
+    """For each behaviour whose baseline was evaluated: '<b>_beats_best_constant_at_all' (by any
+    margin) and '<b>_beats_best_constant_by_margin' (by MARGINS; or, where the best constant is already
+    within MARGINS of the reference optimum's figure for that objective (`optimum`, a summary of
+    `pmrobot.experiments.optimum_gaps`), by being within MARGINS of the optimum too: `bar_exceptions`)."""
+    out = {}
+    for b in OBJECTIVES:
+        if PREFIX + b not in behaviours:
+            continue
+        learned, constant = behaviours[b], behaviours[PREFIX + b]
+        out[f"{b}_beats_best_constant_at_all"] = beats(b, learned, constant)
+        near = optimum is not None and b in optimum and by_margin(b, constant, optimum[b], sign=-1)
+        out[f"{b}_beats_best_constant_by_margin"] = by_margin(b, learned, constant) or (near and by_margin(b, learned, optimum[b], sign=-1))
+    return out
+
+
+def bar_exceptions(behaviours: dict[str, dict], optimum: dict | None) -> list[str]:
+    """The behaviours whose best constant is already within MARGINS of the optimum (judged against the optimum instead)."""
+    if optimum is None:
+        return []
+    return [b for b in OBJECTIVES if PREFIX + b in behaviours and b in optimum and by_margin(b, behaviours[PREFIX + b], optimum[b], sign=-1)]
 
 
 def learning_margins(behaviours: dict[str, dict]) -> dict[str, float]:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.baselines import best_constants
-from pmrobot.experiments.claims import PREFIX, learning_claims, learning_margins
+from pmrobot.experiments.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
 from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_for, summary
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
@@ -81,12 +81,14 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
         "cross_criticism": cfg.learner.cross_criticism,
         "trials": cfg.trials,
         "behaviours": behaviours,
-        "orderings": {**orderings(behaviours), **learning_claims(behaviours)},
+        "orderings": {},
         "learning_margins": {k: round(v, 6) for k, v in learning_margins(behaviours).items()},
         "optimum": None,
     }
+    best = summary(reference) if reference is not None else None
+    result["orderings"] = {**orderings(behaviours), **learning_claims(behaviours, best)}
+    result["bar_exceptions"] = bar_exceptions(behaviours, best)
     if reference is not None:
-        best = summary(reference)
         result["optimum"] = {"source": reference["source"], **best}
         result["optimum_gaps"] = gaps(behaviours, best)
         result["beats_optimum"] = beaten(result["optimum_gaps"])

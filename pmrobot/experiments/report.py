@@ -66,18 +66,30 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
             arms.setdefault(cell["arm"], []).append(cell)
     loaded = {arm: [json.loads((c["run"] / "evaluation.json").read_text()) for c in cells] for arm, cells in arms.items()}
     claims = list(dict.fromkeys(c for results in loaded.values() for r in results for c in r["orderings"]))
-    rows = []
+    rows, exceptions = [], []
     for arm, results in loaded.items():
-        cells_out = [arm, str(len(results)), *(held_count(results, c) for c in claims)]
+        cells_out = [arm, str(len(results)), *(held_count(results, c) for c in claims), bar_count(results)]
         for values in zip(*(margins(r["behaviours"]).values() for r in results)):
-            a = np.asarray(values, dtype=float)
-            a = a[~np.isnan(a)]
-            cells_out.append("-" if not len(a) else f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}")
+            cells_out.append(_mean_ci(list(values)))
         cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES)))
         rows.append("| " + " | ".join(cells_out) + " |")
-    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "energy saving [%]", "hasty lead [s]", "safe extra distance [m]",
-            "energy over best constant [%]", "hasty over best constant [s]", "safe over best constant [m]", "collisions"]
-    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
+        named = sorted({b for r in results for b in r.get("bar_exceptions", [])})
+        if named:
+            exceptions.append(f"{arm}: {', '.join(named)}")
+    head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "every claim by margin", "energy saving [%]", "hasty lead [s]",
+            "safe extra distance [m]", "energy over best constant [%]", "hasty over best constant [s]", "safe over best constant [m]", "collisions"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
+    if exceptions:
+        out += ["", "Judged against the reference optimum, their best constant being already within the margin of it: " + "; ".join(exceptions) + "."]
+    return out
+
+
+def bar_count(results: list[dict]) -> str:
+    """'k/n': the evaluations where every claim holds, the margins over the best constants included
+    (evaluations made before the margin test: 'n/a')."""
+    checked = [r for r in results if any(c.endswith("_by_margin") for c in r["orderings"])]
+    held = sum(all(v for c, v in r["orderings"].items() if not c.endswith("_at_all")) for r in checked)
+    return f"{held}/{len(checked)}" if checked else "n/a"
 
 
 GAP_COLUMNS = (("energy", "energy_pct", "energy above least [%]"), ("hasty", "time_pct", "time above least [%]"),
@@ -85,8 +97,11 @@ GAP_COLUMNS = (("energy", "energy_pct", "energy above least [%]"), ("hasty", "ti
 
 
 def _mean_ci(values: list[float]) -> str:
+    """mean ± 95 % CI of the values given (None and NaN: left out, and then 'n=k' says how many are in)."""
     a = np.asarray([v for v in values if v is not None], dtype=float)
-    return "-" if not len(a) else f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}"
+    a = a[~np.isnan(a)]
+    n = "" if len(a) == len(values) else f" (n={len(a)})"
+    return "-" if not len(a) else (f"{a.mean():+.2f} ± {float(ci95(a)):.2f}" if len(a) > 1 else f"{a.mean():+.2f}") + n
 
 
 def optimum_table(families: dict[str, list[dict]]) -> list[str]:
@@ -149,7 +164,11 @@ def report(sweep_dir: str | Path) -> Path:
         "next-best behaviour, hasty's lead over the next-fastest, safe's minimum distance from danger beyond the "
         "nearer of the other two; and each behaviour over its best constant torque pair on the same controller (the best "
         "policy that needs no learning): energy saved, time saved, extra distance from danger ('-' for evaluations made "
-        "before the baselines). Collisions: contacts begun by the three learned behaviours over the arm's seeds.",
+        "before the baselines; '(n=k)': over the k seeds where it is defined, e.g. those whose behaviours arrive). "
+        "'beats best constant at all': by any margin; 'by margin': energy by 2 %, time by 5 %, safe by 0.5 m of "
+        "minimum distance from danger or 0.5 s less in it. 'every claim by margin': the seeds where every claim "
+        "holds, the margins over the best constants included. Collisions: contacts begun by the three learned "
+        "behaviours over the arm's seeds.",
         "",
         "## Gaps to the reference optimum (pmrobot optimum) per arm",
         "",

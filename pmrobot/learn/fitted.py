@@ -80,60 +80,67 @@ class TransitionStore:
         self.count = int(state["count"])
 
 
+class GroupedMLP(torch.nn.Module):
+    """`groups` tanh networks of the same widths over the same inputs, evaluated together, each with a
+    linear output layer: one group of every objective's output (a shared trunk), or one group per
+    objective (the paper's one network per objective)."""
+
+    def __init__(self, widths: list[int], groups: int, generator: torch.Generator):
+        super().__init__()
+        self.weights, self.biases = torch.nn.ParameterList(), torch.nn.ParameterList()
+        last = len(widths) - 2
+        for i, (n_in, n_out) in enumerate(zip(widths[:-1], widths[1:])):
+            bound = 0.0 if i == last else 1.0 / math.sqrt(n_in)  # torch's default, but for a last layer of zeros
+            self.weights.append(torch.nn.Parameter((torch.rand(groups, n_out, n_in, generator=generator) * 2 - 1) * bound))
+            self.biases.append(torch.nn.Parameter((torch.rand(groups, n_out, generator=generator) * 2 - 1) * bound))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """(rows, outputs of every group) for input rows (rows, inputs)."""
+        h = x.unsqueeze(0)
+        for i, (w, b) in enumerate(zip(self.weights, self.biases)):
+            h = torch.matmul(h, w.transpose(1, 2)) + b.unsqueeze(1)  # (groups, rows, width)
+            if i < len(self.weights) - 1:
+                h = torch.tanh(h)
+        return h.permute(1, 0, 2).reshape(x.shape[0], -1)
+
+
 class FittedQNet:
     """Each seed's network: `fit_layers` tanh layers of `fit_hidden` units over the state and action
-    inputs, a linear output per objective, and per objective the mean and spread that the outputs are
-    in units of (Q = output x spread + mean)."""
+    inputs and a linear output per objective, shared by the objectives or one network each
+    (`fit_shared`), and per objective the mean and spread that the outputs are in units of
+    (Q = output x spread + mean)."""
 
     def __init__(self, cfg: LearnerConfig, state_inputs: int, objectives: int, seeds: tuple[int, ...]):
         self.state_inputs, self.objectives = state_inputs, objectives
-        widths = [state_inputs + 2] + [cfg.fit_hidden] * cfg.fit_layers + [objectives]
-        self.nets = [self._initial(widths, seed) for seed in seeds]
+        self.groups = 1 if cfg.fit_shared else objectives
+        widths = [state_inputs + 2] + [cfg.fit_hidden] * cfg.fit_layers + [objectives // self.groups]
+        # The last layer starts at zeros: every Q is 0 until the first refit, so that the first
+        # targets' units (`restandardise`) do not magnify a random output.
+        self.nets = [GroupedMLP(widths, self.groups, torch.Generator().manual_seed(seed)) for seed in seeds]
         self.out_mean = [torch.zeros(objectives) for _ in seeds]
         self.out_std = [torch.ones(objectives) for _ in seeds]
 
-    @staticmethod
-    def _initial(widths: list[int], seed: int) -> torch.nn.Sequential:
-        """torch's default initialisation (uniform within 1/sqrt(fan-in)), drawn from the seed's own
-        generator, but for a last layer of zeros: every Q is 0 until the first refit, so that the first
-        targets' units (`restandardise`) do not magnify a random output."""
-        g = torch.Generator().manual_seed(seed)
-        layers: list[torch.nn.Module] = []
-        for i, (n_in, n_out) in enumerate(zip(widths[:-1], widths[1:])):
-            linear = torch.nn.Linear(n_in, n_out)
-            bound = 1.0 / math.sqrt(n_in)
-            with torch.no_grad():
-                linear.weight.copy_((torch.rand(n_out, n_in, generator=g) * 2 - 1) * bound)
-                linear.bias.copy_((torch.rand(n_out, generator=g) * 2 - 1) * bound)
-            if i == len(widths) - 2:
-                with torch.no_grad():
-                    linear.weight.zero_()
-                    linear.bias.zero_()
-            layers.append(linear)
-            if i < len(widths) - 2:
-                layers.append(torch.nn.Tanh())
-        return torch.nn.Sequential(*layers)
-
-    def linears(self, seed: int) -> list[torch.nn.Linear]:
-        return [m for m in self.nets[seed] if isinstance(m, torch.nn.Linear)]
+    def layers(self, seed: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
+        """Seed `seed`'s (weight (groups, out, in), bias (groups, out)) per layer."""
+        net = self.nets[seed]
+        return list(zip(net.weights, net.biases))
 
     def parameters(self, seed: int = 0) -> dict[str, torch.Tensor]:
         """Seed `seed`'s tensors in the saved format: fit.layerI.weight / .bias, fit.out_mean, fit.out_std."""
         out = {}
-        for i, linear in enumerate(self.linears(seed)):
-            out[f"fit.layer{i}.weight"] = linear.weight.detach().clone()
-            out[f"fit.layer{i}.bias"] = linear.bias.detach().clone()
+        for i, (w, b) in enumerate(self.layers(seed)):
+            out[f"fit.layer{i}.weight"] = w.detach().clone()
+            out[f"fit.layer{i}.bias"] = b.detach().clone()
         out["fit.out_mean"], out["fit.out_std"] = self.out_mean[seed].clone(), self.out_std[seed].clone()
         return out
 
     def load_parameters(self, params: dict[str, torch.Tensor], seed: int = 0) -> None:
-        linears = self.linears(seed)
         if set(params) != set(self.parameters(seed)):
             raise KeyError(f"fitted net tensors {sorted(params)} are not those of this config's net")
         with torch.no_grad():
-            for i, linear in enumerate(linears):
-                linear.weight.copy_(params[f"fit.layer{i}.weight"])
-                linear.bias.copy_(params[f"fit.layer{i}.bias"])
+            for i, (w, b) in enumerate(self.layers(seed)):
+                w.copy_(params[f"fit.layer{i}.weight"])
+                b.copy_(params[f"fit.layer{i}.bias"])
         self.out_mean[seed] = params["fit.out_mean"].clone().float()
         self.out_std[seed] = params["fit.out_std"].clone().float()
 
@@ -143,11 +150,12 @@ class FittedQNet:
 
     def restandardise(self, seed: int, mean: torch.Tensor, std: torch.Tensor) -> None:
         """Change the output units to (mean, std) and rescale the last layer so that Q does not change."""
-        last = self.linears(seed)[-1]
+        w, b = self.layers(seed)[-1]
         old_mean, old_std = self.out_mean[seed], self.out_std[seed]
+        shape = (self.groups, -1)
         with torch.no_grad():
-            last.weight.mul_((old_std / std).unsqueeze(1))
-            last.bias.copy_((last.bias * old_std + old_mean - mean) / std)
+            w.mul_((old_std / std).view(*shape, 1))
+            b.copy_((b * old_std.view(shape) + old_mean.view(shape) - mean.view(shape)) / std.view(shape))
         self.out_mean[seed], self.out_std[seed] = mean.clone(), std.clone()
 
 
@@ -180,19 +188,19 @@ class FittedLearner(GridActing):
 
     def _numpy_weights(self, seed: int) -> tuple:
         """The frozen net of `seed` for acting: the grid's share of the first layer computed once."""
-        linears = self.net.linears(seed)
-        w = [lin.weight.detach().numpy().astype(np.float32) for lin in linears]
-        b = [lin.bias.detach().numpy().astype(np.float32) for lin in linears]
-        states = self.net.state_inputs
-        first_grid = self._grid_actions @ w[0][:, states:].T + b[0]  # (candidates, hidden)
-        return w, b, first_grid, self.net.out_mean[seed].numpy(), self.net.out_std[seed].numpy()
+        layers = [(w.detach().numpy().astype(np.float32), b.detach().numpy().astype(np.float32)) for w, b in self.net.layers(seed)]
+        (w0, b0), states = layers[0], self.net.state_inputs
+        first_grid = self._grid_actions @ w0[:, :, states:].transpose(0, 2, 1) + b0[:, None, :]  # (groups, candidates, hidden)
+        return layers, first_grid, w0[:, :, :states], self.net.out_mean[seed].numpy(), self.net.out_std[seed].numpy()
 
     def _grid_values(self, seed: int, state: np.ndarray) -> np.ndarray:
-        w, b, first_grid, mean, std = self._acting[seed]
-        h = np.tanh(first_grid + state @ w[0][:, : self.net.state_inputs].T)
-        for wi, bi in zip(w[1:-1], b[1:-1]):
-            h = np.tanh(h @ wi.T + bi)
-        return ((h @ w[-1].T + b[-1]) * std + mean).T  # (objectives, candidates)
+        layers, first_grid, w0s, mean, std = self._acting[seed]
+        h = np.tanh(first_grid + (w0s @ state)[:, None, :])
+        for w, b in layers[1:-1]:
+            h = np.tanh(h @ w.transpose(0, 2, 1) + b[:, None, :])
+        w, b = layers[-1]
+        out = h @ w.transpose(0, 2, 1) + b[:, None, :]  # (groups, candidates, outputs)
+        return (out.transpose(1, 0, 2).reshape(len(first_grid[0]), -1) * std + mean).T  # (objectives, candidates)
 
     def q_grid(self, states: np.ndarray) -> np.ndarray:
         """(seeds, objectives, candidates) Q values over the action grid at states (seeds, inputs)."""
@@ -244,16 +252,20 @@ class FittedLearner(GridActing):
 
     def _best_next(self, seed: int, next_states: torch.Tensor) -> torch.Tensor:
         """max over the grid of Q(s', a) per objective (transitions, objectives), from the net as it is."""
-        linears = self.net.linears(seed)
-        states = self.net.state_inputs
-        w0 = linears[0].weight
-        grid_part = torch.from_numpy(self._grid_actions) @ w0[:, states:].T + linears[0].bias  # (candidates, hidden)
+        layers, states = self.net.layers(seed), self.net.state_inputs
+        w0, b0 = layers[0]
+        grid_part = (torch.from_numpy(self._grid_actions) @ w0[:, :, states:].transpose(1, 2) + b0.unsqueeze(1)).unsqueeze(1)  # (G, 1, C, H)
         out = []
         for i in range(0, len(next_states), TARGET_CHUNK):
-            h = torch.tanh((next_states[i : i + TARGET_CHUNK] @ w0[:, :states].T).unsqueeze(1) + grid_part)  # (chunk, C, H)
-            for lin in linears[1:-1]:
-                h = torch.tanh(torch.nn.functional.linear(h, lin.weight, lin.bias))
-            q = torch.nn.functional.linear(h, linears[-1].weight, linears[-1].bias) * self.net.out_std[seed] + self.net.out_mean[seed]
+            chunk = next_states[i : i + TARGET_CHUNK]
+            n, c = len(chunk), grid_part.shape[2]
+            h = torch.tanh(torch.matmul(chunk, w0[:, :, :states].transpose(1, 2)).unsqueeze(2) + grid_part)  # (G, n, C, H)
+            h = h.reshape(h.shape[0], n * c, -1)  # one matrix product per group and layer
+            for w, b in layers[1:]:
+                h = torch.baddbmm(b.unsqueeze(1), h, w.transpose(1, 2))
+                if w is not layers[-1][0]:
+                    h = torch.tanh(h)
+            q = h.view(h.shape[0], n, c, -1).permute(1, 2, 0, 3).reshape(n, c, -1) * self.net.out_std[seed] + self.net.out_mean[seed]  # (n, C, objectives)
             out.append(q.amax(dim=1))
         return torch.cat(out)
 

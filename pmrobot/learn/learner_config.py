@@ -77,6 +77,9 @@ class LearnerConfig:
     """fitted: tanh units per hidden layer, shared by the objectives' outputs"""
     fit_layers: int = 2
     """fitted: hidden layers"""
+    fit_shared: bool = True
+    """fitted: the objectives' outputs share the hidden layers; false: one network per objective
+    (as the paper's vector Q-net), each of fit_layers x fit_hidden, evaluated together"""
     fit_normalise_targets: bool = True
     """fitted: each objective's outputs are fitted to its targets standardised (mean and spread of
     that objective's targets at each iteration; the last layer is rescaled so that the net's values

@@ -72,7 +72,33 @@ def test_a_q_net_that_drives_a_constant_does_not_beat_the_best_constant(tmp_path
     b = result["behaviours"]
     for behaviour in ("energy", "hasty", "safe"):
         assert b[behaviour]["top_action_share"] == 1.0  # one pair throughout
-        assert result["orderings"][f"{behaviour}_beats_best_constant"] is False
+        assert result["orderings"][f"{behaviour}_beats_best_constant_at_all"] is False
+        assert result["orderings"][f"{behaviour}_beats_best_constant_by_margin"] is False
         assert own_score(behaviour, b[PREFIX + behaviour]) <= own_score(behaviour, b[behaviour])
     margins = result["learning_margins"]
     assert margins["energy_over_constant_pct"] <= 1e-9 and margins["hasty_over_constant_s"] <= 1e-9
+
+
+def test_the_margin_test_and_its_exception_near_the_optimum():
+    """by margin: energy 2 %, time 5 %, safe 0.5 m or 0.5 s; where the constant is already within that
+    margin of the optimum, the behaviour counts if it is within the margin of the optimum too."""
+    from pmrobot.experiments.claims import bar_exceptions, learning_claims
+
+    def m(energy=1.0, time_s=10.0, danger=0.0, distance=1.0, reached=True, collisions=0):
+        return {"energy": energy, "time_s": time_s, "danger_time_s": danger, "min_danger_distance_m": distance, "reached": reached, "collisions": collisions}
+
+    constant = {PREFIX + "energy": m(energy=1.0), PREFIX + "hasty": m(time_s=10.0), PREFIX + "safe": m(distance=1.0)}
+    just = {"energy": m(energy=0.979), "hasty": m(time_s=9.49), "safe": m(distance=1.51), **constant}
+    short = {"energy": m(energy=0.99), "hasty": m(time_s=9.6), "safe": m(distance=1.4), **constant}
+    claims = learning_claims(just)
+    assert all(claims[f"{b}_beats_best_constant_by_margin"] for b in ("energy", "hasty", "safe"))
+    claims = learning_claims(short)
+    assert all(claims[f"{b}_beats_best_constant_at_all"] and not claims[f"{b}_beats_best_constant_by_margin"] for b in ("energy", "hasty", "safe"))
+    assert learning_claims({**short, "safe": m(distance=0.2, danger=0.0), PREFIX + "safe": m(distance=0.0, danger=1.0)})["safe_beats_best_constant_by_margin"]
+    assert not learning_claims({**just, "energy": m(energy=0.5, collisions=1)})["energy_beats_best_constant_by_margin"]
+    # The optimum is only 1 % below the energy constant: within 2 % of the optimum counts.
+    optimum = {"energy": m(energy=0.99), "hasty": m(time_s=5.0), "safe": m(distance=3.0)}
+    near = learning_claims(short, optimum)
+    assert near["energy_beats_best_constant_by_margin"] and not near["hasty_beats_best_constant_by_margin"]
+    assert bar_exceptions(short, optimum) == ["energy"]
+    assert not learning_claims({**short, "energy": m(energy=1.02)}, optimum)["energy_beats_best_constant_by_margin"]

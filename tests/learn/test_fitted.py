@@ -45,9 +45,10 @@ def test_the_store_grows_then_overwrites_the_oldest_and_survives_its_state_dict(
     assert again.filled("states")[500, 0] == -1, "the next push overwrites the oldest, as it would have"
 
 
-def test_restandardising_the_outputs_leaves_the_values_alone():
-    fl = learner()
-    torch.nn.init.normal_(fl.net.linears(0)[-1].weight, generator=torch.Generator().manual_seed(1))  # not the zeros it starts from
+@pytest.mark.parametrize("shared", [True, False])
+def test_restandardising_the_outputs_leaves_the_values_alone(shared):
+    fl = learner(dataclasses.replace(FITTED, fit_shared=shared))
+    torch.nn.init.normal_(fl.net.layers(0)[-1][0], generator=torch.Generator().manual_seed(1))  # not the zeros it starts from
     x = torch.randn(10, STATES + 2, generator=torch.Generator().manual_seed(0))
     before = fl.net.values(0, x).detach()
     fl.net.restandardise(0, torch.tensor([3.0, -20.0, 0.5]), torch.tensor([0.1, 7.0, 2.0]))
@@ -55,9 +56,10 @@ def test_restandardising_the_outputs_leaves_the_values_alone():
     assert torch.equal(fl.net.out_std[0], torch.tensor([0.1, 7.0, 2.0]))
 
 
-def test_acting_and_the_targets_grid_max_equal_the_net_on_every_candidate():
-    fl = learner(dataclasses.replace(FITTED, fit_layers=3))
-    torch.nn.init.normal_(fl.net.linears(0)[-1].weight, generator=torch.Generator().manual_seed(1))
+@pytest.mark.parametrize("shared", [True, False])
+def test_acting_and_the_targets_grid_max_equal_the_net_on_every_candidate(shared):
+    fl = learner(dataclasses.replace(FITTED, fit_layers=3, fit_shared=shared))
+    torch.nn.init.normal_(fl.net.layers(0)[-1][0], generator=torch.Generator().manual_seed(1))
     fl.net.restandardise(0, torch.tensor([1.0, 2.0, 3.0]), torch.tensor([2.0, 0.5, 4.0]))
     fl.load_net(fl.net.parameters(0))  # the acting copy follows the net
     states = np.random.default_rng(1).normal(size=(4, STATES)).astype(np.float32)
@@ -117,10 +119,10 @@ def test_a_component_masked_out_is_not_fitted():
     fl = learner(dataclasses.replace(FITTED, fit_iterations=1, fit_batches=50))
     for i in range(100):
         fl.stores[0].push(**{**row(i / 100, terminal=True), "masks": np.array([1.0, 0.0, 1.0])})
-    last = fl.net.linears(0)[-1]
-    before = last.weight.detach().clone()
+    last = fl.net.layers(0)[-1][0]  # (groups 1, objectives, hidden)
+    before = last.detach().clone()
     fl.refit(0, 0.01)
-    assert torch.equal(last.weight.detach()[1], before[1]) and not torch.equal(last.weight.detach()[0], before[0])
+    assert torch.equal(last.detach()[0, 1], before[0, 1]) and not torch.equal(last.detach()[0, 0], before[0, 0])
 
 
 def test_fitted_runs_are_deterministic_resume_exactly_and_open_for_evaluation(tmp_path):
@@ -183,3 +185,15 @@ def test_stores_that_could_outgrow_memory_are_refused_before_anything_is_allocat
     with pytest.raises(TrainingRefused, match=r"store_capacity 5,000,000 x 12 seed\(s\) could take .* GiB, past the limit of 8 GiB"):
         train_seeds(PAPER, cfgs, [tmp_path / f"s{s}" for s in range(12)])
     assert not any((tmp_path / f"s{s}").exists() for s in range(12))
+
+
+def test_one_network_per_objective_keeps_the_objectives_apart():
+    """fit_shared false: a refit on transitions where only energy learns moves no weight of the others' networks."""
+    fl = learner(dataclasses.replace(FITTED, fit_shared=False, fit_iterations=1, fit_batches=30))
+    for i in range(100):
+        fl.stores[0].push(**{**row(i / 100, terminal=True), "masks": np.array([1.0, 0.0, 0.0])})
+    before = [(w.detach().clone(), b.detach().clone()) for w, b in fl.net.layers(0)]
+    fl.refit(0, 0.01)
+    for (w0, b0), (w, b) in zip(before, fl.net.layers(0)):
+        assert torch.equal(w0[1:], w.detach()[1:]) and torch.equal(b0[1:], b.detach()[1:])
+        assert not torch.equal(w0[0], w.detach()[0])

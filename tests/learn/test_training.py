@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+import re
 import subprocess
 import sys
 
@@ -37,7 +38,12 @@ def test_same_seed_same_metrics(tmp_path):
 
 def test_run_folder_contents(tmp_path):
     run = train(PAPER, TINY, tmp_path / "run")
-    assert {p.name for p in run.iterdir()} >= {"config.yaml", "world.yaml", "metrics.csv", "evals.csv", "checkpoint.pt", "model.pt"}
+    assert {p.name for p in run.iterdir()} >= {"config.yaml", "world.yaml", "physics.json", "metrics.csv", "evals.csv", "checkpoint.pt", "model.pt"}
+    import pymunk
+
+    physics = json.loads((run / "physics.json").read_text())
+    assert physics["passed"] is True and physics["pymunk"] == pymunk.version and physics["dt"] == TINY.env.dt
+    assert len(physics["scenarios"]) >= 15 and all(s["max_errors"]["x"] <= s["tolerances"]["x"] for s in physics["scenarios"])
     rows = read_csv(run / "metrics.csv")
     assert [int(r["trial"]) for r in rows] == list(range(1, 7))
     assert set(rows[0]) >= {"trial", "behaviour", "steps", "return_energy", "return_hasty", "return_safe", "energy", "time_s", "reached", "danger_time_s"}
@@ -174,7 +180,7 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     out = json.loads(proc.stdout)
     assert out["world"] == "paper" and out["recipe"] == "paper" and out["seed"] == 2
     assert set(out["behaviours"]) == {"energy", "hasty", "safe", "potential_field", "constant_energy", "constant_hasty", "constant_safe"}
-    assert {"energy_beats_best_constant", "hasty_beats_best_constant", "safe_beats_best_constant"} <= set(out["orderings"])
+    assert {f"{b}_beats_best_constant_{how}" for b in ("energy", "hasty", "safe") for how in ("at_all", "by_margin")} <= set(out["orderings"])
     for metrics in out["behaviours"].values():
         assert set(metrics) >= {"reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m"}
     for figure in ("trajectories.png", "torques.png", "learning_curves.png"):
@@ -185,6 +191,10 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     assert out["optimum_gaps"]["constant_hasty"]["time_pct"] > -2.0
     proc = run_cli("evaluate", str(run), "--no-figures")
     assert proc.returncode == 0 and "gap to the reference optimum (shipped: paper.json" in proc.stdout
+    assert re.search(r"physics: pymunk [\d.]+ against the paper's model, (\d+)/\1 scenarios within tolerance; worst \|x\|,\|y\| ", proc.stdout), proc.stdout
+    (run / "physics.json").write_text("{not json")
+    proc = run_cli("evaluate", str(run), "--no-figures")
+    assert proc.returncode == 1 and "physics.json: not a physics certificate" in proc.stderr and proc.stderr.count("\n") == 1
     other = tmp_path / "gap.json"
     other.write_text((ROOT / "worlds" / "optima" / "gap.json").read_text())
     proc = run_cli("evaluate", str(run), "--no-figures", "--optimum", str(other))

@@ -7,9 +7,9 @@
 #   pmrobot sweep train/fitted-design-dwell.yaml && pmrobot report runs/fitted-design-dwell
 name: fitted-design-dwell
 worlds: [../worlds/paper.yaml, ../worlds/gap.yaml]
-configs: [learned.yaml]
+configs: [learned-online.yaml]  # named learned.yaml when these cells ran: their names say "learned"
 seeds: 100-102
 grid:
   learner.kind: [fitted]
   rewards.safe_dwell_cost: [true]
-  learner.fit_shared: [true, false]
+  learner.fit_shared: [true]

@@ -4,7 +4,7 @@
 #   pmrobot sweep train/fitted-design-safe.yaml && pmrobot report runs/fitted-design-safe
 name: fitted-design-safe
 worlds: [../worlds/paper.yaml, ../worlds/gap.yaml, ../worlds/concave.yaml]
-configs: [learned.yaml]
+configs: [learned-online.yaml]  # named learned.yaml when these cells ran: their names say "learned"
 seeds: 100-102
 grid:
   learner.kind: [fitted]

@@ -5,7 +5,7 @@
 #   pmrobot sweep train/learned-replay.yaml && pmrobot report runs/learned-replay
 name: learned-replay
 worlds: [../worlds/paper.yaml, ../worlds/gap.yaml, ../worlds/overlap.yaml]
-configs: [learned.yaml]
+configs: [learned-online.yaml]
 seeds: 10-14
 grid:
   learner.replay: [32]

@@ -1,11 +1,12 @@
-# One controller, learning carries the behaviours (the paper's structure, with the aligned recipe's
-# rewards): every behaviour drives the same navigation function down the `distance` field, which knows
-# walls and obstacles only, not terrain or danger; cross-criticism joins all three objectives; the
-# Q-net's torques reach +-0.008 (two thirds of the forward torque: enough to turn off the controller's
-# route), and it sees the nearest danger (distance, angle) and the bearings of the terrain and safe
-# fields' descent. Energy is discounted less (0.97: the arrival is in view), so that it does not
-# learn to crawl. Designed on worlds/paper.yaml with seed 100 (docs/results.md, "Learning that
-# carries the behaviours"); reported on seeds 10-14 and on worlds it was not designed on.
+# The learned recipe: one controller for all three behaviours, learning carries them (the paper's
+# structure, with the aligned recipe's rewards). Every behaviour drives the same navigation function
+# down the `distance` field, which knows walls and obstacles only, not terrain or danger; the Q-net's
+# torques reach +-0.008 (two thirds of the forward torque: enough to turn off the controller's route),
+# and it sees the nearest danger (distance, angle) and the bearings of the terrain and safe fields'
+# descent. The learner is the fitted one (learner.kind: fitted, docs/learning.md): every transition
+# is kept and the vector Q-net refitted on all of them every 30 trials, cross-criticism joining all
+# three objectives. Designed on seeds 100-102 (docs/results.md); reported on seeds 30-34, never used
+# while designing. train/learned-online.yaml is the same recipe with the paper's online learner.
 #   pmrobot train paper --config train/learned.yaml
 seed: 0
 trials: 1000            # the paper's 1000 trials, behaviours in turn, every other one random
@@ -50,6 +51,9 @@ rewards:
   safe_danger_length_m: 1.0  # ... decaying as e^(-d / 1 m) outside
   safe_length_cost: true     # safe also pays the terrain price of its path: its reward is minus the
                              # safe field's own cost per step (zero down the field at any speed)
+  safe_dwell_cost: true      # inside danger a step costs safe at least a reference step's exposure:
+                             # time in danger, half of the safe score, is paid for (per metre alone,
+                             # creeping through the mud is free). Chosen on design seeds 100-102
   progress: field            # progress = decrease of each objective's cost-to-go field (energy and
                              # hasty: 1/torque_scale per metre; safe: plus the danger exposure), on
                              # the routes the footprint can take; or terrain, straight (straight line)
@@ -67,3 +71,19 @@ learner:
   init_scale: 0.5
   sigma_max_factor: 2.0 # sigma_max = 2 x the torque bound (Step 8's sigma is unitless)
   cross_criticism: true
+  kind: fitted          # batch fitted vector Q-iteration; online: the paper's learner (the keys above)
+  fit_every: 30         # refit the net on the whole store after every 30 trials
+  fit_iterations: 2     # Q-iterations per refit, each against the net as it was (the target changes only here)
+  fit_batches: 250      # Adam minibatches per iteration ...
+  fit_batch_size: 256   # ... of 256 transitions drawn from the store
+  fit_lr: 0.001
+  fit_lr_final_factor: 1.0
+  fit_loss: mse
+  fit_hidden: 64        # two tanh layers of 64 units over (state, action), one output per objective
+  fit_layers: 2
+  fit_shared: true      # the objectives share the hidden layers (false: one network each)
+  fit_normalise_targets: true  # each objective fitted to its targets standardised
+  action_hold: 3        # a chosen torque pair is held for 3 control steps (one stored transition)
+  epsilon_start: 0.2    # epsilon-greedy over the grid in the behaviours' own trials, 0.2 falling to 0.02
+  epsilon_end: 0.02
+  store_capacity: 500000  # transitions kept per seed

@@ -197,3 +197,19 @@ def test_one_network_per_objective_keeps_the_objectives_apart():
     for (w0, b0), (w, b) in zip(before, fl.net.layers(0)):
         assert torch.equal(w0[1:], w.detach()[1:]) and torch.equal(b0[1:], b.detach()[1:])
         assert not torch.equal(w0[0], w.detach()[0])
+
+
+@pytest.mark.expensive
+def test_a_short_fitted_run_beats_the_best_constant_on_energy(tmp_path):
+    """A learning check that can fail: 300 trials of train/learned.yaml on the paper world (ten refits;
+    about 35 s), seed 0. The energy behaviour must use at least 2 % less energy than the best constant
+    torque pair on its controller, the best policy that needs no learning (the paper's online learner
+    does not beat it even in 1000 trials). At this budget seeds 0, 1 and 2 beat it by 5.9, 6.8 and 2.2 %;
+    hasty and safe do not yet (measured with the recipe's 1000 trials in docs/results.md)."""
+    from pmrobot.experiments.evaluation import evaluate_run
+    from pmrobot.learn.config import load_config
+
+    cfg = dataclasses.replace(load_config(ROOT / "train" / "learned.yaml"), trials=300, eval_every=0, seed=0)
+    result = evaluate_run(train(PAPER, cfg, tmp_path / "run"), figures=False)
+    assert result["orderings"]["energy_beats_best_constant_by_margin"], result["learning_margins"]
+    assert result["behaviours"]["energy"]["reached"]

@@ -1,0 +1,95 @@
+"""The fresh-seed bar of the fitted learner, per arm of one or more sweep folders, from each cell's
+evaluation.json: the seeds where all three behaviours arrive, where the paper's claims hold, where
+each behaviour beats its best constant by the margin (energy 2 %, time 5 %, safe 0.5 m or 0.5 s;
+against the optimum where the constant is already within the margin of it), and where all of these
+hold at once; then the margins over the best constants (where the behaviour arrives) and the gaps to
+the reference optimum, mean ± 95 % CI over the seeds (n where fewer count).
+
+    python train/results/learned-fresh/bar_table.py runs/learned-ablation runs/learned-fresh > bar.md
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from pmrobot.experiments.claims import bar_exceptions, learning_claims
+from pmrobot.experiments.runstats import ci95
+
+PAPER_CLAIMS = ("all_reach", "energy_least_energy", "hasty_fastest", "safe_least_danger", "safe_slower_than_hasty",
+                "energy_beats_controller", "hasty_beats_controller", "safe_beats_controller", "safe_beats_its_controller")
+
+
+def mean_ci(values: list[float], of: int, digits: int = 1) -> str:
+    a = np.asarray([v for v in values if v is not None and not np.isnan(v)], dtype=float)
+    if not len(a):
+        return "-"
+    text = f"{a.mean():+.{digits}f}" + (f" ± {float(ci95(a)):.{digits}f}" if len(a) > 1 else "")
+    return text + ("" if len(a) == of else f" (n={len(a)})")
+
+
+def arms(folders: list[Path]) -> dict[str, list[dict]]:
+    out: dict[str, list[dict]] = {}
+    for folder in folders:
+        for path in sorted(folder.glob("cells/*/evaluation.json")):
+            arm = path.parent.name.rsplit("-seed", 1)[0]
+            out.setdefault(arm, []).append(json.loads(path.read_text()))
+    return out
+
+
+def claims(r: dict) -> dict:
+    """The evaluation's claims, the margin tests recomputed from its metrics and optimum (so that
+    evaluations made before the margin test read alike)."""
+    optimum = {k: v for k, v in (r.get("optimum") or {}).items() if k != "source"} or None
+    return {**r["orderings"], **learning_claims(r["behaviours"], optimum), "bar_exceptions": bar_exceptions(r["behaviours"], optimum)}
+
+
+def row(arm: str, results: list[dict]) -> tuple[str, str]:
+    n = len(results)
+    o = [claims(r) for r in results]
+    held = sum(all(x[c] for c in PAPER_CLAIMS) for x in o)
+    by = {b: sum(x[f"{b}_beats_best_constant_by_margin"] for x in o) for b in ("energy", "hasty", "safe")}
+    every = sum(all(x[c] for c in PAPER_CLAIMS) and all(x[f"{b}_beats_best_constant_by_margin"] for b in by) for x in o)
+    exceptions = sorted({b for x in o for b in x["bar_exceptions"]})
+    bar = (f"| {arm} | {n} | {sum(x['all_reach'] for x in o)}/{n} | {held}/{n} | {by['energy']}/{n} | {by['hasty']}/{n} | "
+           f"{by['safe']}/{n} | **{every}/{n}** | {', '.join(exceptions) or '-'} |")
+    b = [r["behaviours"] for r in results]
+    nan = float("nan")
+
+    def arrived(key: str, behaviour: str) -> list[float]:  # a margin counts only where the behaviour arrives
+        return [r["learning_margins"][key] if x[behaviour]["reached"] else nan for r, x in zip(results, b)]
+
+    hasty_pct = [100 * m / x["constant_hasty"]["time_s"] for m, x in zip(arrived("hasty_over_constant_s", "hasty"), b)]
+    gaps = [r.get("optimum_gaps", {}) for r in results]
+
+    def gap(name: str, key: str) -> list:
+        return [g.get(name, {}).get(key) for g in gaps]
+
+    c = b[0]
+    margins = (f"| {arm} | {mean_ci(arrived('energy_over_constant_pct', 'energy'), n)} | {mean_ci(hasty_pct, n)} | "
+               f"{mean_ci(arrived('safe_over_constant_m', 'safe'), n, 2)} / {mean_ci(arrived('safe_danger_time_saved_s', 'safe'), n)} | "
+               f"{c['constant_energy']['energy']:.4g}, {c['constant_hasty']['time_s']:.1f} s, {c['constant_safe']['min_danger_distance_m']:.2f} m "
+               f"({c['constant_safe']['danger_time_s']:.1f} s) | {c['potential_field']['energy']:.4g}, {c['potential_field']['time_s']:.1f} s, "
+               f"{c['potential_field']['danger_time_s']:.1f} s | {mean_ci(gap('energy', 'energy_pct'), n)} | {mean_ci(gap('hasty', 'time_pct'), n)} | "
+               f"{mean_ci(gap('safe', 'safe_distance_m'), n, 2)} |")
+    return bar, margins
+
+
+def main(folders: list[str]) -> None:
+    rows = [row(arm, results) for arm, results in arms([Path(f) for f in folders]).items()]
+    print("| arm | seeds | all arrive | the paper's claims | energy by margin | hasty by margin | safe by margin | all of these | judged against the optimum |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n".join(bar for bar, _ in rows))
+    print()
+    print("| arm | energy over its constant [%] | hasty over its constant [%] | safe over its constant [m / s less in danger] | "
+          "best constants (energy, hasty, safe) | controller alone (energy, time, danger time) | energy above the least [%] | "
+          "hasty above the least time [%] | safe nearer danger than the safe optimum [m] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n".join(m for _, m in rows))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

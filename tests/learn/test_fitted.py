@@ -204,8 +204,8 @@ def test_a_short_fitted_run_beats_the_best_constant_on_energy(tmp_path):
     """A learning check that can fail: 300 trials of train/learned.yaml on the paper world (ten refits;
     about 35 s), seed 0. The energy behaviour must use at least 2 % less energy than the best constant
     torque pair on its controller, the best policy that needs no learning (the paper's online learner
-    does not beat it even in 1000 trials). At this budget seeds 0, 1 and 2 beat it by 5.9, 6.8 and 2.2 %;
-    hasty and safe do not yet (measured with the recipe's 1000 trials in docs/results.md)."""
+    does not beat it even in 1000 trials). At this budget seeds 0, 1 and 2 beat it by 7.5, 8.1 and 6.1 %;
+    hasty and safe do not (their 1000-trial figures are in docs/results.md)."""
     from pmrobot.experiments.evaluation import evaluate_run
     from pmrobot.learn.config import load_config
 

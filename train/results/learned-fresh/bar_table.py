@@ -31,6 +31,10 @@ def mean_ci(values: list[float], of: int, digits: int = 1) -> str:
     return text + ("" if len(a) == of else f" (n={len(a)})")
 
 
+def fmt(x, digits: int = 1) -> str:
+    return "-" if x is None else f"{x:+.{digits}f}"
+
+
 def arms(folders: list[Path]) -> dict[str, list[dict]]:
     out: dict[str, list[dict]] = {}
     for folder in folders:
@@ -74,7 +78,8 @@ def row(arm: str, results: list[dict]) -> tuple[str, str]:
                f"{c['constant_energy']['energy']:.4g}, {c['constant_hasty']['time_s']:.1f} s, {c['constant_safe']['min_danger_distance_m']:.2f} m "
                f"({c['constant_safe']['danger_time_s']:.1f} s) | {c['potential_field']['energy']:.4g}, {c['potential_field']['time_s']:.1f} s, "
                f"{c['potential_field']['danger_time_s']:.1f} s | {mean_ci(gap('energy', 'energy_pct'), n)} | {mean_ci(gap('hasty', 'time_pct'), n)} | "
-               f"{mean_ci(gap('safe', 'safe_distance_m'), n, 2)} |")
+               f"{mean_ci(gap('safe', 'safe_distance_m'), n, 2)} | {fmt(gaps[0].get('constant_energy', {}).get('energy_pct'))} % / "
+               f"{fmt(gaps[0].get('constant_hasty', {}).get('time_pct'))} % / {fmt(gaps[0].get('constant_safe', {}).get('safe_distance_m'), 2)} m |")
     return bar, margins
 
 
@@ -86,8 +91,9 @@ def main(folders: list[str]) -> None:
     print()
     print("| arm | energy over its constant [%] | hasty over its constant [%] | safe over its constant [m / s less in danger] | "
           "best constants (energy, hasty, safe) | controller alone (energy, time, danger time) | energy above the least [%] | "
-          "hasty above the least time [%] | safe nearer danger than the safe optimum [m] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "hasty above the least time [%] | safe nearer danger than the safe optimum [m] | "
+          "the best constants' gaps to the optimum (energy / time / safe) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     print("\n".join(m for _, m in rows))
 
 

@@ -97,10 +97,11 @@ def test_a_hold_is_one_transition_of_its_discounted_rewards_and_an_episode_end_c
     assert len(store) == 2 and not fl.holding(0), "greedy episodes hold too, and store nothing"
 
 
-def test_a_refit_fits_the_targets_it_is_given():
+@pytest.mark.parametrize("loss", ["mse", "huber"])
+def test_a_refit_fits_the_targets_it_is_given(loss):
     """Terminal transitions: the targets are the rewards themselves, one per objective and of very
     different scales; after a refit every component is near its own (a refit that does not fit fails)."""
-    cfg = dataclasses.replace(FITTED, fit_iterations=1, fit_batches=600, fit_batch_size=64, fit_hidden=32, fit_lr=0.01)
+    cfg = dataclasses.replace(FITTED, fit_iterations=1, fit_batches=600, fit_batch_size=64, fit_hidden=32, fit_lr=0.01, fit_loss=loss)
     fl = learner(cfg)
     rng = np.random.default_rng(0)
     xs = rng.uniform(-1, 1, size=(400, STATES)).astype(np.float32)
@@ -213,3 +214,14 @@ def test_a_short_fitted_run_beats_the_best_constant_on_energy(tmp_path):
     result = evaluate_run(train(PAPER, cfg, tmp_path / "run"), figures=False)
     assert result["orderings"]["energy_beats_best_constant_by_margin"], result["learning_margins"]
     assert result["behaviours"]["energy"]["reached"]
+
+
+def test_the_step_size_falls_over_the_run_and_refits_fall_due_every_fit_every_trials(monkeypatch):
+    fl = learner(dataclasses.replace(FITTED, fit_every=3, fit_lr=0.01, fit_lr_final_factor=0.1))
+    fl.stores[0].push(**row(0.5))
+    seen = []
+    monkeypatch.setattr(fl, "refit", lambda seed, lr: seen.append((seed, round(lr, 6))))
+    for trial in range(10):
+        fl.set_schedule(trial, 10)
+    assert seen == [(0, round(0.01 * (1 - 0.9 * 3 / 9), 6)), (0, round(0.01 * (1 - 0.9 * 6 / 9), 6)), (0, round(0.01 * (1 - 0.9 * 9 / 9), 6))]
+    assert fl._epsilon[0] == pytest.approx(FITTED.epsilon_end)

@@ -3,7 +3,8 @@ evaluation.json: the seeds where all three behaviours arrive, where the paper's 
 each behaviour beats its best constant by the margin (energy 2 %, time 5 %, safe 0.5 m or 0.5 s;
 against the optimum where the constant is already within the margin of it), and where all of these
 hold at once; then the margins over the best constants (where the behaviour arrives) and the gaps to
-the reference optimum, mean ± 95 % CI over the seeds (n where fewer count).
+the reference optimum, and the margins over the controller alone, mean ± 95 % CI over the seeds (n
+where fewer count).
 
     python train/results/learned-fresh/bar_table.py runs/learned-ablation runs/learned-fresh > bar.md
 """
@@ -73,6 +74,11 @@ def row(arm: str, results: list[dict]) -> tuple[str, str]:
         return [g.get(name, {}).get(key) for g in gaps]
 
     c = b[0]
+    # ... and over the controller alone (the other policy that needs no learning), where the behaviour arrives
+    pf_energy = [100 * (x["potential_field"]["energy"] - x["energy"]["energy"]) / x["potential_field"]["energy"] if x["energy"]["reached"] else nan for x in b]
+    pf_time = [x["potential_field"]["time_s"] - x["hasty"]["time_s"] if x["hasty"]["reached"] else nan for x in b]
+    pf_danger = [x["potential_field"]["danger_time_s"] - x["safe"]["danger_time_s"] if x["safe"]["reached"] else nan for x in b]
+    alone = f"| {arm} | {mean_ci(pf_energy, n)} | {mean_ci(pf_time, n)} | {mean_ci(pf_danger, n)} |"
     margins = (f"| {arm} | {mean_ci(arrived('energy_over_constant_pct', 'energy'), n)} | {mean_ci(hasty_pct, n)} | "
                f"{mean_ci(arrived('safe_over_constant_m', 'safe'), n, 2)} / {mean_ci(arrived('safe_danger_time_saved_s', 'safe'), n)} | "
                f"{c['constant_energy']['energy']:.4g}, {c['constant_hasty']['time_s']:.1f} s, {c['constant_safe']['min_danger_distance_m']:.2f} m "
@@ -80,21 +86,25 @@ def row(arm: str, results: list[dict]) -> tuple[str, str]:
                f"{c['potential_field']['danger_time_s']:.1f} s | {mean_ci(gap('energy', 'energy_pct'), n)} | {mean_ci(gap('hasty', 'time_pct'), n)} | "
                f"{mean_ci(gap('safe', 'safe_distance_m'), n, 2)} | {fmt(gaps[0].get('constant_energy', {}).get('energy_pct'))} % / "
                f"{fmt(gaps[0].get('constant_hasty', {}).get('time_pct'))} % / {fmt(gaps[0].get('constant_safe', {}).get('safe_distance_m'), 2)} m |")
-    return bar, margins
+    return bar, margins, alone
 
 
 def main(folders: list[str]) -> None:
     rows = [row(arm, results) for arm, results in arms([Path(f) for f in folders]).items()]
     print("| arm | seeds | all arrive | the paper's claims | energy by margin | hasty by margin | safe by margin | all of these | judged against the optimum |")
     print("|---|---|---|---|---|---|---|---|---|")
-    print("\n".join(bar for bar, _ in rows))
+    print("\n".join(r[0] for r in rows))
     print()
     print("| arm | energy over its constant [%] | hasty over its constant [%] | safe over its constant [m / s less in danger] | "
           "best constants (energy, hasty, safe) | controller alone (energy, time, danger time) | energy above the least [%] | "
           "hasty above the least time [%] | safe nearer danger than the safe optimum [m] | "
           "the best constants' gaps to the optimum (energy / time / safe) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    print("\n".join(m for _, m in rows))
+    print("\n".join(r[1] for r in rows))
+    print()
+    print("| arm | energy over the controller alone [%] | hasty over the controller alone [s] | safe: less time in danger than the controller alone [s] |")
+    print("|---|---|---|---|")
+    print("\n".join(r[2] for r in rows))
 
 
 if __name__ == "__main__":

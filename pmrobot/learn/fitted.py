@@ -19,6 +19,7 @@ its rewards summed with their discounts (a semi-Markov step), so that the bootst
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import torch
@@ -35,9 +36,14 @@ TARGET_CHUNK = 4096
 """transitions whose grid targets are computed in one product (4096 x 25 candidates x 64 units: 26 MB)"""
 
 
+def store_widths(state_inputs: int, objectives: int) -> dict[str, int]:
+    """The float32 columns of each STORE_FIELDS entry of a transition."""
+    return {"states": state_inputs, "actions": 2, "returns": objectives, "next_states": state_inputs, "reach": objectives, "masks": objectives}
+
+
 def store_bytes(cfg: LearnerConfig, state_inputs: int, objectives: int) -> int:
     """The most memory one seed's store can take [bytes], float32 throughout."""
-    return cfg.store_capacity * 4 * (2 * state_inputs + 2 + 3 * objectives)
+    return cfg.store_capacity * 4 * sum(store_widths(state_inputs, objectives).values())
 
 
 class TransitionStore:
@@ -46,7 +52,7 @@ class TransitionStore:
 
     def __init__(self, capacity: int, state_inputs: int, objectives: int):
         self.capacity = capacity
-        self.widths = {"states": state_inputs, "actions": 2, "returns": objectives, "next_states": state_inputs, "reach": objectives, "masks": objectives}
+        self.widths = store_widths(state_inputs, objectives)
         self.arrays = {k: np.zeros((0, w), dtype=np.float32) for k, w in self.widths.items()}
         self.count = 0
         """transitions pushed in all (the store holds the last min(count, capacity))"""
@@ -171,6 +177,7 @@ class FittedLearner(GridActing):
         self.stores = [TransitionStore(cfg.store_capacity, states, objectives) for _ in self.seeds]
         self.fit_rngs = [np.random.default_rng([seed, 2]) for seed in self.seeds]
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float64)
+        self._powers = self._gammas[None, :] ** np.arange(cfg.action_hold + 1)[:, None]  # gamma^k per step of a hold
         self._epsilon = np.full(len(self.seeds), cfg.epsilon_start)
         self._grid_actions = self.action_inputs(self.grid)  # (candidates, 2)
         n = len(self.seeds)
@@ -228,11 +235,11 @@ class FittedLearner(GridActing):
             if k == 0:
                 self._start[s], self._action[s] = states[s], self.action_inputs(u_q[s])
                 self._returns[s] = 0.0
-            self._returns[s] += self._gammas**k * rewards[s]
+            self._returns[s] += self._powers[k] * rewards[s]
             k += 1
             if ended[s] or k >= self.cfg.action_hold:
                 if mask[s].any():
-                    reach = np.zeros(self.objectives) if terminal[s] else self._gammas**k
+                    reach = np.zeros(self.objectives) if terminal[s] else self._powers[k]
                     self.stores[s].push(states=self._start[s], actions=self._action[s], returns=self._returns[s], next_states=next_states[s], reach=reach, masks=mask[s])
                 k = 0
                 if not ended[s]:
@@ -271,8 +278,6 @@ class FittedLearner(GridActing):
 
     def refit(self, seed: int, lr: float) -> None:
         """fit_iterations rounds of fitted Q-iteration on seed `seed`'s whole store."""
-        import time
-
         began = time.perf_counter()
         cfg, store, net = self.cfg, self.stores[seed], self.net.nets[seed]
         inputs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1))

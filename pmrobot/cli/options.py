@@ -124,3 +124,16 @@ def add_run_dir(p: argparse.ArgumentParser, many: bool = False) -> None:
 
 def add_weights_grid(p: argparse.ArgumentParser, what: str) -> None:
     p.add_argument("--weights-grid", type=int_in(1, 20, "a rollout per weight vector: 231 of them at 20"), default=4, metavar="N", help=what)
+
+
+def task_count(text: str) -> int:
+    """--tasks N: a whole number in [0, MAX_TASKS]."""
+    from pmrobot.experiments.task_evaluation import MAX_TASKS
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of tasks, got {text!r}") from None
+    if not 0 <= value <= MAX_TASKS:
+        raise argparse.ArgumentTypeError(f"must be in [0, {MAX_TASKS}] (each pair costs about 30 episodes), got {value}")
+    return value

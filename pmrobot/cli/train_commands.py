@@ -19,7 +19,7 @@ from pmrobot.world.worldfile import load_world
 def _runs_to_resume(args) -> tuple[list, list[Path]]:
     from pmrobot.learn.config import load_config
 
-    if args.world or args.config or args.seed is not None or args.seeds or args.out or args.no_cross_criticism:
+    if args.world or args.config or args.seed is not None or args.seeds or args.out or args.no_cross_criticism or args.tasks:
         raise UsageError("pmrobot train: --resume DIR continues a run as it was configured; give only --trials with it")
     run_dirs = [Path(d) for d in args.resume]
     cfgs = [load_config(d / "config.yaml") for d in run_dirs]
@@ -39,6 +39,10 @@ def _new_runs(args) -> tuple[list, list[Path]]:
         cfg = dataclasses.replace(cfg, trials=args.trials)
     if args.no_cross_criticism:
         cfg = dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, cross_criticism=False))
+    if args.tasks:
+        if world.tasks is None:
+            raise UsageError(f"pmrobot train --tasks: the world '{world.name}' ({args.world}) has no tasks section (docs/tasks.md)")
+        cfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, tasks=True))
     from pmrobot.learn.training import default_run_dir
 
     seeds = args.seeds or (cfg.seed if args.seed is None else args.seed,)
@@ -62,7 +66,7 @@ def run_train(args) -> int:
     cfg = cfgs[0]
     seeds_text = ", ".join(str(c.seed) for c in cfgs)
     where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
-    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'} -> {where}", file=sys.stderr)
+    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'}{', a task per trial' if cfg.env.tasks else ''} -> {where}", file=sys.stderr)
     try:
         train_seeds(
             world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else trial_progress(),
@@ -105,6 +109,8 @@ def register_train(sub) -> None:
     p.add_argument("--out", metavar="DIR", help="run folder to create (default: runs/<world>-<recipe>-seed<S>, never an existing one)")
     p.add_argument("--resume", metavar="DIR", nargs="+", help="continue the run(s) in DIR from the last checkpoint (--trials extends them); several DIRs of one world and config train side by side")
     p.add_argument("--no-cross-criticism", action="store_true", help="ablation: component k learns only in behaviour k's trials")
+    p.add_argument("--tasks", action="store_true", help="draw a training task (start, target) every trial from the world's tasks "
+                   "section (env.tasks: true); evaluate then runs the held-out tasks")
     options.add_quiet(p)
     p.add_argument(
         "--tensorboard", metavar="DIR",
@@ -121,7 +127,8 @@ def run_evaluate(args) -> int:
     from pmrobot.experiments.optimum_gaps import OptimumFileError
 
     try:
-        result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights, optimum=args.optimum)
+        result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights, optimum=args.optimum,
+                              tasks=args.tasks, task_seed=args.task_seed)
     except OptimumFileError as exc:
         print(f"pmrobot: {exc}", file=sys.stderr)
         return 1
@@ -130,7 +137,7 @@ def run_evaluate(args) -> int:
     else:
         print(format_evaluation(result))
         if not args.no_figures:
-            print(f"\nfigures: {args.run_dir}/trajectories.png, torques.png, learning_curves.png")
+            print(f"\nfigures: {args.run_dir}/trajectories.png, torques.png, learning_curves.png" + (", task-routes.png" if result.get("tasks") else ""))
     return 0
 
 
@@ -156,6 +163,12 @@ def register_evaluate(sub) -> None:
         "--optimum", metavar="FILE.json",
         help="the reference optimum to measure gaps against (pmrobot optimum -o); default: the one shipped for this world and torque box, if any",
     )
+    p.add_argument(
+        "--tasks", type=options.task_count, metavar="N",
+        help="also run N held-out (start, target) pairs of the world's tasks section, each against its own best constant "
+        "(default: 20 for a run trained with --tasks, else 0)",
+    )
+    p.add_argument("--task-seed", type=int, default=0, metavar="S", help="draws the held-out pairs' starts (default 0)")
     p.set_defaults(run=run_evaluate)
 
 

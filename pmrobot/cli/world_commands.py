@@ -46,6 +46,10 @@ def run_check_world(args) -> int:
         try:
             world = load_world(path)
             fields = world_fields(EnvConfig(), world)
+            if world.tasks is not None:
+                from pmrobot.env.tasks import task_set
+
+                task_set(world)  # room in every start area, every target reachable from each
         except (WorldError, NoRoute) as exc:
             bad += 1
             for problem in exc.problems:
@@ -57,9 +61,19 @@ def run_check_world(args) -> int:
             f"{path}: ok: '{world.name}', {x1 - x0:g} x {y1 - y0:g} m, "
             f"{kinds['obstacle']} obstacle, {kinds['slippery']} slippery, {kinds['danger']} danger; "
             f"start {list(world.start_position)} -> target {list(world.target_position)}, "
-            f"route {fields.value('distance', world.start_position):.1f} m"
+            f"route {fields.value('distance', world.start_position):.1f} m" + _tasks_summary(world)
         )
     return 1 if bad else 0
+
+
+def _tasks_summary(world) -> str:
+    tasks = world.tasks
+    if tasks is None:
+        return ""
+    held_starts = sum(s.held_out for s in tasks.starts)
+    held_targets = sum(t.held_out for t in tasks.targets)
+    return (f"; tasks: {len(tasks.starts)} start areas ({held_starts} held out), {len(tasks.targets)} targets ({held_targets} held out), "
+            f"{len(tasks.held_out_combinations())} held-out combinations")
 
 
 def register_check_world(sub) -> None:

@@ -71,12 +71,34 @@ def draw_world(ax, world: World) -> None:
     ax.add_patch(Circle(world.target_position, world.target_radius, facecolor="gold", edgecolor="darkgoldenrod"))
     tx, ty = world.target_position
     ax.text(tx, ty - 1.5 * world.target_radius, "target", ha="center", va="top", fontsize=8)
+    if world.tasks is not None:
+        draw_tasks(ax, world)
     margin = 0.02 * max(world.size)
     ax.set_xlim(x0 - margin, x1 + margin)
     ax.set_ylim(y0 - margin, y1 + margin)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
+
+
+TRAINING_COLOUR, HELD_OUT_COLOUR = "dimgray", "tab:purple"
+"""a tasks section's training start areas and targets, and its held-out ones"""
+
+
+def draw_tasks(ax, world: World) -> None:
+    """A tasks section: start areas dashed, targets as crosses; the training part green, the held-out purple."""
+    for area in world.tasks.starts:
+        colour = HELD_OUT_COLOUR if area.held_out else TRAINING_COLOUR
+        shape = area.shape
+        style = {"fill": False, "linestyle": "--", "linewidth": 1.2, "edgecolor": colour}
+        ax.add_patch(Circle(*shape.circle, **style) if shape.circle is not None else Polygon(shape.polygon, closed=True, **style))
+    for held_out in (False, True):
+        points = [t.position for t in world.tasks.targets if t.held_out == held_out]
+        if points:
+            xs, ys = zip(*points)
+            ax.scatter(xs, ys, marker="x", s=30, color=HELD_OUT_COLOUR if held_out else TRAINING_COLOUR, zorder=5,
+                       label="held-out targets and starts" if held_out else "training targets and starts")
+    ax.legend(fontsize=7, loc="lower right")
 
 
 def plot_world(world: World, path: str | Path) -> None:

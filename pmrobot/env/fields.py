@@ -27,7 +27,7 @@ the value and its gradient from the four nodes around the point.
 
 from __future__ import annotations
 
-import functools
+import collections
 import math
 from dataclasses import dataclass
 
@@ -242,7 +242,30 @@ def danger_distance_of(world: World, points: np.ndarray) -> np.ndarray:
     return np.min([_region_distances(region, points) for region in danger], axis=0)
 
 
-@functools.lru_cache(maxsize=16)
+FIELD_BYTES_PER_NODE = 450
+"""what one node of the three fields keeps in memory (the arrays and the lists `sample` reads),
+measured with tracemalloc on the paper world: 440 bytes, 540 at the peak of a solve"""
+FIELD_CACHE_BYTES = 4 * 2**30
+"""the fields kept in memory at most, all worlds and targets together (`cost_fields`): the least
+recently used are dropped beyond it"""
+
+_CACHE: collections.OrderedDict = collections.OrderedDict()
+
+
+def field_bytes(nodes: int) -> int:
+    """What one world's (one target's) fields of this many nodes keep in memory."""
+    return nodes * FIELD_BYTES_PER_NODE
+
+
 def cost_fields(world: World, settings: FieldSettings = FieldSettings()) -> CostFields:
-    """The fields of `world` (cached per world and settings: environments of one world share them)."""
-    return CostFields(world, settings)
+    """The fields of `world` (cached per world and settings: environments of one world, and the tasks of
+    one target, share them), within FIELD_CACHE_BYTES."""
+    key = (world, settings)
+    found = _CACHE.get(key)
+    if found is not None:
+        _CACHE.move_to_end(key)
+        return found
+    found = _CACHE[key] = CostFields(world, settings)
+    while len(_CACHE) > 1 and sum(field_bytes(f.nx * f.ny) for f in _CACHE.values()) > FIELD_CACHE_BYTES:
+        _CACHE.popitem(last=False)
+    return found

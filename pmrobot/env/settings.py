@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass, field
 
 from pmrobot.env.controller import PotentialFieldConfig
-from pmrobot.env.fields import CostFields, FieldSettings, FieldsTooLarge, cost_fields, grid_counts
+from pmrobot.env.fields import FIELD_CACHE_BYTES, CostFields, FieldSettings, FieldsTooLarge, cost_fields, field_bytes, grid_counts
 from pmrobot.env.rewards import RewardConfig
 from pmrobot.physics.reference import steady_speed
 from pmrobot.world.worldfile import World
@@ -49,12 +49,25 @@ class EnvConfig:
     """an observation after those: the nearest the robot has come to danger so far this episode [m]
     (the safe score is the episode's minimum distance from danger; `rewards.safe_approach_cost` pays
     for every metre it shrinks, and a learner needs to see how far it stands to know what a step costs)"""
+    position_inputs: bool = True
+    """observations 8-9, the absolute position x, y; false drops them (the rest move up two places): a
+    policy that must carry over to other starts, targets or worlds cannot lean on where it is"""
+    range_beams: int = 0
+    """a range sensor of this many beams, evenly round the heading (the first straight ahead), read by
+    pymunk segment queries: observations after all others, each beam's distance to the first obstacle
+    or wall, then each beam's distance to the first danger region (0 if the robot is in danger); 0: none"""
+    range_m: float = 5.0
+    """the range sensor's reach [m]: a beam that meets nothing reads this"""
+    tasks: bool = False
+    """a world with a `tasks:` section: every reset that names no start or target draws a training task
+    (training start area and target), as a function of the reset's seed stream. False: the world's own
+    start and target, whatever the file's tasks section holds"""
     field_resolution_m: float = 0.05
     """node spacing of the cost-to-go fields (pmrobot.env.fields) [m]"""
     field_max_nodes: int = 2_000_000
     """the fields keep at most this many nodes: on a larger map their resolution coarsens to fit (a
     200 x 200 m map: 0.14 m), and a map that would need nodes coarser than the robot's footprint is
-    refused (about 250 bytes and 9 us of computing per node)"""
+    refused (about 450 bytes and 9 us of computing per node)"""
     field_margin_m: float = 0.1
     """the fields inflate the footprint by this margin against obstacles and walls [m]"""
     field_terrain_at: str = "centre"
@@ -86,6 +99,7 @@ def needs_fields(cfg: EnvConfig) -> bool:
         cfg.controller.kind == "navigation"
         or cfg.time_limit_s == 0
         or cfg.field_inputs
+        or cfg.tasks
         or (cfg.rewards.recipe == "aligned" and cfg.rewards.progress == "field")
     )
 
@@ -114,7 +128,7 @@ def field_resolution(cfg: EnvConfig, world: World) -> float:
             f"this {width:g} x {height:g} m world needs {wanted:.2g} cost-to-go nodes at env.field_resolution_m = {resolution:g} m "
             f"(limit env.field_max_nodes = {cfg.field_max_nodes:,}); within that limit the nodes would be {coarse:.3g} m apart, "
             f"coarser than the robot's footprint radius ({footprint:g} m). Is the map in millimetres? Draw it in metres, or set "
-            f"env.field_max_nodes to {field_nodes(width, height, footprint):.2g} or more (250 bytes and 9 us per node)"
+            f"env.field_max_nodes to {field_nodes(width, height, footprint):.2g} or more (450 bytes and 9 us per node)"
         ))
     return round(coarse, 6)
 
@@ -124,6 +138,28 @@ def world_fields(cfg: EnvConfig, world: World) -> CostFields:
     rewards = cfg.rewards
     settings = FieldSettings(field_resolution(cfg, world), cfg.field_margin_m, rewards.safe_danger_cost, rewards.safe_danger_length_m, cfg.field_terrain_at, cfg.field_danger_margin_m)
     return cost_fields(world, settings)
+
+
+def check_field_memory(cfg: EnvConfig, world: World, targets: int) -> None:
+    """FieldsTooLarge, before anything is solved, if the fields of `targets` targets of `world` would not
+    fit in the fields' cache (`pmrobot.env.fields.FIELD_CACHE_BYTES`): every target's fields are kept,
+    so that a task's episode never waits for a solve it has done before."""
+    resolution = field_resolution(cfg, world)
+    width, height = world.size
+    one = field_bytes(field_nodes(width, height, resolution))
+    if targets * one > FIELD_CACHE_BYTES:
+        fit = max(0, FIELD_CACHE_BYTES // one)
+        raise FieldsTooLarge(world, (
+            f"{targets:,} targets' cost-to-go fields would take {targets * one / 2**30:.1f} GiB ({one / 2**20:.0f} MB each at "
+            f"env.field_resolution_m = {resolution:g} m), past the fields' limit of {FIELD_CACHE_BYTES / 2**30:.0f} GiB: use at most "
+            f"{fit:,} targets, or a coarser env.field_resolution_m"
+        ))
+
+
+def target_world(world: World, target: tuple[float, float]) -> World:
+    """`world` with another target (its start unchanged): the key its fields are solved and cached by."""
+    target = (float(target[0]), float(target[1]))
+    return world if target == world.target_position else dataclasses.replace(world, target_position=target)
 
 
 def time_limit(cfg: EnvConfig, world: World, fields: CostFields | None) -> float:

@@ -23,7 +23,17 @@ from pmrobot.env.sensors import (
     wheel_speeds,
     wrap_angle,
 )
-from pmrobot.env.settings import FIELD_BEARINGS, EnvConfig, needs_fields, resolve_reward_units, time_limit, world_fields
+from pmrobot.env.settings import (
+    FIELD_BEARINGS,
+    EnvConfig,
+    check_field_memory,
+    field_resolution,
+    needs_fields,
+    resolve_reward_units,
+    target_world,
+    time_limit,
+    world_fields,
+)
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.physics.simulation import Simulation
 from pmrobot.world.worldfile import World, load_world
@@ -34,6 +44,12 @@ if TYPE_CHECKING:  # rendering loads matplotlib only when asked for
 
 MAX_EPISODE_STEPS = 200_000
 """control steps in one episode (time limit / dt): about 20 s of computing at 10,000 steps/s"""
+
+
+POSITION_INPUTS = (8, 9)
+"""the observations x and y, which `EnvConfig.position_inputs: false` drops"""
+RESET_OPTIONS = ("start", "target", "position", "heading_deg")
+"""what `reset(options=...)` takes; any other key is refused"""
 
 
 class EpisodeTooLong(FileProblems):
@@ -87,7 +103,9 @@ class WorldEnv(gym.Env):
     `danger_inputs` adds the distance and angle to the nearest danger region; `time_input` the
     fraction of the time limit left, [0, 1]; `field_inputs` the bearings (relative to the heading, [-pi, pi)) of the steepest descent of the terrain and the
     safe cost-to-go fields (`pmrobot.env.fields`); `nearest_input` the nearest the robot has come to
-    danger so far this episode [m].
+    danger so far this episode [m]; `range_beams` N beams' distances to the first obstacle or wall,
+    then the same beams' distances to danger [m], beam k at k 360/N degrees from the heading, in
+    [0, `range_m`]. `position_inputs: false` drops 8 and 9 (x, y), and the rest move up two places.
 
     ## Rewards
     A vector `[r_energy, r_hasty, r_safe]` (float32), `reward_space = Box(-inf, inf, (3,))`,
@@ -103,8 +121,12 @@ class WorldEnv(gym.Env):
     | 2 | safe | -{danger_amp:g} e^(-{danger_decay:g} d_danger) + r_obs + e^-D | safe progress - {safe_cost:g} e^(-d_danger / {safe_length:g} m) |dp|/step |
 
     ## Starting State
-    The world's start pose, at rest; `reset(options={{"position": (x, y), "heading_deg": a}})`
-    places it elsewhere. Nothing is random: the seed only seeds `np_random` for wrappers.
+    The world's start pose, at rest, and its target. `reset(options={{"start": [x, y, heading_deg],
+    "target": [x, y]}})` runs any task (the heading may be left out; `"position"` and `"heading_deg"`
+    are the older spelling of a start); any other key is refused. A target's cost-to-go fields are
+    solved at its first use and kept. With `tasks=True` (`env.tasks`) on a world with a `tasks:`
+    section, a reset that names neither draws a training task from `np_random` (so it is
+    deterministic per seed). Otherwise nothing is random: the seed only seeds `np_random`.
 
     ## Episode End
     `terminated` when the robot's centre is within the target radius; `truncated` when the time
@@ -121,7 +143,8 @@ class WorldEnv(gym.Env):
     `energy` (this step's energy metric: commanded torque-seconds, or joules with `energy_measure: electrical`), `u_c`, `u` (torques), `wheel_scales` and
     `terrain` (region name or None under the right and left wheel), `target_distance`,
     `obstacle_clearance`, `danger_distance` [m], `collisions` (contacts begun this episode),
-    `time_s`. A reset's info has all but `energy`, `u_c` and `u`.
+    `time_s`, `position` (x, y) [m], `heading` [rad], `speed` [m/s]. A reset's info has all but
+    `energy`, `u_c` and `u`, and the task's `start` and `target`.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": round(1 / EnvConfig.dt)}
@@ -146,13 +169,26 @@ class WorldEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.world = world if isinstance(world, World) else load_world(world)
+        self.base_world = self.world
+        """the world as its file has it; `world` is the running task's (its start and target)"""
         config = config or EnvConfig()
         config = dataclasses.replace(config, **overrides) if overrides else config
         self.config = cfg = dataclasses.replace(config, rewards=resolve_reward_units(config, self.world))
+        self.task_set = None
+        """with `tasks`: the world's TaskSet (`pmrobot.env.tasks`), which draws a training task at each reset"""
+        if cfg.tasks:
+            if self.world.tasks is None:
+                raise ValueError(f"env.tasks is on, but world '{self.world.name}' ({self.world.source}) has no tasks section (docs/tasks.md)")
+            from pmrobot.env.tasks import task_set
+
+            check_field_memory(cfg, self.world, len(self.world.tasks.targets) + 1)
+            self.task_set = task_set(self.world, field_resolution(cfg, self.world))
         self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
         b = cfg.qnet_torque_bound
         self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
         low, high = observation_bounds(self.world, danger=cfg.danger_inputs)
+        if not cfg.position_inputs:
+            low, high = np.delete(low, POSITION_INPUTS), np.delete(high, POSITION_INPUTS)
         if cfg.time_input:
             low, high = np.append(low, np.float32(0.0)), np.append(high, np.float32(1.0))
         if cfg.field_inputs:
@@ -160,16 +196,14 @@ class WorldEnv(gym.Env):
             low, high = np.append(low, -pi), np.append(high, pi)
         if cfg.nearest_input:
             low, high = np.append(low, np.float32(0.0)), np.append(high, np.float32(far_distance(self.world)))
+        if cfg.range_beams:
+            beams = np.zeros(2 * cfg.range_beams, dtype=np.float32)
+            low, high = np.append(low, beams), np.append(high, beams + np.float32(cfg.range_m))
+            self._beam_angles = 2 * math.pi * np.arange(cfg.range_beams) / cfg.range_beams
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
         self.fields = world_fields(cfg, self.world) if needs_fields(cfg) else None
-        self.time_limit_s = time_limit(cfg, self.world, self.fields)
-        self._max_steps = int(round(self.time_limit_s / cfg.dt))
-        if self._max_steps > MAX_EPISODE_STEPS:
-            raise EpisodeTooLong(self.world, (
-                f"an episode of {self.time_limit_s:g} s at env.dt = {cfg.dt:g} s is {self._max_steps:,} steps (limit "
-                f"{MAX_EPISODE_STEPS:,}, about {MAX_EPISODE_STEPS // 10_000} s of computing): set env.time_limit_s lower or env.dt higher"
-            ))
+        self._set_time_limit()
         self._danger_inputs = cfg.danger_inputs
         self._progress = cfg.rewards.progress if cfg.rewards.recipe == "aligned" else None
         self._danger = self.world.indices_of("danger")
@@ -209,8 +243,21 @@ class WorldEnv(gym.Env):
         ahead = exposure_ahead(self.world, position, rewards.safe_danger_length_m) if rewards.safe_lookahead else 0.0
         return Potentials(potential, target, ahead)
 
+    def _set_time_limit(self) -> None:
+        """The episode's time limit for the running task (`time_limit`), within MAX_EPISODE_STEPS."""
+        cfg = self.config
+        self.time_limit_s = time_limit(cfg, self.world, self.fields)
+        self._max_steps = int(round(self.time_limit_s / cfg.dt))
+        if self._max_steps > MAX_EPISODE_STEPS:
+            raise EpisodeTooLong(self.world, (
+                f"an episode of {self.time_limit_s:g} s at env.dt = {cfg.dt:g} s is {self._max_steps:,} steps (limit "
+                f"{MAX_EPISODE_STEPS:,}, about {MAX_EPISODE_STEPS // 10_000} s of computing): set env.time_limit_s lower or env.dt higher"
+            ))
+
     def _observe(self) -> np.ndarray:
         obs = observe(self.world, self._readout, self._danger_inputs)
+        if not self.config.position_inputs:
+            obs = np.delete(obs, POSITION_INPUTS)
         if self.config.time_input:
             obs = np.append(obs, np.float32(1.0 - self._steps / self._max_steps))
         if self.config.field_inputs:
@@ -222,15 +269,82 @@ class WorldEnv(gym.Env):
             obs = np.append(obs, np.asarray(bearings, dtype=np.float32))
         if self.config.nearest_input:
             obs = np.append(obs, np.float32(self._nearest))
+        if self.config.range_beams:
+            solids, dangers = self.sim.ray_distances(self._beam_angles + self._readout.heading, self.config.range_m)
+            obs = np.append(obs, np.asarray(solids + dangers, dtype=np.float32))
         return obs
+
+    def _task(self, options: dict) -> tuple[tuple[float, float] | None, float | None, tuple[float, float]]:
+        """(start position or None, start heading [rad] or None, target) that reset's options ask for,
+        checked: ValueError naming the option and what would work. With `tasks` and neither a start nor
+        a target asked for, a training task drawn from `np_random`."""
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ValueError(f"unknown reset option(s) {', '.join(map(repr, unknown))}; known: {', '.join(RESET_OPTIONS)}")
+        if "start" in options and ("position" in options or "heading_deg" in options):
+            raise ValueError("reset options: give 'start' as [x, y] or [x, y, heading_deg], or 'position' and 'heading_deg', not both")
+        if self.task_set is not None and not {"start", "target", "position"} & set(options):
+            options = self.task_set.training_task(self.np_random).options()
+        base = self.base_world
+        start, heading = options.get("start", options.get("position")), options.get("heading_deg")
+        if start is not None:
+            start = self._numbers(start, "start" if "start" in options else "position", (2, 3) if "start" in options else (2,))
+            start, heading = (start[0], start[1]), start[2] if len(start) == 3 else heading
+            self._check_place(start, "start", clearance=base.robot.footprint_radius)
+        target = base.target_position
+        if "target" in options:
+            target = self._numbers(options["target"], "target", (2,))
+            self._check_place(target, "target", clearance=0.0)
+        if heading is not None:
+            heading = math.radians(self._numbers([heading], "heading_deg", (1,))[0])
+        return start, heading, target
+
+    @staticmethod
+    def _numbers(value, name: str, lengths: tuple[int, ...]) -> tuple[float, ...]:
+        try:
+            numbers = tuple(float(v) for v in value)
+        except (TypeError, ValueError):
+            numbers = ()
+        if len(numbers) not in lengths or not all(math.isfinite(v) for v in numbers):
+            wanted = " or ".join(f"{n} numbers" for n in lengths)
+            raise ValueError(f"reset option {name!r}: expected {wanted}, got {value!r}")
+        return numbers
+
+    def _check_place(self, point: tuple[float, float], name: str, clearance: float) -> None:
+        """ValueError if `point` is outside the bounds (by `clearance`) or in (within `clearance` of) an obstacle."""
+        (x0, y0), (x1, y1) = self.base_world.bounds
+        if not (x0 + clearance <= point[0] <= x1 - clearance and y0 + clearance <= point[1] <= y1 - clearance):
+            raise ValueError(f"reset option {name!r}: {list(point)} is outside the bounds {[list(c) for c in self.base_world.bounds]}"
+                             + (f" by the footprint radius {clearance:g} m" if clearance else ""))
+        for obstacle in self.base_world.of_kind("obstacle"):
+            if obstacle.distance(point) < clearance or obstacle.contains(point):
+                raise ValueError(f"reset option {name!r}: {list(point)} is " + (f"within the footprint radius {clearance:g} m of" if clearance else "inside")
+                                 + f" obstacle '{obstacle.name}'")
+
+    def _run_task(self, start: tuple[float, float] | None, heading: float | None, target: tuple[float, float]) -> None:
+        """Make `world` the task's (start and target), with the target's fields (solved once, then cached)."""
+        base = self.base_world
+        world = target_world(base, target)
+        if self.fields is not None and world.target_position != self.world.target_position:
+            self.fields = world_fields(self.config, world)  # cached within the fields' memory limit
+        if start is not None or heading is not None:
+            world = dataclasses.replace(
+                world,
+                start_position=base.start_position if start is None else start,
+                start_heading_deg=base.start_heading_deg if heading is None else math.degrees(heading),
+            )
+        if world != self.world:
+            self.world = world
+            if self.fields is not None and self.config.time_limit_s == 0:
+                self._set_time_limit()
 
     # -- gymnasium API ---------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        options = options or {}
-        heading = options.get("heading_deg")
-        self.sim.reset(position=options.get("position"), heading=None if heading is None else math.radians(heading))
+        start, heading, target = self._task(options or {})
+        self._run_task(start, heading, target)
+        self.sim.reset(position=start, heading=heading)
         self._steps = 0
         self._readout = self._read()
         self._potential = self._potentials(self._readout)
@@ -242,6 +356,8 @@ class WorldEnv(gym.Env):
             "wheel_scales": tuple(1.0 if r is None else r.torque_scale for r in terrain),
             "terrain": tuple(None if r is None else r.name for r in terrain),
             "target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0,
+            "position": self._readout.position, "heading": self._readout.heading, "speed": 0.0,
+            "start": self.world.start_position if start is None else start, "target": self.world.target_position,
         }
         if self.render_mode is not None:
             x, y = self._readout.position
@@ -332,6 +448,9 @@ class WorldEnv(gym.Env):
             "danger_distance": danger,
             "collisions": self.sim.collisions,
             "time_s": self._steps * cfg.dt,
+            "position": self._readout.position,
+            "heading": self._readout.heading,
+            "speed": math.hypot(*self._readout.velocity),
         }
         if self._track is not None:
             track = self._track

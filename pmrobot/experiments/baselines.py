@@ -17,10 +17,10 @@ from pmrobot.learn.rollouts import run_actions
 from pmrobot.physics.torques import torque_grid
 
 
-def best_constants(env: WorldEnv, bound: float, grid_size: int, metrics) -> dict[str, dict]:
+def best_constants(env: WorldEnv, bound: float, grid_size: int, metrics, options: dict | None = None) -> dict[str, dict]:
     """{behaviour: the metrics of its best constant pair, with "u_q": [u_qr, u_ql]}, from one rollout
     per pair and controller (behaviours that steer down the same field share the rollouts).
-    `metrics(episode) -> dict` is the evaluation's own read-out."""
+    `metrics(episode) -> dict` is the evaluation's own read-out; `options`: the task (reset's options)."""
     grid = torque_grid(bound, grid_size)
     controller = env.config.controller
     rollouts: dict[tuple, dict] = {}
@@ -32,7 +32,7 @@ def best_constants(env: WorldEnv, bound: float, grid_size: int, metrics) -> dict
             key = (field, float(pair[0]), float(pair[1]))
             if key not in rollouts:
                 u_q = pair.astype(float)
-                episode = run_actions(env, lambda obs, info, u=u_q: u, PREFIX + name, driver=lambda n=name: n)
+                episode = run_actions(env, lambda obs, info, u=u_q: u, PREFIX + name, driver=lambda n=name: n, options=options)
                 m = {k: v for k, v in metrics(episode).items() if k not in ("in_charge_s", "switches")}
                 rollouts[key] = {**m, "u_q": [round(float(pair[0]), 9), round(float(pair[1]), 9)]}
             candidate = rollouts[key]

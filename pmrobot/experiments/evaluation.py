@@ -9,6 +9,7 @@ from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.baselines import best_constants
 from pmrobot.experiments.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
 from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_for, summary
+from pmrobot.experiments.task_evaluation import DEFAULT_TASKS, evaluate_tasks, format_tasks, plot_task_routes
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
@@ -52,12 +53,15 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
     }
 
 
-def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optimum: str | Path | None = None) -> dict:
+def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optimum: str | Path | None = None, tasks: int | None = None,
+                 task_seed: int = 0) -> dict:
     """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
     `selector` (see `pmrobot.learn.selection.selector_from`): also one episode driven by it, reported under
     "selector" with the time each behaviour was in charge, and drawn beside the behaviours. `optimum`: a
     file of `pmrobot optimum` to measure the gaps against (default: the shipped one of this world and
-    torque box, if any)."""
+    torque box, if any). `tasks`: also that many held-out (start, target) pairs of the world's tasks
+    section, under "tasks" (`pmrobot.experiments.task_evaluation`; default: 20 for a run trained
+    across tasks, else none), drawn with `task_seed`."""
     run_dir = Path(run_dir)
     cfg, env, learner = load_learner(run_dir)
     reference = optimum_for(env.world, cfg.env, optimum)
@@ -94,7 +98,17 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
         result["beats_optimum"] = beaten(result["optimum_gaps"])
     if selected is not None:
         result["selector"] = {"name": selected.behaviour, "kind": type(chosen).__name__.lower(), **episode_metrics(selected)}
+    if tasks is None:
+        tasks = DEFAULT_TASKS if cfg.env.tasks else 0
+    recorded = []
+    if tasks:
+        if env.base_world.tasks is None:
+            raise RunFileError(f"{run_dir / 'world.yaml'}: the world has no tasks section, so it has no held-out tasks to evaluate (docs/tasks.md)")
+        result["tasks"], recorded = evaluate_tasks(env, learner, cfg, tasks, task_seed, record=figures, metrics=episode_metrics, orderings=orderings)
+        env.reset(options={})  # back to the world's own task
     atomic_write_text(run_dir / "evaluation.json", json.dumps(result, indent=2) + "\n")
+    if recorded:
+        plot_task_routes(env.base_world, result["tasks"]["pairs"], recorded, run_dir / "task-routes.png")
     if figures:
         from pmrobot.experiments.plots import plot_learning_curves, plot_torques, plot_trajectories
 
@@ -125,7 +139,7 @@ def format_evaluation(result: dict) -> str:
     rows = [head]
     def row(name: str, m: dict) -> str:
         return (
-            f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{m['energy']:>9.4g}{m['danger_time_s']:>11.1f}"
+            f"{name:<{width}}{'yes' if m['reached'] else 'no':>8}{m['time_s']:>10.1f}{significant(m['energy']):>9}{m['danger_time_s']:>11.1f}"
             f"{m['min_danger_distance_m']:>13.2f}{m['collisions']:>11d}{m['path_length_m']:>9.2f}"
             + (f"{m['top_action_share']:>8.0%}" if "top_action_share" in m else f"{'-':>8}")
         )
@@ -152,9 +166,17 @@ def format_evaluation(result: dict) -> str:
             f"danger and spends {said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it",
         ]
     rows += ["", *format_gaps(result)]
+    if result.get("tasks"):
+        rows += ["", *format_tasks(result["tasks"])]
     cert = result.get("physics")
     rows += ["", certificate_line(cert) if cert else "physics: no certificate in this run folder (trained before runs kept one)"]
     return "\n".join(rows)
+
+
+def significant(x: float, digits: int = 4) -> str:
+    """`x` to `digits` significant figures, trailing zeros kept: 0.6960 beside 0.3751, not 0.696."""
+    text = f"{x:#.{digits}g}"
+    return text.rstrip(".") if "e" not in text else text
 
 
 def format_gaps(result: dict) -> list[str]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from dataclasses import dataclass
 
 import yaml
@@ -58,8 +59,19 @@ def read_text(path, error: type[FileProblems]) -> str:
         raise error([Problem(str(path), 1, 1, "", f"not UTF-8 text ({exc.reason} at byte {exc.start})")]) from None
 
 
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-"""libyaml's safe loader where PyYAML has it (about ten times faster, the same nodes and marks)"""
+class SAFE_LOADER(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """libyaml's safe loader where PyYAML has it (about ten times faster, the same nodes and marks).
+
+    YAML 1.1 reads a number only with a decimal point and a signed exponent: `1e5`, `1.0e5` and `2E3`
+    would be text. JSON and YAML 1.2 call them numbers, and so do our files (world, config, sweep and
+    rules files alike): this loader resolves them as floats too."""
+
+
+SAFE_LOADER.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
 
 
 class Invalid(Exception):
@@ -138,7 +150,7 @@ class NodeReader:
         if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
             try:
                 float(node.value)
-                message += " (YAML reads it as text: write it unquoted, with a decimal point, e.g. 1.0e5)"
+                message += " (YAML reads it as text: write it unquoted, e.g. 1e5)"
             except ValueError:
                 pass
         raise self.fail(node, path, message)

@@ -67,6 +67,8 @@ class EpisodeSpec:
     mode: str
     random: bool = False
     record: bool = False
+    options: dict | None = None
+    """the environment's reset options: the task (`{"start": [x, y, heading_deg], "target": [x, y]}`)"""
 
 
 def episode_label(spec: EpisodeSpec) -> str:
@@ -85,14 +87,14 @@ class _Rollout:
         self.env, self.spec = env, spec
         self.episode = Episode(episode_label(spec), spec.random)
         env.driving = OBJECTIVES[spec.behaviour] if spec.behaviour is not None else None
-        self.obs, info = env.reset()
+        self.obs, info = env.reset(options=spec.options)
         self.info = info
         self._exposure_length = env.config.rewards.safe_danger_length_m
         self.episode.min_danger_distance_m = info["danger_distance"]
-        self.position = (float(self.obs[8]), float(self.obs[9]))
+        self.position = info["position"]
         self._actions: collections.Counter | None = collections.Counter() if spec.mode == "greedy" else None
         self.track = (
-            {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "heading": [float(self.obs[12])], "energy": [0.0],
+            {"t": [0.0], "x": [self.position[0]], "y": [self.position[1]], "heading": [info["heading"]], "energy": [0.0],
              "terrain_r": [None], "terrain_l": [None], "u_r": [], "u_l": [], "u_cr": [], "u_cl": [], "rewards": []}
             if spec.record else None
         )  # t, x, y, heading, energy so far and terrain per state; torques and reward vectors per step
@@ -107,7 +109,7 @@ class _Rollout:
         ep.energy += info["energy"]
         ep.danger_time_s += self.env.config.dt if info["danger_distance"] == 0.0 else 0.0
         ep.min_danger_distance_m = min(ep.min_danger_distance_m, info["danger_distance"])
-        position = (float(obs[8]), float(obs[9]))
+        position = info["position"]
         step = math.dist(self.position, position)
         ep.path_length_m += step
         ep.exposure_m += step * math.exp(-info["danger_distance"] / self._exposure_length)
@@ -117,7 +119,7 @@ class _Rollout:
             track["t"].append(info["time_s"])
             track["x"].append(position[0])
             track["y"].append(position[1])
-            track["heading"].append(float(obs[12]))
+            track["heading"].append(info["heading"])
             track["energy"].append(ep.energy)
             track["terrain_r"].append(info["terrain"][0])
             track["terrain_l"].append(info["terrain"][1])
@@ -227,12 +229,13 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
             states = first_actions(started)  # with the weights after this step's update
 
 
-def run_episode(env: WorldEnv, learner: GridActing | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False) -> Episode:
-    """One trial of one seed (see EpisodeSpec for the modes)."""
+def run_episode(env: WorldEnv, learner: GridActing | None, behaviour: int | None, mode: str, random: bool = False, record: bool = False,
+                options: dict | None = None) -> Episode:
+    """One trial of one seed (see EpisodeSpec for the modes); `options`: the task, as reset takes it."""
     done: list[Episode] = []
 
     def program():
-        done.append((yield EpisodeSpec(behaviour, mode, random, record)))
+        done.append((yield EpisodeSpec(behaviour, mode, random, record, options)))
 
     run_programs([env], learner, [program()])
     return done[0]
@@ -240,24 +243,24 @@ def run_episode(env: WorldEnv, learner: GridActing | None, behaviour: int | None
 
 
 
-def evaluate_greedy(env: WorldEnv, learner: GridActing, record: bool = False) -> list[Episode]:
+def evaluate_greedy(env: WorldEnv, learner: GridActing, record: bool = False, options: dict | None = None) -> list[Episode]:
     """Greedy rollouts of every behaviour, then of the potential field alone; with
     `controller.behaviour_fields`, also of the controller alone as it steers for each behaviour whose
     field is not the default one ('potential_field_safe': what the safe behaviour owes its controller)."""
-    episodes = [run_episode(env, learner, b, "greedy", record=record) for b in range(len(OBJECTIVES))]
-    episodes.append(run_episode(env, None, None, "controller", record=record))
+    episodes = [run_episode(env, learner, b, "greedy", record=record, options=options) for b in range(len(OBJECTIVES))]
+    episodes.append(run_episode(env, None, None, "controller", record=record, options=options))
     controller = env.config.controller
     for b, name in enumerate(OBJECTIVES):
         if steered_field(controller, name) != steered_field(controller, None):
-            episodes.append(run_episode(env, None, b, "controller", record=record))
+            episodes.append(run_episode(env, None, b, "controller", record=record, options=options))
     return episodes
 
 
-def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=None) -> Episode:
+def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=None, options: dict | None = None) -> Episode:
     """One episode of `act(obs, info) -> u_q` (anyone's controller of the Q-net's torques). With
     `driver() -> name` (the behaviour in charge after each act), the Episode's `in_charge_s` gives the
     time each drove and `switches` how often it changed; a recorded trajectory has `driving` per step."""
-    rollout = _Rollout(env, EpisodeSpec(None, "policy", record=record))
+    rollout = _Rollout(env, EpisodeSpec(None, "policy", record=record, options=options))
     in_charge: dict[str, float] = {}
     driving: list[str] = []
     previous, switches = None, 0
@@ -283,6 +286,6 @@ def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=Non
     return ep
 
 
-def run_policy(env: WorldEnv, policy, record: bool = False, label: str | None = None) -> Episode:
+def run_policy(env: WorldEnv, policy, record: bool = False, label: str | None = None, options: dict | None = None) -> Episode:
     """One greedy episode driven by a `pmrobot.learn.policy.Policy` (a selector over the learned behaviours)."""
-    return run_actions(env, policy, label or policy.selector.name, record, driver=lambda: policy.driving)
+    return run_actions(env, policy, label or policy.selector.name, record, driver=lambda: policy.driving, options=options)

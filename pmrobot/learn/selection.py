@@ -55,7 +55,7 @@ def situation(obs: np.ndarray, info: dict, energy_used: float) -> dict[str, floa
         "terrain_scale": float(min(scales)),
         "energy_used": float(energy_used),
         "time": float(info["time_s"]),
-        "speed": math.hypot(float(obs[10]), float(obs[11])),
+        "speed": float(info["speed"]),
     }
 
 

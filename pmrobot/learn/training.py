@@ -22,6 +22,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import torch
 
 from pmrobot.env.rewards import OBJECTIVES
@@ -47,6 +48,21 @@ from pmrobot.world.worldfile import world_path as resolve_world_path
 
 TRIAL_FIELDS = ("trial", "behaviour", "random", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
 EVAL_FIELDS = ("trial", "behaviour", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
+
+
+TASK_STREAM = 7_001
+"""the random stream of the tasks training draws: trial t of seed s runs the task of generator (s, TASK_STREAM, t),
+whatever the learner draws, and a resumed run draws what an uninterrupted one would"""
+
+
+def training_task(tasks, seed: int, trial: int) -> dict:
+    """The reset options of trial `trial` (0-based) of seed `seed` on a world with tasks (`pmrobot.env.tasks.TaskSet`)."""
+    return tasks.training_task(np.random.default_rng([seed, TASK_STREAM, trial])).options()
+
+
+def own_task(world: World) -> dict:
+    """The reset options of the world's own start and target."""
+    return {"start": [*world.start_position, world.start_heading_deg], "target": list(world.target_position)}
 
 
 def schedule(trial: int) -> tuple[int, bool]:
@@ -219,12 +235,13 @@ def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) 
     return _SeedRun(cfg or TrainConfig(), run_dir, world_path, False), load_world(world_path)
 
 
-def _program(run: _SeedRun, learner: GridActing, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
+def _program(run: _SeedRun, env: WorldEnv, learner: GridActing, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
     """One seed's training as a sequence of episodes (see `run_programs`): the initial greedy
     evaluation of a new run, then trials in the paper's schedule, with greedy evaluations and
     checkpoints along the way."""
     cfg = run.cfg
-    greedy = [EpisodeSpec(b, "greedy") for b in range(len(OBJECTIVES))]
+    own = own_task(env.base_world) if env.task_set is not None else None  # learning curves: the world's own task
+    greedy = [EpisodeSpec(b, "greedy", options=own) for b in range(len(OBJECTIVES))]
     def evaluated(count: int, episode: Episode) -> None:
         run.evals.append(episode.row(count, with_random=False))
         if run.log is not None:
@@ -244,7 +261,8 @@ def _program(run: _SeedRun, learner: GridActing, index: int, interrupt: _StopAtT
         behaviour, random = schedule(trial)
         learner.set_schedule(trial, cfg.trials, index)
         run.trial_began = time.monotonic()
-        episode = yield EpisodeSpec(behaviour, "learn", random)
+        task = training_task(env.task_set, cfg.seed, trial) if env.task_set is not None else None
+        episode = yield EpisodeSpec(behaviour, "learn", random, options=task)
         run.trial_began = None
         run.trials.append(episode.row(trial + 1))
         if run.log is not None:
@@ -304,6 +322,9 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
     for run, run_world in opened[1:]:
         if dataclasses.replace(run.cfg, seed=first.seed) != first or dataclasses.replace(run_world, source=world.source) != world:
             raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world and every setting but the seed")
+    if first.env.tasks and world.tasks is None:
+        raise TrainingRefused(f"env.tasks is on, but the world '{world.name}' ({world.source}) has no tasks section: add one "
+                              "(docs/tasks.md), or set env.tasks: false")
     physics = json.dumps(check_dynamics(world, first), indent=2) + "\n"
     torch.set_num_threads(1)
     envs = [WorldEnv(world, run.cfg.env) for run in runs]
@@ -341,7 +362,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
         progress(finished, total, episode, finished / max(time.perf_counter() - began, 1e-9))
 
     with _StopAtTrialEnd() as interrupt:
-        programs = [_program(run, learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
+        programs = [_program(run, envs[i], learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
         with _TrialWatch(runs, envs[0].time_limit_s / first.env.dt):
             try:
                 run_programs(envs, learner, programs, interrupt)

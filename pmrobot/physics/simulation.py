@@ -35,7 +35,7 @@ COLLISION_SLOP = 1e-3
 WALL_THICKNESS = 1.0
 """[m] thick walls: no speed the robot can reach crosses one in a substep"""
 
-ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY = 1, 2, 4, 8
+ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY, DANGER_CATEGORY = 1, 2, 4, 8, 16
 ROBOT_TYPE, SOLID_TYPE = 1, 2
 
 CONTACT_MARGIN = 0.01
@@ -134,6 +134,8 @@ class Simulation:
         terrain = pymunk.ShapeFilter(categories=TERRAIN_CATEGORY, mask=QUERY_CATEGORY)
         self._terrain_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=TERRAIN_CATEGORY)
         self._solid_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=SOLID_CATEGORY)
+        self._danger_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=DANGER_CATEGORY)
+        danger = pymunk.ShapeFilter(categories=TERRAIN_CATEGORY | DANGER_CATEGORY, mask=QUERY_CATEGORY)
 
         (x0, y0), (x1, y1) = self.world.bounds
         t = WALL_THICKNESS
@@ -154,7 +156,7 @@ class Simulation:
                     shapes.append(shape)
                 else:
                     shape.sensor = True
-                    shape.filter = terrain
+                    shape.filter = danger if region.kind == "danger" else terrain
                     shape.region = region
                     space.add(shape)
                     bb = shape.cache_bb()
@@ -373,6 +375,20 @@ class Simulation:
             d, x, y = min((query(shape, point) for shape in pieces), key=_first) if len(pieces) > 1 else query(pieces[0], point)
             out.append((d if d > 0.0 else 0.0, (x, y)))
         return out
+
+    def ray_distances(self, angles, reach: float) -> tuple[list[float], list[float]]:
+        """Range-sensor beams from the robot's centre at world angles `angles` [rad], `reach` long, by
+        pymunk segment queries: (distance to the first obstacle or wall, distance to the first danger
+        region) per beam [m]; `reach` where a beam meets nothing, 0 for danger when the centre is in it."""
+        space, (x, y) = self.space, self.position
+        solids, dangers = [], []
+        for angle in angles:
+            end = (x + reach * math.cos(angle), y + reach * math.sin(angle))
+            hit = space.segment_query_first((x, y), end, 0.0, self._solid_query)
+            solids.append(reach if hit is None else hit.alpha * reach)
+            hit = space.segment_query_first((x, y), end, 0.0, self._danger_query)
+            dangers.append(reach if hit is None else hit.alpha * reach)
+        return solids, dangers
 
     def wheel_terrain(self) -> tuple[Region | None, Region | None]:
         """The region under the (right, left) wheel (lowest scale where regions overlap), or None."""

@@ -35,6 +35,66 @@ for _prop in ROBOT_PROPERTIES.values():
 
 REGION_KINDS = ("obstacle", "slippery", "danger")
 
+_AREA = {
+    "circle": {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["center", "radius"],
+        "properties": {"center": _POINT, "radius": {"type": "number", "exclusiveMinimum": 0}},
+    },
+    "polygon": {"type": "array", "items": _POINT, "minItems": 3, "maxItems": 256, "description": "simple polygon [m]"},
+}
+
+TASKS: dict[str, Any] = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["starts", "targets"],
+    "description": "many tasks in one world: starts drawn from areas, targets from a list; some of each held out for "
+    "evaluation only (docs/tasks.md). The world's own start and target stay its default task",
+    "properties": {
+        "seed": {"type": "integer", "minimum": 0, "description": "draws the targets of target areas (default 0)"},
+        "starts": {
+            "type": "array",
+            "minItems": 1,
+            "maxItems": 32,
+            "description": "start areas (at most 32): a start is drawn uniformly among the places in one where the footprint fits",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["name"],
+                "oneOf": [{"required": ["polygon"]}, {"required": ["circle"]}],
+                "properties": {
+                    "name": {"type": "string", "description": "unique among the start areas"},
+                    **_AREA,
+                    "heading_deg": {
+                        "type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2,
+                        "description": "[low, high]: the heading is drawn uniformly in this range (default [-180, 180])",
+                    },
+                    "held_out": {"type": "boolean", "description": "evaluation only (default false)"},
+                },
+            },
+        },
+        "targets": {
+            "type": "array",
+            "minItems": 1,
+            "maxItems": 64,
+            "description": "targets: points, or areas drawn to `count` points with `seed`; at most 64 in all "
+            "(pmrobot.world.worldfile.MAX_TASK_TARGETS), each costs one solve of the cost-to-go fields",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "oneOf": [{"required": ["position"]}, {"required": ["polygon"]}, {"required": ["circle"]}],
+                "properties": {
+                    "position": _POINT,
+                    **_AREA,
+                    "count": {"type": "integer", "minimum": 1, "maximum": 64, "description": "areas only: targets drawn in it (default 1)"},
+                    "held_out": {"type": "boolean", "description": "evaluation only (default false)"},
+                },
+            },
+        },
+    },
+}
+
 SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
     "title": "pmrobot world",
@@ -80,6 +140,7 @@ SCHEMA: dict[str, Any] = {
             "description": "overrides of the paper's robot parameters",
             "properties": ROBOT_PROPERTIES,
         },
+        "tasks": TASKS,
         "regions": {
             "type": "array",
             "maxItems": 200,

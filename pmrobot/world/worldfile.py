@@ -20,6 +20,7 @@ import yaml
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 from pmrobot.world import geometry
 from pmrobot.world.schema import REGION_KINDS, keys_of
+from pmrobot.world.taskfile import Tasks, read_tasks
 
 Point = tuple[float, float]
 
@@ -132,6 +133,8 @@ class World:
     robot: RobotParams = field(default_factory=RobotParams)
     regions: tuple[Region, ...] = ()
     description: str = ""
+    tasks: Tasks | None = None
+    """many (start, target) tasks in this world (`pmrobot.world.taskfile`); None: the one task"""
     source: str = "<string>"
     """where the world was read from, for messages"""
     key_lines: tuple[tuple[str, int, int], ...] = field(default=(), compare=False, repr=False)
@@ -246,6 +249,12 @@ class _Loader(NodeReader):
         regions = self.optional(self.regions, top, "regions", "", [])
         if bounds is not None:
             self.check_placement(top, bounds, robot, start, target, regions)
+        tasks = None
+        if "tasks" in top and bounds is not None:
+            try:
+                tasks = read_tasks(self, top["tasks"], "tasks", bounds, robot, regions)
+            except Invalid:
+                pass
         if self.problems or None in (name, bounds, start, target):
             raise Invalid()
         return World(
@@ -258,6 +267,7 @@ class _Loader(NodeReader):
             target_radius=target[1],
             robot=robot,
             regions=tuple(region for region, _, _ in regions),
+            tasks=tasks,
             source=self.filename,
             key_lines=tuple((key, node.start_mark.line + 1, node.start_mark.column + 1) for key, node in top.items()),
         )

@@ -117,7 +117,7 @@ def test_the_docstring_spec_states_the_defaults():
     doc, r = WorldEnv.__doc__, RewardConfig()
     assert f"{r.safe_danger_cost:g} e^(-d_danger / {r.safe_danger_length_m:g} m)" in doc
     assert f"-{r.danger_amplitude:g} e^(-{r.danger_decay:g} d_danger)" in doc
-    assert f"({EnvConfig().qnet_torque_bound:g} by default)" in doc and "{" not in doc.replace('{"position"', "")
+    assert f"({EnvConfig().qnet_torque_bound:g} by default)" in doc and "{" not in doc.replace('{"start"', "")
 
 
 def test_an_episode_of_too_many_steps_is_refused_with_the_keys_to_change():

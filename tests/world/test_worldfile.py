@@ -77,7 +77,7 @@ BAD = [
     ),
     ("unknown top key", ("name: good", "name: good\nregion: []"), "did you mean 'regions'?", 2, "region"),
     ("number as string", ("radius: 0.3}", "radius: '0.3'}"), "expected a number, got the text '0.3'", 4, "target.radius"),
-    ("1e5 is text in YAML", ("radius: 0.3}", "radius: 3e-1}"), "YAML reads it as text", 4, "target.radius"),
+    ("quoted exponent", ("radius: 0.3}", "radius: '3e-1'}"), "YAML reads it as text: write it unquoted, e.g. 1e5", 4, "target.radius"),
     (
         "bool for number",
         ("heading_deg: 45", "heading_deg: yes"),

@@ -1,0 +1,138 @@
+"""`pmrobot evaluate` on a run trained across tasks: the held-out (start, target) pairs, each against
+the policies that need no learning on that same pair, then the rates and margins over all pairs.
+
+Per pair: every behaviour greedily, the controller alone, and the best constant torque pair per
+behaviour (`pmrobot.experiments.baselines`), all from the pair's start to its target; the paper's
+claims (`evaluation.orderings`) and what learning adds (`claims.learning_claims`, `learning_margins`).
+Over the pairs: how often all three arrive, the claims hold and each behaviour beats its constant by
+the margins, and each margin's distribution (mean with its 95 % CI, median, extremes, losses).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.env.settings import field_resolution
+from pmrobot.env.tasks import task_set
+from pmrobot.experiments.baselines import best_constants
+from pmrobot.experiments.claims import PREFIX, learning_claims, learning_margins
+from pmrobot.experiments.runstats import ci95
+from pmrobot.learn.rollouts import evaluate_greedy
+
+MARGIN_KEYS = ("energy_over_constant_pct", "hasty_over_constant_pct", "safe_over_constant_m", "safe_danger_time_saved_s")
+DEFAULT_TASKS = 20
+"""held-out pairs `evaluate` runs on a run trained across tasks"""
+MAX_TASKS = 1000
+"""held-out pairs at most: each costs about 30 episodes"""
+
+
+def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0, record: bool = False, metrics=None, orderings=None) -> tuple[dict, list]:
+    """({"count", "seed", "pairs": [...], "summary": {...}}, the recorded episodes per pair if `record`).
+    `metrics(episode) -> dict` and `orderings(behaviours) -> dict` are the evaluation's own."""
+    tasks = task_set(env.base_world, field_resolution(cfg.env, env.base_world)).held_out_tasks(count, seed)
+    pairs, recorded = [], []
+    for task in tasks:
+        options = task.options()
+        episodes = evaluate_greedy(env, learner, record=record, options=options)
+        behaviours = {ep.behaviour: metrics(ep) for ep in episodes}
+        behaviours.update({PREFIX + b: m for b, m in best_constants(env, cfg.env.qnet_torque_bound, cfg.learner.grid_size, metrics, options).items()})
+        claims = {**orderings(behaviours), **learning_claims(behaviours)}
+        margins = learning_margins(behaviours)
+        margins["hasty_over_constant_pct"] = 100 * margins["hasty_over_constant_s"] / behaviours[PREFIX + "hasty"]["time_s"]
+        pairs.append({
+            "start_area": task.start_area, "start": list(task.start), "heading_deg": task.heading_deg, "target": list(task.target),
+            "target_origin": task.target_origin,
+            "rows": {name: {k: m[k] for k in ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", *(("u_q",) if "u_q" in m else ()))}
+                     for name, m in behaviours.items()},
+            "claims": claims,
+            "margins": {k: round(margins[k], 6) for k in MARGIN_KEYS},
+        })
+        if record:
+            recorded.append(episodes[: len(OBJECTIVES)])
+    return {"count": count, "seed": seed, "pairs": pairs, "summary": summarise(pairs)}, recorded
+
+
+def _distribution(values: list[float]) -> dict:
+    a = np.asarray([v for v in values if v is not None and not math.isnan(v)], dtype=float)
+    if not len(a):
+        return {"n": 0}
+    return {"n": int(len(a)), "mean": round(float(a.mean()), 4), "ci95": round(float(ci95(a)), 4), "median": round(float(np.median(a)), 4),
+            "min": round(float(a.min()), 4), "max": round(float(a.max()), 4), "losses": int((a < 0).sum())}
+
+
+def summarise(pairs: list[dict]) -> dict:
+    """Rates over the pairs and the distribution of every margin (over the pairs where the behaviour arrives)."""
+    n = len(pairs)
+
+    def rate(test) -> dict:
+        held = sum(bool(test(p)) for p in pairs)
+        return {"held": held, "of": n, "rate": round(held / n, 4) if n else 0.0}
+
+    out = {
+        "all_arrive": rate(lambda p: p["claims"]["all_reach"]),
+        "paper_claims": rate(lambda p: all(v for k, v in p["claims"].items() if k in PAPER_CLAIM_KEYS)),
+    }
+    for b in OBJECTIVES:
+        out[f"{b}_beats_best_constant_at_all"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_at_all"])
+        out[f"{b}_beats_best_constant_by_margin"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_by_margin"])
+    arrives = {"energy_over_constant_pct": "energy", "hasty_over_constant_pct": "hasty", "safe_over_constant_m": "safe", "safe_danger_time_saved_s": "safe"}
+    out["margins"] = {k: _distribution([p["margins"][k] for p in pairs if p["rows"][b]["reached"]]) for k, b in arrives.items()}
+    return out
+
+
+PAPER_CLAIM_KEYS = (
+    "energy_least_energy", "hasty_fastest", "safe_least_danger", "safe_slower_than_hasty",
+    "energy_beats_controller", "hasty_beats_controller", "safe_beats_controller", "safe_beats_its_controller",
+)
+"""the paper's eight claims (`evaluation.orderings` but `all_reach`)"""
+
+
+def format_tasks(result: dict) -> list[str]:
+    """The held-out tasks' read-out: rates, then each margin's distribution."""
+    s = result["summary"]
+
+    def said(key: str) -> str:
+        r = s[key]
+        return f"{r['held']}/{r['of']} ({100 * r['rate']:.0f} %)"
+
+    lines = [
+        f"held-out tasks: {result['count']} (start, target) pairs never trained on (draw seed {result['seed']}); per pair against the best "
+        "constant u_q on that pair",
+        f"  all three arrive {said('all_arrive')}; the paper's eight claims hold {said('paper_claims')}",
+        "  beat their best constant by the margins (at all): " + ", ".join(
+            f"{b} {said(f'{b}_beats_best_constant_by_margin')} ({s[f'{b}_beats_best_constant_at_all']['held']})" for b in OBJECTIVES),
+        "  margins over the best constant, over the pairs where the behaviour arrives (mean ± 95 % CI; median; min..max; losses):",
+    ]
+    names = {"energy_over_constant_pct": ("energy saved", "%"), "hasty_over_constant_pct": ("hasty time saved", "%"),
+             "safe_over_constant_m": ("safe farther from danger", "m"), "safe_danger_time_saved_s": ("safe less time in danger", "s")}
+    for key, (name, unit) in names.items():
+        d = s["margins"][key]
+        if not d["n"]:
+            lines.append(f"    {name}: no pair")
+            continue
+        lines.append(f"    {name} [{unit}]: {d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; "
+                     f"{d['losses']} of {d['n']} below 0")
+    return lines
+
+
+def plot_task_routes(world, pairs: list[dict], recorded: list, path) -> None:
+    """The held-out routes: one panel per behaviour, every pair's greedy route from its start (dot) to its target."""
+    from pmrobot.env.drawing import draw_world, save_figure, subplots
+    from pmrobot.env.drawing import BEHAVIOUR_COLOURS
+
+    fig, axes = subplots(1, len(OBJECTIVES), figsize=(4.4 * len(OBJECTIVES), 4.6), squeeze=False)
+    for b, (ax, name) in enumerate(zip(axes[0], OBJECTIVES)):
+        draw_world(ax, world)
+        arrived = 0
+        for pair, episodes in zip(pairs, recorded):
+            ep = episodes[b]
+            tr = ep.trajectory
+            ax.plot(tr["x"], tr["y"], color=BEHAVIOUR_COLOURS.get(name, "tab:purple"), linewidth=1.0, alpha=0.7, linestyle="-" if ep.reached else ":")
+            ax.plot(*pair["start"], "o", color="black", markersize=2.5)
+            arrived += ep.reached
+        ax.set_title(f"{name}: {len(pairs)} held-out pairs, {arrived} arrive (dotted: not)", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)

@@ -20,3 +20,20 @@ regions:
   - name: boulder
     kind: obstacle
     circle: {center: [10, 4], radius: 0.8}
+# Many tasks in this world (docs/tasks.md): starts west of the band, targets east of it; every route
+# crosses the band. The world's own start and target above stay its default task.
+tasks:
+  starts:
+    - {name: south-west, polygon: [[0.5, 0.5], [3.5, 0.5], [3.5, 4.0], [0.5, 4.0]], heading_deg: [-30, 60]}
+    - {name: north-west, polygon: [[0.5, 4.0], [3.5, 4.0], [3.5, 8.5], [0.5, 8.5]], heading_deg: [-60, 30], held_out: true}
+  targets:
+    - position: [12.5, 7.5]
+    - position: [12.5, 2.0]
+    - position: [13.0, 4.5]
+    - position: [11.5, 1.0]
+    - position: [12.0, 5.5]
+    - position: [13.2, 8.3]
+    - position: [11.0, 7.2]
+    - position: [13.2, 1.2]
+    - {position: [12.0, 3.0], held_out: true}
+    - {position: [11.8, 8.2], held_out: true}

@@ -128,7 +128,7 @@ def run_evaluate(args) -> int:
 
     try:
         result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights, optimum=args.optimum,
-                              tasks=args.tasks, task_seed=args.task_seed)
+                              tasks=args.tasks, task_seed=args.task_seed, world=args.world)
     except OptimumFileError as exc:
         print(f"pmrobot: {exc}", file=sys.stderr)
         return 1
@@ -137,7 +137,10 @@ def run_evaluate(args) -> int:
     else:
         print(format_evaluation(result))
         if not args.no_figures:
-            print(f"\nfigures: {args.run_dir}/trajectories.png, torques.png, learning_curves.png" + (", task-routes.png" if result.get("tasks") else ""))
+            suffix = f"-{result['world']}" if args.world else ""
+            names = [f"trajectories{suffix}.png", f"torques{suffix}.png", *([] if suffix else ["learning_curves.png"]),
+                     *([f"task-routes{suffix}.png"] if result.get("tasks") else [])]
+            print(f"\nfigures in {args.run_dir}: {', '.join(names)}" + (f"; the read-out in evaluation{suffix}.json" if suffix else ""))
     return 0
 
 
@@ -169,6 +172,8 @@ def register_evaluate(sub) -> None:
         "(default: 20 for a run trained with --tasks, else 0)",
     )
     p.add_argument("--task-seed", type=int, default=0, metavar="S", help="draws the held-out pairs' starts (default 0)")
+    p.add_argument("--world", metavar="WORLD", help="evaluate on another world than the one trained on (a transfer test: "
+                   "train with env.position_inputs: false), into evaluation-<world>.json beside the run's own")
     p.set_defaults(run=run_evaluate)
 
 

@@ -13,6 +13,7 @@ l1 and lN the learner step of one and of N seeds.
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
 import time
 
@@ -193,6 +194,10 @@ def format_learners(result: dict) -> str:
     return "\n".join(lines)
 
 
+RANGE_BEAMS = 16
+"""the range sensor the benchmark prices: 16 beams, two segment queries each per step"""
+
+
 def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, trials: int = 6, seeds: int = 8) -> dict:
     """Measure pymunk, environment and training step rates and the time of a full run, single core."""
     torch.set_num_threads(1)
@@ -205,6 +210,12 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
     redraw_rate = _median_rate(lambda: _frames(render_env, True), repeats)
     pymunk_rate = _median_rate(lambda: _bare_pymunk_steps(env.sim, steps * cfg.env.substeps, h), repeats)
     env_rate = _median_rate(lambda: _env_steps(env, steps), repeats)
+    # The range sensor: the same steps with 16 beams, in alternation with none, so the ratio is of one moment.
+    beams = RANGE_BEAMS
+    ranged = WorldEnv(world, dataclasses.replace(cfg.env, range_beams=beams))
+    range_pairs = [(_env_steps(env, steps), _env_steps(ranged, steps)) for _ in range(repeats)]
+    range_ratio = statistics.median((t_beams / c_beams) / (t_plain / c_plain) for (c_plain, t_plain), (c_beams, t_beams) in range_pairs)
+    range_us = statistics.median(1e6 * (t_beams / c_beams - t_plain / c_plain) for (c_plain, t_plain), (c_beams, t_beams) in range_pairs)
     # One seed and many seeds in alternation, so that each ratio compares two runs of the same moment.
     pairs = [(_trials_side_by_side(world, cfg, 1, trials, trial_times), _trials_side_by_side(world, cfg, seeds, trials)) for _ in range(repeats)]
     train_rate = statistics.median(c / t for (c, t), _ in pairs)
@@ -232,6 +243,8 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         "paper_recipe_projected_s": projected,
         "learner_step_us": {"1": learner_one, str(seeds): learner_many},
         "robot_floor_us": floor,
+        "range_beams": beams,
+        "range_sensor_us_per_step": range_us,
         "rgb_array_frames_per_s": render_rate,
         "rgb_array_full_redraw_frames_per_s": redraw_rate,
         "ratios": {
@@ -239,6 +252,7 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
             "env_cost_over_bare_pymunk": control_step_pymunk_rate / env_rate,
             "env_cost_over_one_bare_step": pymunk_rate / env_rate,
             "train_cost_over_env": env_rate / train_rate,
+            f"env_step_with_{beams}_beams_over_without": range_ratio,
             f"seeds{seeds}_over_one_seed": seeds_ratio,
             # What seeds side by side could reach over one seed if everything else a step does
             # (sensors, controller, rewards, bookkeeping) cost nothing, for one seed and for many.
@@ -249,6 +263,7 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
 
 def format_bench(result: dict) -> str:
     r, n = result["ratios"], result["seeds"]
+    range_ratio = r[f"env_step_with_{result['range_beams']}_beams_over_without"]
     return "\n".join(
         [
             f"world {result['world']}, recipe {result['recipe']}, one core (medians of repeats)",
@@ -256,6 +271,8 @@ def format_bench(result: dict) -> str:
             f"  environment step         {result['env_steps_per_s']:>12,.0f} /s   "
             f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a substepped control step, "
             f"{r['env_cost_over_one_bare_step']:.0f}x one)",
+            f"  range sensor             {result['range_sensor_us_per_step']:>12.0f} us a step for {result['range_beams']} beams "
+            f"(an environment step with it costs {range_ratio:.2f}x one without, in alternation)",
             f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",
             f"  {result['seeds']} seeds side by side   {result[f'seeds{n}_robot_steps_per_s']:>12,.0f} robot steps/s   "
             f"({r[f'seeds{n}_over_one_seed']:.1f}x one seed, in alternating runs)",

@@ -15,6 +15,7 @@ from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
 from pmrobot.learn.runfolder import PHYSICS_NAME, RunFileError, read_csv
 from pmrobot.physics.crosscheck import certificate_line
+from pmrobot.world.worldfile import load_world
 
 
 def episode_metrics(ep: Episode) -> dict:
@@ -54,16 +55,21 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
 
 
 def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optimum: str | Path | None = None, tasks: int | None = None,
-                 task_seed: int = 0) -> dict:
+                 task_seed: int = 0, world: str | Path | None = None) -> dict:
     """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
     `selector` (see `pmrobot.learn.selection.selector_from`): also one episode driven by it, reported under
     "selector" with the time each behaviour was in charge, and drawn beside the behaviours. `optimum`: a
     file of `pmrobot optimum` to measure the gaps against (default: the shipped one of this world and
     torque box, if any). `tasks`: also that many held-out (start, target) pairs of the world's tasks
     section, under "tasks" (`pmrobot.experiments.task_evaluation`; default: 20 for a run trained
-    across tasks, else none), drawn with `task_seed`."""
+    across tasks, else none), drawn with `task_seed`. `world`: evaluate on another world than the one
+    trained on (a transfer test; the inputs must have the same layout, as with `env.position_inputs:
+    false`), written to evaluation-<world>.json and figures named likewise, beside the run's own."""
     run_dir = Path(run_dir)
     cfg, env, learner = load_learner(run_dir)
+    trained_on, suffix = env.world.name, ""
+    if world is not None:
+        env, suffix = _transfer_env(run_dir, cfg, env, world), f"-{load_world(world).name}"
     reference = optimum_for(env.world, cfg.env, optimum)
     episodes = evaluate_greedy(env, learner, record=figures)
     behaviours = {ep.behaviour: episode_metrics(ep) for ep in episodes}
@@ -79,6 +85,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     result = {
         "physics": _certificate(run_dir),
         "world": env.world.name,
+        "trained_on": trained_on,
         "run": str(run_dir),
         "recipe": cfg.recipe,
         "seed": cfg.seed,
@@ -106,18 +113,32 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
             raise RunFileError(f"{run_dir / 'world.yaml'}: the world has no tasks section, so it has no held-out tasks to evaluate (docs/tasks.md)")
         result["tasks"], recorded = evaluate_tasks(env, learner, cfg, tasks, task_seed, record=figures, metrics=episode_metrics, orderings=orderings)
         env.reset(options={})  # back to the world's own task
-    atomic_write_text(run_dir / "evaluation.json", json.dumps(result, indent=2) + "\n")
+    atomic_write_text(run_dir / f"evaluation{suffix}.json", json.dumps(result, indent=2) + "\n")
     if recorded:
-        plot_task_routes(env.base_world, result["tasks"]["pairs"], recorded, run_dir / "task-routes.png")
+        plot_task_routes(env.base_world, result["tasks"]["pairs"], recorded, run_dir / f"task-routes{suffix}.png")
     if figures:
         from pmrobot.experiments.plots import plot_learning_curves, plot_torques, plot_trajectories
 
-        plot_trajectories(env.world, episodes + ([selected] if selected is not None else []), run_dir / "trajectories.png")
-        plot_torques(episodes, run_dir / "torques.png")
-        if (run_dir / "evals.csv").exists():
+        plot_trajectories(env.world, episodes + ([selected] if selected is not None else []), run_dir / f"trajectories{suffix}.png")
+        plot_torques(episodes, run_dir / f"torques{suffix}.png")
+        if (run_dir / "evals.csv").exists() and not suffix:
             pf_returns = behaviours["potential_field"]["returns"]
             plot_learning_curves(read_csv(run_dir / "evals.csv"), read_csv(run_dir / "metrics.csv"), pf_returns, run_dir / "learning_curves.png")
     return result
+
+
+def _transfer_env(run_dir: Path, cfg, trained, world: str | Path):
+    """The environment of another world for a trained run, with the run's settings (RunFileError if
+    the learner's inputs would not line up)."""
+    import dataclasses
+
+    from pmrobot.env.world_env import WorldEnv
+
+    env = WorldEnv(load_world(world), dataclasses.replace(cfg.env, tasks=False))
+    if env.observation_space.shape != trained.observation_space.shape:
+        raise RunFileError(f"{run_dir}: its learner takes {trained.observation_space.shape[0]} inputs on '{trained.world.name}', but "
+                           f"'{env.world.name}' gives {env.observation_space.shape[0]} with its settings")
+    return env
 
 
 def _certificate(run_dir: Path) -> dict | None:

@@ -30,9 +30,9 @@ class OptimumFileError(Exception):
 
 def fingerprint(world: World) -> str:
     """A digest of what the optimum depends on: bounds, start, target, robot and regions (not the
-    name, the description or the file's place)."""
+    name, the description, the file's place or its tasks section: the optimum is of the world's own task)."""
     data = dataclasses.asdict(world)
-    for key in ("name", "description", "source", "key_lines"):
+    for key in ("name", "description", "source", "key_lines", "tasks"):
         data.pop(key, None)
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 

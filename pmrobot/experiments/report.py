@@ -84,6 +84,35 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
     return out
 
 
+def tasks_table(families: dict[str, list[dict]]) -> list[str]:
+    """One row per arm whose evaluations ran held-out tasks (`pmrobot.experiments.task_evaluation`); [] if none did."""
+    arms: dict[str, list[dict]] = {}
+    for cells in families.values():
+        for cell in cells:
+            result = json.loads((cell["run"] / "evaluation.json").read_text())
+            if result.get("tasks"):
+                arms.setdefault(cell["arm"], []).append(result["tasks"]["summary"])
+    if not arms:
+        return []
+    rates = ["all_arrive", "paper_claims", *(f"{b}_beats_best_constant_by_margin" for b in OBJECTIVES)]
+    keys = ("energy_over_constant_pct", "hasty_over_constant_pct", "safe_over_constant_m")
+    head = ["arm", "seeds", "all arrive", "the paper's claims", "energy by margin", "hasty by margin", "safe by margin",
+            "energy over its constant [%] (losing pairs)", "hasty over its constant [%] (losing pairs)", "safe over its constant [m] (losing pairs)"]
+    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for arm, summaries in arms.items():
+        cells = [arm, str(len(summaries))]
+        for rate in rates:
+            held, of = sum(s[rate]["held"] for s in summaries), sum(s[rate]["of"] for s in summaries)
+            cells.append(f"{held}/{of} ({100 * held / of:.0f} %)" if of else "-")
+        for key in keys:
+            means = [s["margins"][key].get("mean") for s in summaries]
+            losses = sum(s["margins"][key].get("losses", 0) for s in summaries)
+            pairs = sum(s["margins"][key].get("n", 0) for s in summaries)
+            cells.append(f"{_mean_ci(means)} ({losses} of {pairs})")
+        rows.append("| " + " | ".join(cells) + " |")
+    return rows
+
+
 def bar_count(results: list[dict]) -> str:
     """'k/n': the evaluations where every claim holds, the margins over the best constants included
     (evaluations made before the margin test: 'n/a')."""
@@ -180,6 +209,13 @@ def report(sweep_dir: str | Path) -> Path:
         "tolerance (2 %, 0.05 m), each a bug in one of the two.",
         "",
     ]
+    held_out = tasks_table(families)
+    if held_out:
+        lines += ["## Held-out tasks per arm (runs trained across a world's tasks)", "", *held_out, "",
+                  "Each seed evaluated on its held-out (start, target) pairs, each pair against its own best constant torque pair: "
+                  "the pairs where all three arrive, the paper's eight claims hold, and each behaviour beats its constant by the "
+                  "margins, summed over the seeds; then each margin's per-seed mean (over the pairs where the behaviour arrives), "
+                  "mean ± 95 % CI across seeds, and the pairs that lose, summed.", ""]
     for family, cells in families.items():
         arm_of = {str(c["run"]): c["arm"] for c in cells}
         groups = compare_runs([c["run"] for c in cells], group_of=lambda r, arm_of=arm_of: arm_of[r["run"]])

@@ -120,8 +120,7 @@ def format_tasks(result: dict) -> list[str]:
 
 def plot_task_routes(world, pairs: list[dict], recorded: list, path) -> None:
     """The held-out routes: one panel per behaviour, every pair's greedy route from its start (dot) to its target."""
-    from pmrobot.env.drawing import draw_world, save_figure, subplots
-    from pmrobot.env.drawing import BEHAVIOUR_COLOURS
+    from pmrobot.env.drawing import BEHAVIOUR_COLOURS, draw_world, save_figure, subplots
 
     fig, axes = subplots(1, len(OBJECTIVES), figsize=(4.4 * len(OBJECTIVES), 4.6), squeeze=False)
     for b, (ax, name) in enumerate(zip(axes[0], OBJECTIVES)):

@@ -20,7 +20,6 @@ values over the torque grid, and picks the torque pair:
 from __future__ import annotations
 
 import difflib
-import math
 import operator
 import re
 from dataclasses import dataclass

@@ -172,6 +172,9 @@ def _targets(loader, node: yaml.Node, path: str, bounds, robot, obstacles, seed:
     items = loader.sequence(node, path)
     if not items:
         raise loader.fail(node, path, "at least one target is needed")
+    if len(items) > MAX_TASK_TARGETS:
+        raise loader.fail(node, path, f"{len(items):,} targets (limit {MAX_TASK_TARGETS}): each costs one solve of the cost-to-go fields "
+                          "(about 1 s and 18 MB on a 10 m world); list fewer, or split the world")
     allowed, _ = keys_of("tasks", "targets")
     (x0, y0), (x1, y1) = bounds
     out: list[TaskTarget] = []

@@ -177,8 +177,19 @@ def test_ecosystem_docs_stable_baselines3_snippet_runs_as_printed(monkeypatch):
     pytest.importorskip("stable_baselines3", reason="stable-baselines3 is not installed (pip install -e '.[ecosystem]')")
     monkeypatch.chdir(ROOT)
     namespace: dict = {}
-    exec(compile(_readme_snippet("from stable_baselines3 import DQN", "docs/ecosystem.md"), "docs/ecosystem.md", "exec"), namespace)
+    exec(compile(_readme_snippet('DiscreteTorques(WorldEnv("paper")', "docs/ecosystem.md"), "docs/ecosystem.md", "exec"), namespace)
     assert namespace["env"].action_space.n == 25
+
+
+@pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")
+def test_ecosystem_docs_dqn_on_random_tasks_snippet_runs_as_printed(monkeypatch):
+    pytest.importorskip("stable_baselines3", reason="stable-baselines3 is not installed (pip install -e '.[ecosystem]')")
+    monkeypatch.chdir(ROOT)
+    namespace: dict = {}
+    exec(compile(_readme_snippet("held_out_tasks(4", "docs/ecosystem.md"), "docs/ecosystem.md", "exec"), namespace)
+    assert len(namespace["arrived"]) == 4
+    base = namespace["base"].unwrapped
+    assert base.observation_space.shape == (14 - 2 + 16,) and base.task_set is not None
 
 
 @pytest.mark.filterwarnings("ignore:.*reward returned by `step\\(\\)` must be a float")

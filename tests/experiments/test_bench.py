@@ -26,6 +26,10 @@ def test_bench_json_reports_every_rate():
     r = out["ratios"]
     floor, one, many = out["robot_floor_us"], out["learner_step_us"]["1"], out["learner_step_us"]["8"]
     assert r["seeds8_ceiling"] == pytest.approx(8 * (one + floor) / (many + 8 * floor))
+    assert out["range_beams"] == 16 and r["env_step_with_16_beams_over_without"] > 0
+    from pmrobot.experiments.bench import format_bench
+
+    assert "range sensor" in format_bench(out)
 
 
 def test_numpy_env_probe_runs(capsys):

@@ -1,0 +1,56 @@
+"""Training across tasks and evaluating on held-out ones: a task per trial, deterministic and resumable,
+and the held-out read-out against each pair's own best constant."""
+
+import dataclasses
+import json
+
+import numpy as np
+
+from pmrobot.env.tasks import task_set
+from pmrobot.experiments.evaluation import evaluate_run, format_evaluation
+from pmrobot.learn.config import TrainConfig
+from pmrobot.learn.runfolder import read_csv
+from pmrobot.learn.training import train, training_task
+from pmrobot.world.worldfile import load_world
+from tests.paths import ROOT
+
+PAPER = ROOT / "worlds" / "paper.yaml"
+TASKS = TrainConfig(trials=6, eval_every=3, checkpoint_every=2)
+TASKS = dataclasses.replace(TASKS, env=dataclasses.replace(TASKS.env, tasks=True))
+
+
+def test_training_draws_a_task_per_trial_deterministically_and_resumes_exactly(tmp_path):
+    tasks = task_set(load_world(PAPER))
+    drawn = [training_task(tasks, 0, t) for t in range(6)]
+    assert len({json.dumps(d) for d in drawn}) == 6 and drawn == [training_task(tasks, 0, t) for t in range(6)]
+    whole = train(PAPER, TASKS, tmp_path / "whole")
+    plain = train(PAPER, dataclasses.replace(TASKS, env=dataclasses.replace(TASKS.env, tasks=False)), tmp_path / "plain")
+    assert (whole / "metrics.csv").read_text() != (plain / "metrics.csv").read_text()
+    # The learning curves stay on the world's own task: the same greedy start as the single-task run.
+    assert read_csv(whole / "evals.csv")[0] == read_csv(plain / "evals.csv")[0]
+    part = train(PAPER, TASKS, tmp_path / "part", stop_after=3)
+    train(None, None, part, resume=True)
+    assert (whole / "metrics.csv").read_text() == (part / "metrics.csv").read_text()
+
+
+def test_evaluate_runs_held_out_pairs_against_their_own_best_constants(tmp_path):
+    run = train(PAPER, dataclasses.replace(TASKS, trials=3), tmp_path / "run")
+    result = evaluate_run(run, figures=True, tasks=3, task_seed=5)
+    tasks = result["tasks"]
+    assert tasks["count"] == 3 and len(tasks["pairs"]) == 3
+    held = task_set(load_world(PAPER)).held_out_tasks(3, seed=5)
+    assert [p["start"] for p in tasks["pairs"]] == [list(t.start) for t in held]
+    for pair in tasks["pairs"]:
+        rows = pair["rows"]
+        assert {"energy", "hasty", "safe", "potential_field", "constant_energy", "constant_hasty", "constant_safe"} <= set(rows)
+        constant, learned = rows["constant_energy"]["energy"], rows["energy"]["energy"]
+        assert np.isclose(pair["margins"]["energy_over_constant_pct"], 100 * (constant - learned) / constant, atol=1e-4)
+        assert pair["claims"]["all_reach"] == all(rows[b]["reached"] for b in ("energy", "hasty", "safe"))
+    summary = tasks["summary"]
+    assert summary["all_arrive"]["of"] == 3 and summary["all_arrive"]["held"] == sum(p["claims"]["all_reach"] for p in tasks["pairs"])
+    assert (run / "task-routes.png").stat().st_size > 10_000
+    text = format_evaluation(result)
+    assert "held-out tasks: 3 (start, target) pairs" in text and "energy saved [%]" in text
+    assert json.loads((run / "evaluation.json").read_text())["tasks"]["summary"] == summary
+    # The world's own task is evaluated as before, beside the held-out pairs.
+    assert result["behaviours"]["energy"]["reached"] in (True, False) and "orderings" in result

@@ -63,3 +63,9 @@ def test_the_learner_needs_neither_pymunk_nor_the_environment():
     loaded = imported_by("import pmrobot.learn.learner")
     assert "pymunk" not in loaded and not any(m.startswith("pmrobot.env") for m in loaded), loaded
     assert "torch" in loaded
+
+
+def test_the_readme_stays_a_front_page():
+    """Under 250 lines: the results as one short table, the details in docs/ (the README grew past 300 twice)."""
+    lines = (ROOT / "README.md").read_text(encoding="utf-8").splitlines()
+    assert len(lines) < 250, f"README.md is {len(lines)} lines: move details into docs/"

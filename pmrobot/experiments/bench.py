@@ -212,8 +212,9 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
     env_rate = _median_rate(lambda: _env_steps(env, steps), repeats)
     # The range sensor: the same steps with 16 beams, in alternation with none, so the ratio is of one moment.
     beams = RANGE_BEAMS
+    plain = WorldEnv(world, dataclasses.replace(cfg.env, range_beams=0))
     ranged = WorldEnv(world, dataclasses.replace(cfg.env, range_beams=beams))
-    range_pairs = [(_env_steps(env, steps), _env_steps(ranged, steps)) for _ in range(repeats)]
+    range_pairs = [(_env_steps(plain, steps), _env_steps(ranged, steps)) for _ in range(repeats)]
     range_ratio = statistics.median((t_beams / c_beams) / (t_plain / c_plain) for (c_plain, t_plain), (c_beams, t_beams) in range_pairs)
     range_us = statistics.median(1e6 * (t_beams / c_beams - t_plain / c_plain) for (c_plain, t_plain), (c_beams, t_beams) in range_pairs)
     # One seed and many seeds in alternation, so that each ratio compares two runs of the same moment.

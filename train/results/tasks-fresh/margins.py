@@ -1,0 +1,70 @@
+"""The held-out tasks of runs trained across a world's tasks, pair by pair: every pair's margin of each
+behaviour over its own best constant, drawn as a strip per behaviour (a dot a pair, coloured by seed;
+nothing averaged away, every loss visible), and the table of rates and margins per seed.
+
+    python train/results/tasks-fresh/margins.py train/results/tasks-fresh/evaluations/*.json \
+        --out train/results/tasks-fresh/margins.png > train/results/tasks-fresh/margins.md
+
+Each file is an evaluation.json of `pmrobot evaluate` (its "tasks" part); the kept ones are the
+sweep train/tasks-fresh.yaml's cells, seeds 40-44.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from pmrobot.experiments.claims import MARGINS  # noqa: E402
+
+PANELS = (("energy_over_constant_pct", "energy", "energy saved over the best constant [%]", MARGINS["energy"]),
+          ("hasty_over_constant_pct", "hasty", "time saved over the best constant [%]", MARGINS["hasty"]),
+          ("safe_over_constant_m", "safe", "farther from danger than the best constant [m]", MARGINS["safe"]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("files", nargs="+", type=Path)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args()
+    runs = []
+    for path in args.files:
+        result = json.loads(path.read_text())
+        runs.append((f"seed {result['seed']}", result["world"], result["tasks"]))
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(13, 4.2))
+    rng = np.random.default_rng(0)  # the strips' horizontal jitter only
+    for ax, (key, behaviour, label, margin) in zip(axes, PANELS):
+        for k, (name, _, tasks) in enumerate(runs):
+            values = [p["margins"][key] for p in tasks["pairs"] if p["rows"][behaviour]["reached"]]
+            ax.scatter(k + rng.uniform(-0.2, 0.2, len(values)), values, s=14, alpha=0.8, label=name)
+        ax.axhline(0.0, color="black", linewidth=0.8)
+        ax.axhline(margin, color="tab:gray", linestyle="--", linewidth=0.8, label=f"the margin ({margin:g})")
+        ax.set_xticks(range(len(runs)), [name for name, _, _ in runs], fontsize=8)
+        ax.set_ylabel(label, fontsize=9)
+        ax.set_title(f"{behaviour}: each held-out pair against its own best constant", fontsize=9)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+    print("| seed | world | pairs | all arrive | the paper's claims | energy by margin | hasty by margin | safe by margin | "
+          "energy over constant [%]: mean ± CI; median; min..max; losing pairs | hasty [%] | safe [m] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, world, tasks in runs:
+        s = tasks["summary"]
+        rates = [f"{s[k]['held']}/{s[k]['of']}" for k in ("all_arrive", "paper_claims", "energy_beats_best_constant_by_margin",
+                                                          "hasty_beats_best_constant_by_margin", "safe_beats_best_constant_by_margin")]
+        cells = []
+        for key, _, _, _ in PANELS:
+            d = s["margins"][key]
+            cells.append(f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; {d['losses']} of {d['n']}"
+                         if d["n"] else "-")
+        print(f"| {name} | {world} | {tasks['count']} | " + " | ".join(rates + cells) + " |")
+
+
+if __name__ == "__main__":
+    main()

@@ -119,6 +119,10 @@ def register_train(sub) -> None:
     p.set_defaults(run=run_train)
 
 
+def _pairs_done(k: int, n: int) -> None:
+    print(f"\rheld-out pairs: {k}/{n}", end="\n" if k == n else "", file=sys.stderr, flush=True)
+
+
 def run_evaluate(args) -> int:
     from pmrobot.experiments.evaluation import evaluate_run, format_evaluation
 
@@ -128,9 +132,17 @@ def run_evaluate(args) -> int:
 
     try:
         result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights, optimum=args.optimum,
-                              tasks=args.tasks, task_seed=args.task_seed, world=args.world)
+                              tasks=args.tasks, task_seed=args.task_seed, world=args.world, task_optimum=args.task_optimum,
+                              progress=None if args.json else _pairs_done)
     except OptimumFileError as exc:
         print(f"pmrobot: {exc}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # the per-pair optimum's own failures (no CasADi, no plan): one line, exit 1
+        from pmrobot.experiments.optimum import NoPlan, OptimumUnavailable
+
+        if not isinstance(exc, (OptimumUnavailable, NoPlan)):
+            raise
+        print(f"pmrobot evaluate --task-optimum: {exc}", file=sys.stderr)
         return 1
     if args.json:
         print(json.dumps(result, indent=2))
@@ -172,6 +184,8 @@ def register_evaluate(sub) -> None:
         "(default: 20 for a run trained with --tasks, else 0)",
     )
     p.add_argument("--task-seed", type=int, default=0, metavar="S", help="draws the held-out pairs' starts (default 0)")
+    p.add_argument("--task-optimum", action="store_true", help="also solve each held-out pair's reference optimum (the optimum extra; "
+                   "a minute or more a pair) and report every behaviour's gap to it")
     p.add_argument("--world", metavar="WORLD", help="evaluate on another world than the one trained on (a transfer test: "
                    "train with env.position_inputs: false), into evaluation-<world>.json beside the run's own")
     p.set_defaults(run=run_evaluate)

@@ -89,6 +89,17 @@ def grid_counts(width: float, height: float, resolution: float) -> tuple[int, in
     return max(1, int(round(width / resolution))) + 1, max(1, int(round(height / resolution))) + 1
 
 
+def grid_points(world: World, spacing: float, max_nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A grid of nodes over the world's bounds, `spacing` apart or coarser to stay within `max_nodes`:
+    (xs (nx,), ys (ny,), points (ny * nx, 2), row by row)."""
+    (x0, y0), (x1, y1) = world.bounds
+    spacing = max(spacing, math.sqrt((x1 - x0) * (y1 - y0) / max_nodes))
+    nx, ny = grid_counts(x1 - x0, y1 - y0, spacing)
+    xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
+    gx, gy = np.meshgrid(xs, ys)
+    return xs, ys, np.column_stack([gx.ravel(), gy.ravel()])
+
+
 class CostFields:
     """The three fields of one world on one grid of nodes; `values[name]` is (ny, nx), row j at
     y = y0 + j*hy, column i at x = x0 + i*hx."""

@@ -12,12 +12,11 @@ is a function of its seed alone, so that runs are deterministic and resumable.
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from pmrobot.env.fields import clearance_of, grid_counts
+from pmrobot.env.fields import clearance_of, grid_points
 from pmrobot.files.yamlread import Problem
 from pmrobot.world.taskfile import StartArea, TaskTarget
 from pmrobot.world.worldfile import World, WorldError
@@ -57,12 +56,8 @@ class TaskSet:
         if world.tasks is None:
             raise ValueError(f"world '{world.name}' has no tasks section")
         self.world, self.tasks = world, world.tasks
-        (x0, y0), (x1, y1) = world.bounds
-        resolution = max(resolution_m, math.sqrt((x1 - x0) * (y1 - y0) / MAX_GRID_NODES))
-        nx, ny = grid_counts(x1 - x0, y1 - y0, resolution)
-        xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
-        gx, gy = np.meshgrid(xs, ys)
-        points = np.column_stack([gx.ravel(), gy.ravel()])
+        xs, ys, points = grid_points(world, resolution_m, MAX_GRID_NODES)
+        nx, ny, resolution = len(xs), len(ys), max(xs[1] - xs[0], ys[1] - ys[0])
         footprint = world.robot.footprint_radius
         free = clearance_of(world, points) >= footprint + START_CLEARANCE_M
         from scipy.ndimage import label

@@ -55,7 +55,7 @@ def orderings(b: dict[str, dict]) -> dict[str, bool]:
 
 
 def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optimum: str | Path | None = None, tasks: int | None = None,
-                 task_seed: int = 0, world: str | Path | None = None) -> dict:
+                 task_seed: int = 0, world: str | Path | None = None, task_optimum: bool = False, progress=None) -> dict:
     """Greedy rollouts of a trained run; writes evaluation.json (and the figures) into the run folder.
     `selector` (see `pmrobot.learn.selection.selector_from`): also one episode driven by it, reported under
     "selector" with the time each behaviour was in charge, and drawn beside the behaviours. `optimum`: a
@@ -64,7 +64,9 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     section, under "tasks" (`pmrobot.experiments.task_evaluation`; default: 20 for a run trained
     across tasks, else none), drawn with `task_seed`. `world`: evaluate on another world than the one
     trained on (a transfer test; the inputs must have the same layout, as with `env.position_inputs:
-    false`), written to evaluation-<world>.json and figures named likewise, beside the run's own."""
+    false`), written to evaluation-<world>.json and figures named likewise, beside the run's own.
+    `task_optimum`: also each held-out pair's reference optimum (the optimum extra); `progress(k, n)`
+    after each held-out pair."""
     run_dir = Path(run_dir)
     cfg, env, learner = load_learner(run_dir)
     trained_on, suffix = env.world.name, ""
@@ -111,7 +113,8 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     if tasks:
         if env.base_world.tasks is None:
             raise RunFileError(f"{run_dir / 'world.yaml'}: the world has no tasks section, so it has no held-out tasks to evaluate (docs/tasks.md)")
-        result["tasks"], recorded = evaluate_tasks(env, learner, cfg, tasks, task_seed, record=figures, metrics=episode_metrics, orderings=orderings)
+        result["tasks"], recorded = evaluate_tasks(env, learner, cfg, tasks, task_seed, record=figures, metrics=episode_metrics, orderings=orderings,
+                                                   with_optimum=task_optimum, progress=progress)
         env.reset(options={})  # back to the world's own task
     atomic_write_text(run_dir / f"evaluation{suffix}.json", json.dumps(result, indent=2) + "\n")
     if recorded:

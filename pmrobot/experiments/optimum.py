@@ -34,7 +34,7 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from pmrobot.env.fields import clearance_of, danger_distance_of, grid_counts, terrain_scale_of
+from pmrobot.env.fields import clearance_of, danger_distance_of, grid_points, terrain_scale_of
 from pmrobot.env.rewards import electrical_energy
 from pmrobot.env.settings import EnvConfig, economical_speed, plain_energy_per_metre, time_limit, world_fields
 from pmrobot.physics.reference import ReferenceModel, expm, state_matrices, steady_speed
@@ -131,12 +131,8 @@ class _Rasters:
     def __init__(self, ca, world: World, spacing: float):
         from scipy.ndimage import gaussian_filter
 
-        (x0, y0), (x1, y1) = world.bounds
-        spacing = max(spacing, math.sqrt((x1 - x0) * (y1 - y0) / MAX_RASTER_NODES))
-        nx, ny = grid_counts(x1 - x0, y1 - y0, spacing)
-        xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
-        gx, gy = np.meshgrid(xs, ys)
-        points = np.column_stack([gx.ravel(), gy.ravel()])
+        xs, ys, points = grid_points(world, spacing, MAX_RASTER_NODES)
+        nx, ny = len(xs), len(ys)
         grid = [xs.tolist(), ys.tolist()]
 
         def spline(name: str, values: np.ndarray):

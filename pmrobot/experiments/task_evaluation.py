@@ -10,6 +10,7 @@ the margins, and each margin's distribution (mean with its 95 % CI, median, extr
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -18,7 +19,8 @@ from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.settings import field_resolution
 from pmrobot.env.tasks import task_set
 from pmrobot.experiments.baselines import best_constants
-from pmrobot.experiments.claims import PREFIX, learning_claims, learning_margins
+from pmrobot.experiments.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
+from pmrobot.experiments.optimum_gaps import gaps, summary
 from pmrobot.experiments.runstats import ci95
 from pmrobot.learn.rollouts import evaluate_greedy
 
@@ -29,17 +31,31 @@ MAX_TASKS = 1000
 """held-out pairs at most: each costs about 30 episodes"""
 
 
-def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0, record: bool = False, metrics=None, orderings=None) -> tuple[dict, list]:
+def task_world(world, task):
+    """`world` with the task's start pose and target: the world its reference optimum is solved for."""
+    return dataclasses.replace(world, start_position=task.start, start_heading_deg=task.heading_deg, target_position=task.target)
+
+
+def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0, record: bool = False, metrics=None, orderings=None,
+                   with_optimum: bool = False, progress=None) -> tuple[dict, list]:
     """({"count", "seed", "pairs": [...], "summary": {...}}, the recorded episodes per pair if `record`).
-    `metrics(episode) -> dict` and `orderings(behaviours) -> dict` are the evaluation's own."""
+    `metrics(episode) -> dict` and `orderings(behaviours) -> dict` are the evaluation's own.
+    `with_optimum`: also solve each pair's reference optimum (`pmrobot.experiments.optimum`, the
+    optimum extra; a minute or more a pair), judge the claims' exceptions against it and report each
+    behaviour's gap to it. `progress(k, count)` after each pair."""
     tasks = task_set(env.base_world, field_resolution(cfg.env, env.base_world)).held_out_tasks(count, seed)
     pairs, recorded = [], []
-    for task in tasks:
+    for k, task in enumerate(tasks):
         options = task.options()
         episodes = evaluate_greedy(env, learner, record=record, options=options)
         behaviours = {ep.behaviour: metrics(ep) for ep in episodes}
         behaviours.update({PREFIX + b: m for b, m in best_constants(env, cfg.env.qnet_torque_bound, cfg.learner.grid_size, metrics, options).items()})
-        claims = {**orderings(behaviours), **learning_claims(behaviours)}
+        best = None
+        if with_optimum:
+            from pmrobot.experiments.optimum import optimum
+
+            best = summary(optimum(task_world(env.base_world, task), cfg.env))
+        claims = {**orderings(behaviours), **learning_claims(behaviours, best)}
         margins = learning_margins(behaviours)
         margins["hasty_over_constant_pct"] = 100 * margins["hasty_over_constant_s"] / behaviours[PREFIX + "hasty"]["time_s"]
         pairs.append({
@@ -48,10 +64,16 @@ def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0,
             "rows": {name: {k: m[k] for k in ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", *(("u_q",) if "u_q" in m else ()))}
                      for name, m in behaviours.items()},
             "claims": claims,
-            "margins": {k: round(margins[k], 6) for k in MARGIN_KEYS},
+            "margins": {key: round(margins[key], 6) for key in MARGIN_KEYS},
         })
+        if best is not None:
+            pairs[-1]["optimum"] = best
+            pairs[-1]["optimum_gaps"] = {b: g for b, g in gaps(behaviours, best).items() if b in OBJECTIVES or b.startswith(PREFIX)}
+            pairs[-1]["bar_exceptions"] = bar_exceptions(behaviours, best)
         if record:
             recorded.append(episodes[: len(OBJECTIVES)])
+        if progress is not None:
+            progress(k + 1, len(tasks))
     return {"count": count, "seed": seed, "pairs": pairs, "summary": summarise(pairs)}, recorded
 
 
@@ -80,6 +102,9 @@ def summarise(pairs: list[dict]) -> dict:
         out[f"{b}_beats_best_constant_by_margin"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_by_margin"])
     arrives = {"energy_over_constant_pct": "energy", "hasty_over_constant_pct": "hasty", "safe_over_constant_m": "safe", "safe_danger_time_saved_s": "safe"}
     out["margins"] = {k: _distribution([p["margins"][k] for p in pairs if p["rows"][b]["reached"]]) for k, b in arrives.items()}
+    if pairs and all("optimum_gaps" in p for p in pairs):
+        own = {"energy": "energy_pct", "hasty": "time_pct", "safe": "safe_distance_m"}
+        out["optimum_gaps"] = {b: _distribution([p["optimum_gaps"].get(b, {}).get(key) for p in pairs]) for b, key in own.items()}
     return out
 
 
@@ -115,6 +140,10 @@ def format_tasks(result: dict) -> list[str]:
             continue
         lines.append(f"    {name} [{unit}]: {d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; "
                      f"{d['losses']} of {d['n']} below 0")
+    if "optimum_gaps" in s:
+        lines.append("  gaps to each pair's reference optimum (energy above the least [%], time above the least [%], nearer danger [m]; mean ± 95 % CI; min..max):")
+        for b, d in s["optimum_gaps"].items():
+            lines.append(f"    {b}: " + (f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['min']:+.2f}..{d['max']:+.2f} (n={d['n']})" if d["n"] else "no pair arrives"))
     return lines
 
 

@@ -54,3 +54,32 @@ def test_evaluate_runs_held_out_pairs_against_their_own_best_constants(tmp_path)
     assert json.loads((run / "evaluation.json").read_text())["tasks"]["summary"] == summary
     # The world's own task is evaluated as before, beside the held-out pairs.
     assert result["behaviours"]["energy"]["reached"] in (True, False) and "orderings" in result
+
+
+def test_each_held_out_pair_can_be_judged_against_its_own_optimum(tmp_path, monkeypatch):
+    """--task-optimum solves the optimum of each pair's own world (start, heading and target): here the
+    solver is replaced by one that records what it was asked and answers fixed figures, so that the
+    gaps and the exceptions can be checked by hand (the solver itself is tested in test_optimum.py)."""
+    import pmrobot.experiments.optimum as optimum_module
+
+    asked = []
+
+    def fake(world, cfg, *args, **kwargs):
+        asked.append((world.start_position, world.start_heading_deg, world.target_position))
+        row = {"reached": True, "collisions": 0, "danger_time_s": 0.0}
+        return {"energy": {**row, "energy": 0.1, "time_s": 30.0, "min_danger_distance_m": 1.0},
+                "hasty": {**row, "energy": 0.5, "time_s": 5.0, "min_danger_distance_m": 1.0},
+                "safe": {**row, "energy": 0.5, "time_s": 20.0, "min_danger_distance_m": 3.0}}
+
+    monkeypatch.setattr(optimum_module, "optimum", fake)
+    run = train(PAPER, dataclasses.replace(TASKS, trials=3), tmp_path / "run")
+    result = evaluate_run(run, figures=False, tasks=2, task_optimum=True)
+    held = task_set(load_world(PAPER)).held_out_tasks(2, seed=0)
+    assert asked == [(t.start, t.heading_deg, t.target) for t in held]
+    for pair in result["tasks"]["pairs"]:
+        energy = pair["rows"]["energy"]
+        if energy["reached"]:
+            assert np.isclose(pair["optimum_gaps"]["energy"]["energy_pct"], 100 * (energy["energy"] / 0.1 - 1), atol=1e-2)
+        assert pair["optimum"]["safe"]["min_danger_distance_m"] == 3.0 and "bar_exceptions" in pair
+    assert set(result["tasks"]["summary"]["optimum_gaps"]) == {"energy", "hasty", "safe"}
+    assert "gaps to each pair's reference optimum" in format_evaluation(result)

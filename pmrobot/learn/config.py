@@ -169,6 +169,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.action_hold", 1 <= cfg.learner.action_hold <= MAX_ACTION_HOLD, f"must be in [1, {MAX_ACTION_HOLD}] control steps (1: chosen every step)"),
         ("learner.epsilon_start", 0 <= cfg.learner.epsilon_start <= 1, "must be in [0, 1]"),
         ("learner.epsilon_end", 0 <= cfg.learner.epsilon_end <= 1, "must be in [0, 1]"),
+        ("learner.random_segment", cfg.learner.random_segment == 0 or 1 <= cfg.learner.random_segment <= 100_000, "must be 0 (a fresh random torque every choice) or a mean of 1 to 100,000 choices"),
         ("learner.store_capacity", 1 <= cfg.learner.store_capacity <= MAX_STORE_CAPACITY, f"must be in [1, {MAX_STORE_CAPACITY:,}] transitions per seed (about 200 bytes each)"),
     ]
     for path, ok, message in checks:

@@ -179,6 +179,8 @@ class FittedLearner(GridActing):
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float64)
         self._powers = self._gammas[None, :] ** np.arange(cfg.action_hold + 1)[:, None]  # gamma^k per step of a hold
         self._epsilon = np.full(len(self.seeds), cfg.epsilon_start)
+        self._segment_left = np.zeros(len(self.seeds), dtype=int)  # random_segment: choices left of the running pair
+        self._segment_pair = np.zeros((len(self.seeds), 2))
         self._grid_actions = self.action_inputs(self.grid)  # (candidates, 2)
         n = len(self.seeds)
         # The running hold of each seed: steps so far, its start's inputs and action, its discounted rewards.
@@ -220,6 +222,18 @@ class FittedLearner(GridActing):
             return self.grid[int(rng.integers(len(self.grid)))]
         return u_opt
 
+    def random_action(self, seed: int = 0) -> np.ndarray:
+        """A random trial's torque pair: uniform over the box at every choice, or (`random_segment` N)
+        a uniform grid pair kept for a geometric number of choices of mean N."""
+        if not self.cfg.random_segment:
+            return super().random_action(seed)
+        rng = self.rngs[seed]
+        if self._segment_left[seed] <= 0:
+            self._segment_pair[seed] = self.grid[int(rng.integers(len(self.grid)))]
+            self._segment_left[seed] = int(rng.geometric(1.0 / self.cfg.random_segment))
+        self._segment_left[seed] -= 1
+        return self._segment_pair[seed]
+
     def holding(self, seed: int) -> bool:
         """Seed `seed` keeps its torque pair this step (within a hold)."""
         return bool(self._held[seed])
@@ -254,6 +268,7 @@ class FittedLearner(GridActing):
         cfg = self.cfg
         frac = trial / max(trials - 1, 1)
         self._epsilon[seed] = cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * frac
+        self._segment_left[seed] = 0  # a random trial's segment starts anew (nothing of it outlives a trial)
         if trial > 0 and trial % cfg.fit_every == 0 and len(self.stores[seed]):
             self.refit(seed, cfg.fit_lr * (1.0 - (1.0 - cfg.fit_lr_final_factor) * frac))
 

@@ -91,5 +91,11 @@ class LearnerConfig:
     """fitted: in a behaviour's (not random) trials, the chance of a uniformly random grid torque pair
     at each choice instead of the greedy one, falling linearly over the trials to epsilon_end"""
     epsilon_end: float = 0.02
+    random_segment: float = 0.0
+    """fitted: the random trials' exploration. 0: a fresh torque pair uniform over the box at every
+    choice (the paper's random trials; it averages out, so no route of a sustained offset is ever
+    seen). N > 0: a grid pair drawn uniformly and kept for a geometric number of choices of mean N
+    (each choice spans `action_hold` steps), then another (temporally extended exploration, as in
+    Dabney et al.'s ez-greedy, 2021), restarting with each trial"""
     store_capacity: int = 500_000
     """fitted: transitions the store keeps per seed (the oldest go first); it grows as filled"""

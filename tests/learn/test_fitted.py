@@ -225,3 +225,30 @@ def test_the_step_size_falls_over_the_run_and_refits_fall_due_every_fit_every_tr
         fl.set_schedule(trial, 10)
     assert seen == [(0, round(0.01 * (1 - 0.9 * 3 / 9), 6)), (0, round(0.01 * (1 - 0.9 * 6 / 9), 6)), (0, round(0.01 * (1 - 0.9 * 9 / 9), 6))]
     assert fl._epsilon[0] == pytest.approx(FITTED.epsilon_end)
+
+
+def test_random_segments_hold_a_grid_pair_for_a_geometric_number_of_choices_and_restart_with_each_trial():
+    cfg = dataclasses.replace(FITTED, random_segment=6.0)
+    a, b = learner(cfg), learner(cfg)
+    a.set_schedule(1, 10)
+    choices = [tuple(a.random_action()) for _ in range(3000)]
+    grid = {tuple(p) for p in a.grid}
+    assert set(choices) <= grid and len(set(choices)) == len(grid)  # grid pairs, every one of them
+    runs, length = [], 1
+    for previous, this in zip(choices, choices[1:]):
+        if this == previous:
+            length += 1
+        else:
+            runs.append(length)
+            length = 1
+    # A new segment draws the same pair 1 time in 25, so the runs of equal pairs are a little longer than 6.
+    assert 5.5 < np.mean(runs) < 7.5
+    b.set_schedule(1, 10)
+    assert [tuple(b.random_action()) for _ in range(3000)] == choices  # deterministic
+    a.set_schedule(2, 10)
+    assert a._segment_left[0] == 0  # the next trial's first choice draws a new segment
+    plain = learner()
+    u = plain.random_action()
+    assert tuple(u) not in grid and np.all(np.abs(u) <= 0.004)  # 0: uniform over the box, the paper's
+    with pytest.raises(ConfigError, match="random_segment"):
+        parse_config("learner: {random_segment: 0.5}")

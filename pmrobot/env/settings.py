@@ -8,14 +8,19 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from pmrobot.env.controller import PotentialFieldConfig
 from pmrobot.env.fields import FIELD_CACHE_BYTES, CostFields, FieldSettings, FieldsTooLarge, cost_fields, field_bytes, grid_counts
 from pmrobot.env.rewards import RewardConfig
+from pmrobot.env.sensors import far_distance, input_scale, observation_bounds
 from pmrobot.physics.reference import steady_speed
 from pmrobot.world.worldfile import World
 
 FIELD_BEARINGS = ("terrain", "safe")
 """the fields whose descent bearings `field_inputs` adds to the observation, in this order"""
+POSITION_INPUTS = (8, 9)
+"""the observations x and y, which `EnvConfig.position_inputs: false` drops"""
 
 
 @dataclass(frozen=True)
@@ -91,6 +96,28 @@ class EnvConfig:
     so there is a most economical speed between a crawl and the fastest (docs/deviations.md)"""
     controller: PotentialFieldConfig = field(default_factory=PotentialFieldConfig)
     rewards: RewardConfig = field(default_factory=RewardConfig)
+
+
+def observation_layout(cfg: EnvConfig, world: World) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(low, high, offset, scale) of every observation this configuration gives, in the order
+    `WorldEnv` appends them: the environment's Box and the learner's input normalisation,
+    (observation - offset) / scale = O(1), from one list so that they cannot drift apart."""
+    low, high = observation_bounds(world, danger=cfg.danger_inputs)
+    offset, scale = input_scale(world, danger=cfg.danger_inputs)
+    columns = [(low, high, offset, scale)]
+    if not cfg.position_inputs:
+        columns = [tuple(np.delete(c, POSITION_INPUTS) for c in columns[0])]
+    if cfg.time_input:  # the fraction of time left, to [-1, 1]
+        columns.append(([0.0], [1.0], [0.5], [0.5]))
+    if cfg.field_inputs:
+        n = len(FIELD_BEARINGS)
+        columns.append(([-math.pi] * n, [math.pi] * n, [0.0] * n, [math.pi] * n))
+    if cfg.nearest_input:  # over 2 m, as the danger distance
+        columns.append(([0.0], [far_distance(world)], [0.0], [2.0]))
+    if cfg.range_beams:  # the beams' distances over their reach
+        n = 2 * cfg.range_beams
+        columns.append(([0.0] * n, [cfg.range_m] * n, [0.0] * n, [cfg.range_m] * n))
+    return tuple(np.concatenate([np.asarray(c[k], dtype=np.float32) for c in columns]) for k in range(4))
 
 
 def needs_fields(cfg: EnvConfig) -> bool:

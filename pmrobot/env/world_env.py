@@ -17,7 +17,6 @@ from pmrobot.env.sensors import (
     Readout,
     exposure_ahead,
     far_distance,
-    observation_bounds,
     observe,
     terrain_distance,
     wheel_speeds,
@@ -25,10 +24,12 @@ from pmrobot.env.sensors import (
 )
 from pmrobot.env.settings import (
     FIELD_BEARINGS,
+    POSITION_INPUTS,
     EnvConfig,
     check_field_memory,
     field_resolution,
     needs_fields,
+    observation_layout,
     resolve_reward_units,
     target_world,
     time_limit,
@@ -36,7 +37,7 @@ from pmrobot.env.settings import (
 )
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.physics.simulation import Simulation
-from pmrobot.world.worldfile import World, load_world
+from pmrobot.world.worldfile import World, load_world, placement_problem
 
 if TYPE_CHECKING:  # rendering loads matplotlib only when asked for
     from pmrobot.env.render import FrameRenderer
@@ -46,8 +47,6 @@ MAX_EPISODE_STEPS = 200_000
 """control steps in one episode (time limit / dt): about 20 s of computing at 10,000 steps/s"""
 
 
-POSITION_INPUTS = (8, 9)
-"""the observations x and y, which `EnvConfig.position_inputs: false` drops"""
 RESET_OPTIONS = ("start", "target", "position", "heading_deg")
 """what `reset(options=...)` takes; any other key is refused"""
 
@@ -186,19 +185,9 @@ class WorldEnv(gym.Env):
         self.sim = Simulation(self.world, dt=cfg.dt, substeps=cfg.substeps, adaptive=cfg.adaptive_substeps)
         b = cfg.qnet_torque_bound
         self.action_space = spaces.Box(-b, b, shape=(2,), dtype=np.float32)
-        low, high = observation_bounds(self.world, danger=cfg.danger_inputs)
-        if not cfg.position_inputs:
-            low, high = np.delete(low, POSITION_INPUTS), np.delete(high, POSITION_INPUTS)
-        if cfg.time_input:
-            low, high = np.append(low, np.float32(0.0)), np.append(high, np.float32(1.0))
-        if cfg.field_inputs:
-            pi = np.full(len(FIELD_BEARINGS), np.pi, dtype=np.float32)
-            low, high = np.append(low, -pi), np.append(high, pi)
-        if cfg.nearest_input:
-            low, high = np.append(low, np.float32(0.0)), np.append(high, np.float32(far_distance(self.world)))
+        low, high, self.input_offset, self.input_scale = observation_layout(cfg, self.world)
+        """input_offset, input_scale: (observation - offset) / scale is O(1), the learner's inputs"""
         if cfg.range_beams:
-            beams = np.zeros(2 * cfg.range_beams, dtype=np.float32)
-            low, high = np.append(low, beams), np.append(high, beams + np.float32(cfg.range_m))
             self._beam_angles = 2 * math.pi * np.arange(cfg.range_beams) / cfg.range_beams
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
@@ -312,14 +301,9 @@ class WorldEnv(gym.Env):
 
     def _check_place(self, point: tuple[float, float], name: str, clearance: float) -> None:
         """ValueError if `point` is outside the bounds (by `clearance`) or in (within `clearance` of) an obstacle."""
-        (x0, y0), (x1, y1) = self.base_world.bounds
-        if not (x0 + clearance <= point[0] <= x1 - clearance and y0 + clearance <= point[1] <= y1 - clearance):
-            raise ValueError(f"reset option {name!r}: {list(point)} is outside the bounds {[list(c) for c in self.base_world.bounds]}"
-                             + (f" by the footprint radius {clearance:g} m" if clearance else ""))
-        for obstacle in self.base_world.of_kind("obstacle"):
-            if obstacle.distance(point) < clearance or obstacle.contains(point):
-                raise ValueError(f"reset option {name!r}: {list(point)} is " + (f"within the footprint radius {clearance:g} m of" if clearance else "inside")
-                                 + f" obstacle '{obstacle.name}'")
+        problem = placement_problem(self.base_world.bounds, self.base_world.of_kind("obstacle"), point, clearance)
+        if problem is not None:
+            raise ValueError(f"reset option {name!r}: {list(point)} {problem}")
 
     def _run_task(self, start: tuple[float, float] | None, heading: float | None, target: tuple[float, float]) -> None:
         """Make `world` the task's (start and target), with the target's fields (solved once, then cached)."""

@@ -55,11 +55,8 @@ def require_morl():
 
 def make_env(world, cfg: TrainConfig) -> gym.Env:
     """WorldEnv with the torque grid as discrete actions and the learner's observation scaling."""
-    from pmrobot.learn.build import make_learner
-
     base = WorldEnv(world, cfg.env)
-    learner = make_learner(cfg, base)
-    offset, scale = learner.input_offset, learner.input_scale
+    offset, scale = base.input_offset, base.input_scale
     env = DiscreteTorques(base, size=cfg.learner.grid_size)
     low = (base.observation_space.low - offset) / scale
     high = (base.observation_space.high - offset) / scale

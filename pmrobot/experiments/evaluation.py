@@ -115,14 +115,13 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
             raise RunFileError(f"{run_dir / 'world.yaml'}: the world has no tasks section, so it has no held-out tasks to evaluate (docs/tasks.md)")
         result["tasks"], recorded = evaluate_tasks(env, learner, cfg, tasks, task_seed, record=figures, metrics=episode_metrics, orderings=orderings,
                                                    with_optimum=task_optimum, progress=progress)
-        env.reset(options={})  # back to the world's own task
     atomic_write_text(run_dir / f"evaluation{suffix}.json", json.dumps(result, indent=2) + "\n")
     if recorded:
         plot_task_routes(env.base_world, result["tasks"]["pairs"], recorded, run_dir / f"task-routes{suffix}.png")
     if figures:
         from pmrobot.experiments.plots import plot_learning_curves, plot_torques, plot_trajectories
 
-        plot_trajectories(env.world, episodes + ([selected] if selected is not None else []), run_dir / f"trajectories{suffix}.png")
+        plot_trajectories(env.base_world, episodes + ([selected] if selected is not None else []), run_dir / f"trajectories{suffix}.png")
         plot_torques(episodes, run_dir / f"torques{suffix}.png")
         if (run_dir / "evals.csv").exists() and not suffix:
             pf_returns = behaviours["potential_field"]["returns"]

@@ -84,6 +84,34 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
     return out
 
 
+HELD_OUT_HEAD = ["all arrive", "the paper's claims", "energy by margin", "hasty by margin", "safe by margin",
+                 "energy over its constant [%] (losing pairs)", "hasty over its constant [%] (losing pairs)",
+                 "safe over its constant [m] (losing pairs)", "energy over the controller alone [%]", "hasty over the controller alone [%]",
+                 "safe over the controller alone [m / s less in danger]"]
+"""the columns of `held_out_cells`"""
+
+
+def held_out_cells(results: list[dict]) -> list[str]:
+    """The held-out pairs of several seeds' evaluations (their "tasks" parts) as table cells (HELD_OUT_HEAD):
+    pairs summed over the seeds, margins the mean ± 95 % CI of the per-seed means, with the losing pairs."""
+    from pmrobot.experiments.task_evaluation import summarise
+
+    summaries = [summarise(r["pairs"]) for r in results]  # derived from the pairs, whatever the file's version
+    cells = []
+    for rate in ["all_arrive", "paper_claims", *(f"{b}_beats_best_constant_by_margin" for b in OBJECTIVES)]:
+        held, of = sum(s[rate]["held"] for s in summaries), sum(s[rate]["of"] for s in summaries)
+        cells.append(f"{held}/{of} ({100 * held / of:.0f} %)" if of else "-")
+    for part, key in [("margins", "energy_over_constant_pct"), ("margins", "hasty_over_constant_pct"), ("margins", "safe_over_constant_m")]:
+        means = [s[part][key].get("mean") for s in summaries]
+        losses, pairs = sum(s[part][key].get("losses", 0) for s in summaries), sum(s[part][key].get("n", 0) for s in summaries)
+        cells.append(f"{_mean_ci(means)} ({losses} of {pairs})")
+    over = [s["over_controller"] for s in summaries]
+    cells += [_mean_ci([o[k].get("mean") for o in over]) for k in ("energy_over_controller_pct", "hasty_over_controller_pct")]
+    cells.append(_mean_ci([o["safe_over_controller_m"].get("mean") for o in over]) + " / "
+                 + _mean_ci([o["safe_danger_time_saved_over_controller_s"].get("mean") for o in over]))
+    return cells
+
+
 def tasks_table(families: dict[str, list[dict]]) -> list[str]:
     """One row per arm whose evaluations ran held-out tasks (`pmrobot.experiments.task_evaluation`); [] if none did."""
     arms: dict[str, list[dict]] = {}
@@ -91,25 +119,12 @@ def tasks_table(families: dict[str, list[dict]]) -> list[str]:
         for cell in cells:
             result = json.loads((cell["run"] / "evaluation.json").read_text())
             if result.get("tasks"):
-                arms.setdefault(cell["arm"], []).append(result["tasks"]["summary"])
+                arms.setdefault(cell["arm"], []).append(result["tasks"])
     if not arms:
         return []
-    rates = ["all_arrive", "paper_claims", *(f"{b}_beats_best_constant_by_margin" for b in OBJECTIVES)]
-    keys = ("energy_over_constant_pct", "hasty_over_constant_pct", "safe_over_constant_m")
-    head = ["arm", "seeds", "all arrive", "the paper's claims", "energy by margin", "hasty by margin", "safe by margin",
-            "energy over its constant [%] (losing pairs)", "hasty over its constant [%] (losing pairs)", "safe over its constant [m] (losing pairs)"]
+    head = ["arm", "seeds", *HELD_OUT_HEAD]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for arm, summaries in arms.items():
-        cells = [arm, str(len(summaries))]
-        for rate in rates:
-            held, of = sum(s[rate]["held"] for s in summaries), sum(s[rate]["of"] for s in summaries)
-            cells.append(f"{held}/{of} ({100 * held / of:.0f} %)" if of else "-")
-        for key in keys:
-            means = [s["margins"][key].get("mean") for s in summaries]
-            losses = sum(s["margins"][key].get("losses", 0) for s in summaries)
-            pairs = sum(s["margins"][key].get("n", 0) for s in summaries)
-            cells.append(f"{_mean_ci(means)} ({losses} of {pairs})")
-        rows.append("| " + " | ".join(cells) + " |")
+    rows += ["| " + " | ".join([arm, str(len(results)), *held_out_cells(results)]) + " |" for arm, results in arms.items()]
     return rows
 
 
@@ -215,7 +230,8 @@ def report(sweep_dir: str | Path) -> Path:
                   "Each seed evaluated on its held-out (start, target) pairs, each pair against its own best constant torque pair: "
                   "the pairs where all three arrive, the paper's eight claims hold, and each behaviour beats its constant by the "
                   "margins, summed over the seeds; then each margin's per-seed mean (over the pairs where the behaviour arrives), "
-                  "mean ± 95 % CI across seeds, and the pairs that lose, summed.", ""]
+                  "mean ± 95 % CI across seeds, and the pairs that lose, summed; then each behaviour's per-seed mean margin over the "
+                  "controller alone (u_q = 0) on the same pairs, mean ± 95 % CI across seeds.", ""]
     for family, cells in families.items():
         arm_of = {str(c["run"]): c["arm"] for c in cells}
         groups = compare_runs([c["run"] for c in cells], group_of=lambda r, arm_of=arm_of: arm_of[r["run"]])

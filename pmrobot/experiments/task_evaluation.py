@@ -85,6 +85,23 @@ def _distribution(values: list[float]) -> dict:
             "min": round(float(a.min()), 4), "max": round(float(a.max()), 4), "losses": int((a < 0).sum())}
 
 
+CONTROLLER_KEYS = {"energy_over_controller_pct": "energy", "hasty_over_controller_pct": "hasty", "safe_over_controller_m": "safe",
+                   "safe_danger_time_saved_over_controller_s": "safe"}
+"""each behaviour against the controller alone on the same pair (u_q = 0), and the behaviour it is read from"""
+
+
+def over_controller(pair: dict) -> dict[str, float]:
+    """What each behaviour of a pair adds over the controller alone on it, positive where it helps:
+    energy and time saved [%], extra minimum distance from danger [m], danger time saved [s]."""
+    rows, alone = pair["rows"], pair["rows"]["potential_field"]
+    return {
+        "energy_over_controller_pct": 100 * (alone["energy"] - rows["energy"]["energy"]) / alone["energy"],
+        "hasty_over_controller_pct": 100 * (alone["time_s"] - rows["hasty"]["time_s"]) / alone["time_s"],
+        "safe_over_controller_m": rows["safe"]["min_danger_distance_m"] - alone["min_danger_distance_m"],
+        "safe_danger_time_saved_over_controller_s": alone["danger_time_s"] - rows["safe"]["danger_time_s"],
+    }
+
+
 def summarise(pairs: list[dict]) -> dict:
     """Rates over the pairs and the distribution of every margin (over the pairs where the behaviour arrives)."""
     n = len(pairs)
@@ -102,6 +119,7 @@ def summarise(pairs: list[dict]) -> dict:
         out[f"{b}_beats_best_constant_by_margin"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_by_margin"])
     arrives = {"energy_over_constant_pct": "energy", "hasty_over_constant_pct": "hasty", "safe_over_constant_m": "safe", "safe_danger_time_saved_s": "safe"}
     out["margins"] = {k: _distribution([p["margins"][k] for p in pairs if p["rows"][b]["reached"]]) for k, b in arrives.items()}
+    out["over_controller"] = {k: _distribution([over_controller(p)[k] for p in pairs if p["rows"][b]["reached"]]) for k, b in CONTROLLER_KEYS.items()}
     if pairs and all("optimum_gaps" in p for p in pairs):
         own = {"energy": "energy_pct", "hasty": "time_pct", "safe": "safe_distance_m"}
         out["optimum_gaps"] = {b: _distribution([p["optimum_gaps"].get(b, {}).get(key) for p in pairs]) for b, key in own.items()}
@@ -116,8 +134,9 @@ PAPER_CLAIM_KEYS = (
 
 
 def format_tasks(result: dict) -> list[str]:
-    """The held-out tasks' read-out: rates, then each margin's distribution."""
-    s = result["summary"]
+    """The held-out tasks' read-out: rates, then each margin's distribution (derived from the pairs, so
+    that a file written before a read-out was added shows it too)."""
+    s = summarise(result["pairs"])
 
     def said(key: str) -> str:
         r = s[key]
@@ -140,6 +159,13 @@ def format_tasks(result: dict) -> list[str]:
             continue
         lines.append(f"    {name} [{unit}]: {d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; "
                      f"{d['losses']} of {d['n']} below 0")
+    lines.append("  margins over the controller alone (u_q = 0) on the same pairs (mean ± 95 % CI; min..max; losses):")
+    names = {"energy_over_controller_pct": ("energy saved", "%"), "hasty_over_controller_pct": ("hasty time saved", "%"),
+             "safe_over_controller_m": ("safe farther from danger", "m"), "safe_danger_time_saved_over_controller_s": ("safe less time in danger", "s")}
+    for key, (name, unit) in names.items():
+        d = s["over_controller"][key]
+        lines.append(f"    {name} [{unit}]: " + (f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['min']:+.2f}..{d['max']:+.2f}; {d['losses']} of {d['n']} below 0"
+                                              if d["n"] else "no pair"))
     if "optimum_gaps" in s:
         lines.append("  gaps to each pair's reference optimum (energy above the least [%], time above the least [%], nearer danger [m]; mean ± 95 % CI; min..max):")
         for b, d in s["optimum_gaps"].items():

@@ -6,16 +6,11 @@ training loop."""
 from __future__ import annotations
 
 import dataclasses
-import math
 from pathlib import Path
-
-import numpy as np
 
 from pmrobot.env.controller import steered_field
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.env.sensors import input_scale
-from pmrobot.env.settings import FIELD_BEARINGS
-from pmrobot.env.world_env import POSITION_INPUTS, WorldEnv
+from pmrobot.env.world_env import WorldEnv
 from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.learner import GridActing, Learner
 from pmrobot.learn.runfolder import RunFileError, TrainingRefused, load_checkpoint, load_model
@@ -28,17 +23,7 @@ STORE_BYTES_LIMIT = 8 * 2**30
 def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> GridActing:
     """The learner of `cfg` (its seed, or each of `seeds` side by side): the paper's online `Learner`,
     or the `FittedLearner` (`learner.kind`). TrainingRefused if the fitted stores could outgrow memory."""
-    offset, scale = input_scale(env.world, danger=cfg.env.danger_inputs)
-    if not cfg.env.position_inputs:
-        offset, scale = np.delete(offset, POSITION_INPUTS), np.delete(scale, POSITION_INPUTS)
-    if cfg.env.time_input:
-        offset, scale = np.append(offset, 0.5), np.append(scale, 0.5)  # the fraction of time left, to [-1, 1]
-    if cfg.env.field_inputs:
-        offset, scale = np.append(offset, [0.0] * len(FIELD_BEARINGS)), np.append(scale, [math.pi] * len(FIELD_BEARINGS))
-    if cfg.env.nearest_input:
-        offset, scale = np.append(offset, 0.0), np.append(scale, 2.0)  # over 2 m, as the danger distance
-    if cfg.env.range_beams:  # the beams' distances over their reach
-        offset, scale = np.append(offset, [0.0] * 2 * cfg.env.range_beams), np.append(scale, [cfg.env.range_m] * 2 * cfg.env.range_beams)
+    offset, scale = env.input_offset, env.input_scale
     controllers = tuple(steered_field(cfg.env.controller, name) for name in OBJECTIVES)
     seeds = seeds or (cfg.seed,)
     if cfg.learner.kind == "fitted":

@@ -35,13 +35,14 @@ for _prop in ROBOT_PROPERTIES.values():
 
 REGION_KINDS = ("obstacle", "slippery", "danger")
 
+_CIRCLE = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["center", "radius"],
+    "properties": {"center": _POINT, "radius": {"type": "number", "exclusiveMinimum": 0}},
+}
 _AREA = {
-    "circle": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["center", "radius"],
-        "properties": {"center": _POINT, "radius": {"type": "number", "exclusiveMinimum": 0}},
-    },
+    "circle": _CIRCLE,
     "polygon": {"type": "array", "items": _POINT, "minItems": 3, "maxItems": 256, "description": "simple polygon [m]"},
 }
 
@@ -164,15 +165,7 @@ SCHEMA: dict[str, Any] = {
                         "description": "simple polygon, either winding, concave allowed; more than 256 vertices are simplified "
                         "within 1 mm (Ramer-Douglas-Peucker), and at most 2,000 may remain",
                     },
-                    "circle": {
-                        "type": "object",
-                        "additionalProperties": False,
-                        "required": ["center", "radius"],
-                        "properties": {
-                            "center": _POINT,
-                            "radius": {"type": "number", "exclusiveMinimum": 0},
-                        },
-                    },
+                    "circle": _CIRCLE,
                     "torque_scale": {
                         "type": "number",
                         "exclusiveMinimum": 0,

@@ -112,13 +112,7 @@ def _area(loader, m: dict, path: str, name: str, bounds):
             raise loader.fail(m["polygon"], f"{path}.polygon", f"{len(m['polygon'].value)} vertices (limit {MAX_AREA_VERTICES}): an area is a rough outline")
         polygon, circle = loader.polygon(m["polygon"], f"{path}.polygon"), None
     else:
-        circle_node = m["circle"]
-        c = loader.keys(circle_node, f"{path}.circle", ("center", "radius"), ("center", "radius"))
-        center = loader.optional(loader.point, c, "center", f"{path}.circle")
-        radius = loader.optional(loader.positive, c, "radius", f"{path}.circle")
-        if center is None or radius is None:
-            raise Invalid()
-        polygon, circle = None, (center, radius)
+        polygon, circle = None, loader.circle(m["circle"], f"{path}.circle")
     area = Region(name=name, kind="area", torque_scale=1.0, polygon=polygon, circle=circle)
     (x0, y0), (x1, y1) = bounds
     lo, hi = _box(area)
@@ -176,7 +170,8 @@ def _targets(loader, node: yaml.Node, path: str, bounds, robot, obstacles, seed:
         raise loader.fail(node, path, f"{len(items):,} targets (limit {MAX_TASK_TARGETS}): each costs one solve of the cost-to-go fields "
                           "(about 1 s and 18 MB on a 10 m world); list fewer, or split the world")
     allowed, _ = keys_of("tasks", "targets")
-    (x0, y0), (x1, y1) = bounds
+    from pmrobot.world.worldfile import placement_problem
+
     out: list[TaskTarget] = []
     rng = np.random.default_rng(seed)
     failed = False
@@ -194,11 +189,9 @@ def _targets(loader, node: yaml.Node, path: str, bounds, robot, obstacles, seed:
                 if "count" in m:
                     raise loader.fail(m["count"], f"{sub}.count", "count is for target areas (polygon or circle), not a position")
                 p = loader.point(m["position"], f"{sub}.position")
-                if not (x0 <= p[0] <= x1 and y0 <= p[1] <= y1):
-                    raise loader.fail(m["position"], f"{sub}.position", f"{list(p)} is outside the bounds")
-                inside = next((o.name for o in obstacles if o.contains(p)), None)
-                if inside is not None:
-                    raise loader.fail(m["position"], f"{sub}.position", f"{list(p)} is inside obstacle '{inside}'")
+                problem = placement_problem(bounds, obstacles, p)
+                if problem is not None:
+                    raise loader.fail(m["position"], f"{sub}.position", f"{list(p)} {problem}")
                 drawn = [TaskTarget(p, held_out, sub, line, column)]
             else:
                 count = loader.optional(loader.integer, m, "count", sub, 1)

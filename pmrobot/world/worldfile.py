@@ -164,6 +164,18 @@ class World:
         return x1 - x0, y1 - y0
 
 
+def placement_problem(bounds: tuple[Point, Point], obstacles, point: Point, clearance: float = 0.0) -> str | None:
+    """What keeps the robot's centre off `point`, as the end of a sentence about it: outside the bounds
+    (by `clearance`), or inside (within `clearance` of) an obstacle; None where it may stand."""
+    (x0, y0), (x1, y1) = bounds
+    if not (x0 + clearance <= point[0] <= x1 - clearance and y0 + clearance <= point[1] <= y1 - clearance):
+        return f"is outside the bounds {[list(c) for c in bounds]}" + (f" by the footprint radius {clearance:g} m" if clearance else "")
+    for obstacle in obstacles:
+        if obstacle.contains(point) or obstacle.distance(point) < clearance:
+            return ("is inside" if obstacle.contains(point) or not clearance else f"is within the footprint radius {clearance:g} m of") + f" obstacle '{obstacle.name}'"
+    return None
+
+
 class WorldError(FileProblems):
     """A world file could not be loaded; `problems` lists every reason."""
 

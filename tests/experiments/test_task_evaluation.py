@@ -48,12 +48,17 @@ def test_evaluate_runs_held_out_pairs_against_their_own_best_constants(tmp_path)
         assert pair["claims"]["all_reach"] == all(rows[b]["reached"] for b in ("energy", "hasty", "safe"))
     summary = tasks["summary"]
     assert summary["all_arrive"]["of"] == 3 and summary["all_arrive"]["held"] == sum(p["claims"]["all_reach"] for p in tasks["pairs"])
+    over = summary["over_controller"]["energy_over_controller_pct"]
+    by_hand = [100 * (p["rows"]["potential_field"]["energy"] - p["rows"]["energy"]["energy"]) / p["rows"]["potential_field"]["energy"]
+               for p in tasks["pairs"] if p["rows"]["energy"]["reached"]]
+    assert over["n"] == len(by_hand) and (not by_hand or np.isclose(over["mean"], np.mean(by_hand), atol=1e-3))
     assert (run / "task-routes.png").stat().st_size > 10_000
     text = format_evaluation(result)
-    assert "held-out tasks: 3 (start, target) pairs" in text and "energy saved [%]" in text
+    assert "held-out tasks: 3 (start, target) pairs" in text and "energy saved [%]" in text and "over the controller alone" in text
     assert json.loads((run / "evaluation.json").read_text())["tasks"]["summary"] == summary
-    # The world's own task is evaluated as before, beside the held-out pairs.
-    assert result["behaviours"]["energy"]["reached"] in (True, False) and "orderings" in result
+    # The world's own task is evaluated as before, beside the held-out pairs: as without them.
+    alone = evaluate_run(run, figures=False, tasks=0)
+    assert "tasks" not in alone and alone["behaviours"] == result["behaviours"] and alone["orderings"] == result["orderings"]
 
 
 def test_each_held_out_pair_can_be_judged_against_its_own_optimum(tmp_path, monkeypatch):

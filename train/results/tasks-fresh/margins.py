@@ -1,6 +1,7 @@
 """The held-out tasks of runs trained across a world's tasks, pair by pair: every pair's margin of each
 behaviour over its own best constant, drawn as a strip per behaviour (a dot a pair, coloured by seed;
-nothing averaged away, every loss visible), and the table of rates and margins per seed.
+nothing averaged away, every loss visible), and the table of rates and margins per seed, over the best
+constants and over the controller alone.
 
     python train/results/tasks-fresh/margins.py train/results/tasks-fresh/evaluations/*.json \
         --out train/results/tasks-fresh/margins.png > train/results/tasks-fresh/margins.md
@@ -22,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pmrobot.experiments.claims import MARGINS  # noqa: E402
+from pmrobot.experiments.task_evaluation import CONTROLLER_KEYS, summarise  # noqa: E402
 
 PANELS = (("energy_over_constant_pct", "energy", "energy saved over the best constant [%]", MARGINS["energy"]),
           ("hasty_over_constant_pct", "hasty", "time saved over the best constant [%]", MARGINS["hasty"]),
@@ -52,10 +54,11 @@ def main() -> None:
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print("| seed | world | pairs | all arrive | the paper's claims | energy by margin | hasty by margin | safe by margin | "
-          "energy over constant [%]: mean ± CI; median; min..max; losing pairs | hasty [%] | safe [m] |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "energy over constant [%]: mean ± CI; median; min..max; losing pairs | hasty [%] | safe [m] | "
+          "over the controller alone: energy [%], hasty [%], safe [m / s less in danger] (mean ± CI) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, world, tasks in runs:
-        s = tasks["summary"]
+        s = summarise(tasks["pairs"])
         rates = [f"{s[k]['held']}/{s[k]['of']}" for k in ("all_arrive", "paper_claims", "energy_beats_best_constant_by_margin",
                                                           "hasty_beats_best_constant_by_margin", "safe_beats_best_constant_by_margin")]
         cells = []
@@ -63,6 +66,9 @@ def main() -> None:
             d = s["margins"][key]
             cells.append(f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; {d['losses']} of {d['n']}"
                          if d["n"] else "-")
+        o = s["over_controller"]
+        cells.append(", ".join(f"{o[k]['mean']:+.2f} ± {o[k]['ci95']:.2f}" for k in CONTROLLER_KEYS if k != "safe_danger_time_saved_over_controller_s")
+                     + f" / {o['safe_danger_time_saved_over_controller_s']['mean']:+.2f} ± {o['safe_danger_time_saved_over_controller_s']['ci95']:.2f}")
         print(f"| {name} | {world} | {tasks['count']} | " + " | ".join(rates + cells) + " |")
 
 

@@ -14,9 +14,9 @@ from pmrobot.world.worldfile import load_world
 
 
 def run_pareto(args) -> int:
-    from pmrobot.experiments.pareto import ParetoError, pareto
-    from pmrobot.experiments.pareto_view import format_pareto, plot_pareto
-    from pmrobot.experiments.peers import PeerFileError
+    from pmrobot.experiments.fronts.pareto import ParetoError, pareto
+    from pmrobot.experiments.fronts.peers import PeerFileError
+    from pmrobot.experiments.fronts.view import format_pareto, plot_pareto
 
     if args.output:
         check_writable(args.output, args.force)
@@ -55,7 +55,7 @@ def register_pareto(sub) -> None:
 
 
 def run_envelope(args) -> int:
-    from pmrobot.experiments.envelope import PeerError, envelope_peer, require_morl, steps_of
+    from pmrobot.experiments.fronts.envelope import PeerError, envelope_peer, require_morl, steps_of
     from pmrobot.files.atomic import atomic_write_text
 
     check_writable(args.output, args.force)
@@ -104,12 +104,12 @@ def register_envelope(sub) -> None:
 
 
 def run_compare(args) -> int:
-    from pmrobot.experiments.runstats import compare_runs, format_comparison, mean_curves
+    from pmrobot.experiments.campaigns.runstats import compare_runs, format_comparison, mean_curves
 
     groups = compare_runs(args.run_dirs)
     print(json.dumps(groups, indent=2) if args.json else format_comparison(groups))
     if args.plot:
-        from pmrobot.experiments.plots import plot_group_curves
+        from pmrobot.experiments.media.plots import plot_group_curves
 
         check_writable(args.plot, args.force)
         plot_group_curves(mean_curves(groups), args.plot)
@@ -132,8 +132,8 @@ def register_compare(sub) -> None:
 
 
 def run_sweep_command(args) -> int:
-    from pmrobot.experiments.sweep import cell_state, run_sweep
-    from pmrobot.experiments.sweepfile import load_sweep
+    from pmrobot.experiments.campaigns.sweep import cell_state, run_sweep
+    from pmrobot.experiments.campaigns.sweepfile import load_sweep
 
     sweep = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("runs") / sweep.name
@@ -181,7 +181,7 @@ def register_sweep(sub) -> None:
 
 
 def run_report(args) -> int:
-    from pmrobot.experiments.report import ReportError, report
+    from pmrobot.experiments.campaigns.report import ReportError, report
 
     try:
         out = report(args.sweep_dir)

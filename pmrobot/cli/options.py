@@ -128,7 +128,7 @@ def add_weights_grid(p: argparse.ArgumentParser, what: str) -> None:
 
 def task_count(text: str) -> int:
     """--tasks N: a whole number in [0, MAX_TASKS]."""
-    from pmrobot.experiments.task_evaluation import MAX_TASKS
+    from pmrobot.experiments.evaluation.tasks import MAX_TASKS
 
     try:
         value = int(text)

@@ -124,11 +124,11 @@ def _pairs_done(k: int, n: int) -> None:
 
 
 def run_evaluate(args) -> int:
-    from pmrobot.experiments.evaluation import evaluate_run, format_evaluation
+    from pmrobot.experiments.evaluation.run import evaluate_run, format_evaluation
 
     if args.selector and args.weights:
         raise UsageError("pmrobot evaluate: give --selector or --weights, not both")
-    from pmrobot.experiments.optimum_gaps import OptimumFileError
+    from pmrobot.experiments.optimum.gaps import OptimumFileError
 
     try:
         result = evaluate_run(args.run_dir, figures=not args.no_figures, selector=args.selector or args.weights, optimum=args.optimum,
@@ -138,7 +138,7 @@ def run_evaluate(args) -> int:
         print(f"pmrobot: {exc}", file=sys.stderr)
         return 1
     except Exception as exc:  # the per-pair optimum's own failures (no CasADi, no plan): one line, exit 1
-        from pmrobot.experiments.optimum import NoPlan, OptimumUnavailable
+        from pmrobot.experiments.optimum.solve import NoPlan, OptimumUnavailable
 
         if not isinstance(exc, (OptimumUnavailable, NoPlan)):
             raise
@@ -192,7 +192,7 @@ def register_evaluate(sub) -> None:
 
 
 def run_animate(args) -> int:
-    from pmrobot.experiments.animation import AnimationError, animate, check_output
+    from pmrobot.experiments.media.animation import AnimationError, animate, check_output
 
     out = args.output or str(Path(args.run_dir) / "animation.gif")
     check_writable(out, args.force)

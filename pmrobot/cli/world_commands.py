@@ -143,7 +143,7 @@ def run_validate_dynamics(args) -> int:
     summary = report(results)
     print(json.dumps(summary, indent=2) if args.json else format_table(results))
     if args.plot:
-        from pmrobot.experiments.plots import plot_crosscheck
+        from pmrobot.experiments.media.plots import plot_crosscheck
 
         plot_crosscheck(results, args.plot)
         if not args.json:
@@ -169,7 +169,7 @@ def register_validate_dynamics(sub) -> None:
 
 
 def run_optimum(args) -> int:
-    from pmrobot.experiments.optimum import NoPlan, OptimumUnavailable, format_optimum, optimum
+    from pmrobot.experiments.optimum.solve import NoPlan, OptimumUnavailable, format_optimum, optimum
 
     world = load_world(args.world)
     for out in (args.output, args.plot):
@@ -185,8 +185,8 @@ def run_optimum(args) -> int:
         print(f"pmrobot: {exc}", file=sys.stderr)
         return 1
     if args.plot:
-        from pmrobot.experiments.optimum import replay_path
-        from pmrobot.experiments.plots import plot_optimum
+        from pmrobot.experiments.media.plots import plot_optimum
+        from pmrobot.experiments.optimum.solve import replay_path
 
         env_cfg = options.train_config(args).env
         paths = {o: replay_path(world, env_cfg, result[o]["torques"])[1] for o in objectives if o in result}

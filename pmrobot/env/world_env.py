@@ -37,7 +37,8 @@ from pmrobot.env.settings import (
 )
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.physics.simulation import Simulation
-from pmrobot.world.worldfile import World, load_world, placement_problem
+from pmrobot.world.region import placement_problem
+from pmrobot.world.worldfile import World, load_world
 
 if TYPE_CHECKING:  # rendering loads matplotlib only when asked for
     from pmrobot.env.render import FrameRenderer

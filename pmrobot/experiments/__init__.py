@@ -1,5 +1,10 @@
-"""What the commands run on trained runs: greedy evaluation and the paper's orderings (`evaluation`),
-the best policy that needs no learning and what learning adds over it (`baselines`, `claims`),
-figures (`plots`), statistics across runs (`runstats`), sweeps (`sweepfile`, `sweep`) and their
-reports (`report`), Pareto fronts (`front`, `pareto`, `pareto_view`, `peers`), MORL-Baselines'
-Envelope as a peer (`envelope`), animations (`animation`) and benchmarks (`bench`)."""
+"""What the commands run on trained runs, in one sub-room per concern (each imports only those below it):
+
+- `campaigns/`: sweep files, sweeps on a pool or Ray, their reports and statistics across runs;
+- `fronts/`: Pareto fronts and hypervolumes, peers, MORL-Baselines' Envelope as one;
+- `evaluation/`: greedy rollouts of a run, the best policy that needs no learning (`baselines`), the
+  claims that learning beats it (`claims`), held-out tasks (`tasks`), the interval every read-out quotes;
+- `optimum/`: the reference optimum (`solve`) and every behaviour's gap to it (`gaps`);
+- `media/`: figures of a run and of sweeps (`plots`), animations (`animation`);
+- `bench`: step rates and the time of a run, as ratios measured in one run.
+"""

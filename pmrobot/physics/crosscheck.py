@@ -17,7 +17,8 @@ import numpy as np
 
 from pmrobot.physics.reference import POSE_NAMES, ReferenceModel
 from pmrobot.physics.simulation import Simulation
-from pmrobot.world.worldfile import Region, RobotParams, World
+from pmrobot.world.region import Region
+from pmrobot.world.worldfile import RobotParams, World
 
 DURATION_S = 20.0
 TOLERANCES = {"x": 5e-3, "y": 5e-3, "phi": 1e-3, "v": 1e-3, "phidot": 1e-3}

@@ -28,7 +28,8 @@ import pymunk
 import pymunk.autogeometry
 
 from pmrobot.physics.chipmunk import NULL, body_handle, ffi, lib, shape_handle, space_handle
-from pmrobot.world.worldfile import Region, World
+from pmrobot.world.region import Region
+from pmrobot.world.worldfile import World
 
 COLLISION_SLOP = 1e-3
 """allowed overlap of shapes [m]; pymunk's default 0.1 assumes pixels"""

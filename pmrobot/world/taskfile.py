@@ -16,9 +16,8 @@ import numpy as np
 import yaml
 
 from pmrobot.files.yamlread import Invalid
+from pmrobot.world.region import Point, Region, placement_problem
 from pmrobot.world.schema import keys_of
-
-Point = tuple[float, float]
 
 MAX_START_AREAS = 32
 """start areas in one world"""
@@ -35,7 +34,7 @@ DRAW_ATTEMPTS = 10_000
 class StartArea:
     name: str
     shape: object
-    """a `pmrobot.world.worldfile.Region` of kind 'area': its polygon or circle, with distances"""
+    """a `pmrobot.world.region.Region` of kind 'area': its polygon or circle, with distances"""
     heading_deg: tuple[float, float] = (-180.0, 180.0)
     """[low, high]: the start heading is drawn uniformly in this range"""
     held_out: bool = False
@@ -102,8 +101,6 @@ def read_tasks(loader, node: yaml.Node, path: str, bounds, robot, regions) -> Ta
 
 def _area(loader, m: dict, path: str, name: str, bounds):
     """The polygon or circle of an area mapping, as a Region of kind 'area', checked within the bounds."""
-    from pmrobot.world.worldfile import Region
-
     has_polygon, has_circle = "polygon" in m, "circle" in m
     if has_polygon and has_circle:
         raise loader.fail(m["circle"], f"{path}.circle", "an area has a polygon or a circle, not both")
@@ -170,8 +167,6 @@ def _targets(loader, node: yaml.Node, path: str, bounds, robot, obstacles, seed:
         raise loader.fail(node, path, f"{len(items):,} targets (limit {MAX_TASK_TARGETS}): each costs one solve of the cost-to-go fields "
                           "(about 1 s and 18 MB on a 10 m world); list fewer, or split the world")
     allowed, _ = keys_of("tasks", "targets")
-    from pmrobot.world.worldfile import placement_problem
-
     out: list[TaskTarget] = []
     rng = np.random.default_rng(seed)
     failed = False

@@ -19,10 +19,9 @@ import yaml
 
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, Problem, read_text
 from pmrobot.world import geometry
+from pmrobot.world.region import Point, Region
 from pmrobot.world.schema import REGION_KINDS, keys_of
 from pmrobot.world.taskfile import Tasks, read_tasks
-
-Point = tuple[float, float]
 
 DEFAULT_TORQUE_SCALE = {"obstacle": 1.0, "slippery": 0.8, "danger": 0.2}
 DEFAULT_TARGET_RADIUS = 0.3
@@ -69,59 +68,6 @@ class RobotParams:
 
 
 @dataclass(frozen=True)
-class Region:
-    """A named area of one kind. Exactly one of `polygon` (counter-clockwise) and `circle` is set."""
-
-    name: str
-    kind: str
-    torque_scale: float
-    """fraction of the commanded torque that reaches the ground here (1.0 for obstacles)"""
-    polygon: tuple[Point, ...] | None = None
-    circle: tuple[Point, float] | None = None
-    """(centre, radius)"""
-
-    def distance(self, p: Point) -> float:
-        """Distance from p to the region: 0 inside, else to its boundary [m]."""
-        if self.circle is not None:
-            (cx, cy), radius = self.circle
-            return max(0.0, math.hypot(p[0] - cx, p[1] - cy) - radius)
-        return geometry.distance_to_polygon(p, self.polygon)
-
-    def distances(self, points):
-        """`distance` for an (N, 2) array of points: an (N,) array."""
-        import numpy as np
-
-        points = np.asarray(points, dtype=float)
-        if self.circle is not None:
-            (cx, cy), radius = self.circle
-            return np.maximum(0.0, np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius)
-        return self._polygon_distances(points)
-
-    def signed_distances(self, points):
-        """Distances from an (N, 2) array of points to the region's boundary, negative inside: (N,)."""
-        import numpy as np
-
-        points = np.asarray(points, dtype=float)
-        if self.circle is not None:
-            (cx, cy), radius = self.circle
-            return np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius
-        return self._polygon_distances.signed(points)
-
-    @functools.cached_property
-    def _polygon_distances(self) -> geometry.PolygonDistances:
-        return geometry.PolygonDistances(self.polygon)
-
-    def contains(self, p: Point) -> bool:
-        return self.distance(p) == 0.0
-
-    def length_inside(self, a: Point, b: Point) -> float:
-        """Length of the segment a->b inside the region [m]."""
-        if self.circle is not None:
-            return geometry.length_inside_circle(a, b, *self.circle)
-        return geometry.length_inside_polygon(a, b, self.polygon)
-
-
-@dataclass(frozen=True)
 class World:
     name: str
     bounds: tuple[Point, Point]
@@ -162,18 +108,6 @@ class World:
     def size(self) -> tuple[float, float]:
         (x0, y0), (x1, y1) = self.bounds
         return x1 - x0, y1 - y0
-
-
-def placement_problem(bounds: tuple[Point, Point], obstacles, point: Point, clearance: float = 0.0) -> str | None:
-    """What keeps the robot's centre off `point`, as the end of a sentence about it: outside the bounds
-    (by `clearance`), or inside (within `clearance` of) an obstacle; None where it may stand."""
-    (x0, y0), (x1, y1) = bounds
-    if not (x0 + clearance <= point[0] <= x1 - clearance and y0 + clearance <= point[1] <= y1 - clearance):
-        return f"is outside the bounds {[list(c) for c in bounds]}" + (f" by the footprint radius {clearance:g} m" if clearance else "")
-    for obstacle in obstacles:
-        if obstacle.contains(point) or obstacle.distance(point) < clearance:
-            return ("is inside" if obstacle.contains(point) or not clearance else f"is within the footprint radius {clearance:g} m of") + f" obstacle '{obstacle.name}'"
-    return None
 
 
 class WorldError(FileProblems):

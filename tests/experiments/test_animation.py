@@ -30,7 +30,7 @@ def test_animate_writes_a_gif_of_the_three_behaviours(tiny_run, tmp_path, capsys
         gif.seek(count - 1)
         last = np.asarray(gif.convert("RGB"))
         duration = gif.info["duration"]
-    from pmrobot.experiments.animation import rollouts
+    from pmrobot.experiments.media.animation import rollouts
 
     _, episodes = rollouts(tiny_run, ["energy", "hasty", "safe"])
     assert count == max(ep.steps for ep in episodes) + 1  # one frame per state, the longest episode's
@@ -47,7 +47,7 @@ def test_animate_one_behaviour_and_bad_outputs(tiny_run, tmp_path, capsys, monke
     assert "(hasty)" in capsys.readouterr().out
     assert main(["animate", str(tiny_run), "-o", str(tmp_path / "x.avi")]) == 1
     assert ".gif or .mp4" in capsys.readouterr().err
-    monkeypatch.setattr("pmrobot.experiments.animation.ffmpeg_executable", lambda: None)
+    monkeypatch.setattr("pmrobot.experiments.media.animation.ffmpeg_executable", lambda: None)
     assert main(["animate", str(tiny_run), "-o", str(tmp_path / "x.mp4")]) == 1
     err = capsys.readouterr().err
     assert "needs ffmpeg" in err and "Traceback" not in err
@@ -55,7 +55,7 @@ def test_animate_one_behaviour_and_bad_outputs(tiny_run, tmp_path, capsys, monke
 
 
 def test_animate_writes_an_mp4_where_ffmpeg_exists(tiny_run, tmp_path):
-    from pmrobot.experiments.animation import ffmpeg_executable
+    from pmrobot.experiments.media.animation import ffmpeg_executable
 
     if ffmpeg_executable() is None:
         pytest.skip("no ffmpeg on PATH and no imageio-ffmpeg (pip install -e '.[video]')")

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from pmrobot.env.world_env import WorldEnv
-from pmrobot.experiments.baselines import best_constants
-from pmrobot.experiments.claims import PREFIX, beats, own_score
-from pmrobot.experiments.evaluation import episode_metrics, evaluate_run
+from pmrobot.experiments.evaluation.baselines import best_constants
+from pmrobot.experiments.evaluation.claims import PREFIX, beats, own_score
+from pmrobot.experiments.evaluation.run import episode_metrics, evaluate_run
 from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.training import train
 from tests.paths import ROOT
@@ -82,7 +82,7 @@ def test_a_q_net_that_drives_a_constant_does_not_beat_the_best_constant(tmp_path
 def test_the_margin_test_and_its_exception_near_the_optimum():
     """by margin: energy 2 %, time 5 %, safe 0.5 m or 0.5 s; where the constant is already within that
     margin of the optimum, the behaviour counts if it is within the margin of the optimum too."""
-    from pmrobot.experiments.claims import bar_exceptions, learning_claims
+    from pmrobot.experiments.evaluation.claims import bar_exceptions, learning_claims
 
     def m(energy=1.0, time_s=10.0, danger=0.0, distance=1.0, reached=True, collisions=0):
         return {"energy": energy, "time_s": time_s, "danger_time_s": danger, "min_danger_distance_m": distance, "reached": reached, "collisions": collisions}

@@ -21,7 +21,7 @@ def test_envelope_smoke_run_writes_points_pareto_reads(tmp_path, capsys):
     points = data["runs"][0]["points"]
     assert [p["label"] for p in points] == ["0,0,1", "0,1,0", "1,0,0"]
     assert all(np.isfinite([p["time_s"], p["energy"], p["exposure_m"]]).all() for p in points)
-    from pmrobot.experiments.pareto import load_peer
+    from pmrobot.experiments.fronts.pareto import load_peer
 
     peer = load_peer(out)
     assert peer["runs"][0]["points"][0]["kind"] == "peer"
@@ -33,7 +33,7 @@ def test_the_pymoo_trap_is_avoided_without_editing_the_package(monkeypatch):
     pytest.importorskip("morl_baselines", reason="morl-baselines is not installed (pip install -e '.[morl]')")
     from morl_baselines.multi_policy.envelope import envelope
 
-    from pmrobot.experiments.envelope import _no_energy_weights
+    from pmrobot.experiments.fronts.envelope import _no_energy_weights
 
     def broken(dim, n, seed=42):
         raise TypeError("energy method got random_state=None")

@@ -9,7 +9,7 @@ import pytest
 pytest.importorskip("casadi")
 
 from pmrobot.env.settings import EnvConfig  # noqa: E402
-from pmrobot.experiments.optimum import OptimumSettings, optimum  # noqa: E402
+from pmrobot.experiments.optimum.solve import OptimumSettings, optimum  # noqa: E402
 from pmrobot.physics.reference import state_matrices  # noqa: E402
 from pmrobot.world.worldfile import load_world_text  # noqa: E402
 
@@ -99,7 +99,7 @@ def test_an_obstacle_is_driven_round_without_contact():
 def test_electrical_energy_trades_time_against_energy():
     """With the motors' electrical energy, the least-energy plan drives slowly and the least-time plan
     pays for its speed; and no constant torque that arrives in time spends less than the optimum."""
-    from pmrobot.experiments.optimum import replay
+    from pmrobot.experiments.optimum.solve import replay
 
     world = load_world_text(STRAIGHT)
     cfg = EnvConfig(time_limit_s=20.0, energy_measure="electrical")
@@ -116,7 +116,7 @@ def test_electrical_energy_trades_time_against_energy():
 def test_a_standby_draw_moves_the_least_energy_off_the_time_limit():
     """With 30 W drawn whenever the robot is on, the least-energy plan on a straight arrives near the
     economical speed, well inside the time limit, and no constant torque that arrives spends less."""
-    from pmrobot.experiments.optimum import replay
+    from pmrobot.experiments.optimum.solve import replay
 
     world = load_world_text(STRAIGHT)
     cfg = EnvConfig(time_limit_s=30.0, energy_measure="electrical", standby_power=30.0)

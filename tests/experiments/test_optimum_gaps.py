@@ -6,7 +6,7 @@ import json
 import pytest
 
 from pmrobot.env.settings import EnvConfig
-from pmrobot.experiments.optimum_gaps import OptimumFileError, beaten, fingerprint, gaps, optimum_for, shipped_optima, summary
+from pmrobot.experiments.optimum.gaps import OptimumFileError, beaten, fingerprint, gaps, optimum_for, shipped_optima, summary
 from pmrobot.world.worldfile import load_world, world_path
 
 OPTIMUM = {

@@ -40,7 +40,7 @@ def test_pareto_writes_the_figure_and_json_with_the_hypervolume(run, tmp_path, c
 
 
 def test_pareto_front_and_hypervolume_against_hand_cases():
-    from pmrobot.experiments.pareto import hypervolume, non_dominated, simplex_weights
+    from pmrobot.experiments.fronts.pareto import hypervolume, non_dominated, simplex_weights
 
     points = np.array([[1.0, 1.0, 1.0], [0.5, 2.0, 1.0], [1.0, 1.0, 2.0], [2.0, 2.0, 2.0]])
     assert non_dominated(points).tolist() == [True, True, False, False]
@@ -53,7 +53,7 @@ def test_pareto_front_and_hypervolume_against_hand_cases():
 
 def test_hypervolume_agrees_with_pymoo():
     pymoo_hv = pytest.importorskip("pymoo.indicators.hv", reason="pymoo is not installed (pip install -e '.[morl]')")
-    from pmrobot.experiments.pareto import hypervolume, non_dominated
+    from pmrobot.experiments.fronts.pareto import hypervolume, non_dominated
 
     rng = np.random.default_rng(0)
     for _ in range(5):

@@ -6,7 +6,8 @@ import pytest
 def test_median_trials_counts_never_as_latest_and_ci95_uses_students_t():
     import numpy as np
 
-    from pmrobot.experiments.runstats import ci95, median_trials
+    from pmrobot.experiments.campaigns.runstats import median_trials
+    from pmrobot.experiments.evaluation.stats import ci95
 
     assert median_trials([0, 30, None, 90]) == "60"
     assert median_trials([0, None, None]) == "never"

@@ -7,7 +7,7 @@ import json
 import numpy as np
 
 from pmrobot.env.tasks import task_set
-from pmrobot.experiments.evaluation import evaluate_run, format_evaluation
+from pmrobot.experiments.evaluation.run import evaluate_run, format_evaluation
 from pmrobot.learn.config import TrainConfig
 from pmrobot.learn.runfolder import read_csv
 from pmrobot.learn.training import train, training_task
@@ -65,7 +65,7 @@ def test_each_held_out_pair_can_be_judged_against_its_own_optimum(tmp_path, monk
     """--task-optimum solves the optimum of each pair's own world (start, heading and target): here the
     solver is replaced by one that records what it was asked and answers fixed figures, so that the
     gaps and the exceptions can be checked by hand (the solver itself is tested in test_optimum.py)."""
-    import pmrobot.experiments.optimum as optimum_module
+    import pmrobot.experiments.optimum.solve as optimum_module
 
     asked = []
 

@@ -207,7 +207,7 @@ def test_a_short_fitted_run_beats_the_best_constant_on_energy(tmp_path):
     torque pair on its controller, the best policy that needs no learning (the paper's online learner
     does not beat it even in 1000 trials). At this budget seeds 0, 1 and 2 beat it by 7.5, 8.1 and 6.1 %;
     hasty and safe do not (their 1000-trial figures are in docs/results.md)."""
-    from pmrobot.experiments.evaluation import evaluate_run
+    from pmrobot.experiments.evaluation.run import evaluate_run
     from pmrobot.learn.config import load_config
 
     cfg = dataclasses.replace(load_config(ROOT / "train" / "learned.yaml"), trials=300, eval_every=0, seed=0)

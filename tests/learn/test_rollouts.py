@@ -10,7 +10,7 @@ from pmrobot.env.world_env import WorldEnv
 def test_evaluation_adds_the_safe_behaviours_own_controller_alone(paper_path):
     import dataclasses
 
-    from pmrobot.experiments.evaluation import episode_metrics, orderings
+    from pmrobot.experiments.evaluation.run import episode_metrics, orderings
     from pmrobot.learn.build import make_learner
     from pmrobot.learn.config import TrainConfig
     from pmrobot.learn.rollouts import evaluate_greedy
@@ -38,8 +38,8 @@ def test_greedy_episodes_count_the_q_nets_most_common_torques(paper_path):
     import collections
     import dataclasses
 
-    from pmrobot.experiments.evaluation import episode_metrics
-    from pmrobot.experiments.runstats import format_comparison
+    from pmrobot.experiments.campaigns.runstats import format_comparison
+    from pmrobot.experiments.evaluation.run import episode_metrics
     from pmrobot.learn.build import make_learner
     from pmrobot.learn.config import TrainConfig
     from pmrobot.learn.rollouts import evaluate_greedy

@@ -1,7 +1,7 @@
 """`pmrobot sweep`: many training runs (worlds x configs x overrides x seeds), each a cell with its own
 run folder, on a local process pool or on Ray.
 
-The sweep file (`pmrobot.experiments.sweepfile`) names the worlds, configs, seeds and a grid of overrides.
+The sweep file (`pmrobot.experiments.campaigns.sweepfile`) names the worlds, configs, seeds and a grid of overrides.
 Every combination is an arm; every arm runs every seed; a cell
 is one arm and one seed, trained as `pmrobot train` would and then evaluated (evaluation.json).
 A cell whose run folder holds model.pt and evaluation.json is complete and skipped; one with a
@@ -19,7 +19,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from pmrobot.experiments.sweepfile import Cell, Sweep, SweepError
+from pmrobot.experiments.campaigns.sweepfile import Cell, Sweep, SweepError
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.learn.config import ConfigError, TrainConfig, load_config
@@ -60,7 +60,7 @@ def cell_state(cell: Cell, out: Path) -> str:
 
 def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
     """Train (or resume) and evaluate one cell; never raises: {'status': 'done'|'failed', 'error', 'seconds'}."""
-    from pmrobot.experiments.evaluation import evaluate_run
+    from pmrobot.experiments.evaluation.run import evaluate_run
     from pmrobot.learn.training import train
 
     began = time.perf_counter()

@@ -12,7 +12,7 @@ from __future__ import annotations
 from pmrobot.env.controller import steered_field
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.world_env import WorldEnv
-from pmrobot.experiments.claims import PREFIX, own_score
+from pmrobot.experiments.evaluation.claims import PREFIX, own_score
 from pmrobot.learn.rollouts import run_actions
 from pmrobot.physics.torques import torque_grid
 

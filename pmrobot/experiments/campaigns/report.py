@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.experiments.claims import PREFIX, learning_margins
-from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_of_run
-from pmrobot.experiments.runstats import ci95, compare_runs, format_comparison, held_count, mean_curves, median_trials
+from pmrobot.experiments.campaigns.runstats import compare_runs, format_comparison, held_count, mean_curves, median_trials
+from pmrobot.experiments.evaluation.claims import PREFIX, learning_margins
+from pmrobot.experiments.evaluation.stats import ci95
+from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_of_run
 from pmrobot.files.atomic import atomic_write_text
 
 
@@ -43,7 +44,7 @@ def margins(behaviours: dict[str, dict]) -> dict[str, float]:
     """How far each ordering claim holds (positive) or fails (negative) in one evaluation: energy's
     saving over the next-best behaviour [%], hasty's lead over the next-fastest [s], safe's extra
     distance from danger over the nearer of the other two [m]; and what each behaviour adds over its
-best constant torque pair (`pmrobot.experiments.baselines`): energy saved [%], time saved [s], extra
+best constant torque pair (`pmrobot.experiments.evaluation.baselines`): energy saved [%], time saved [s], extra
 distance from danger [m]."""
     e, h, s = behaviours["energy"], behaviours["hasty"], behaviours["safe"]
     over = learning_margins(behaviours)  # NaN for evaluations made before the baselines existed
@@ -94,7 +95,7 @@ HELD_OUT_HEAD = ["all arrive", "the paper's claims", "energy by margin", "hasty 
 def held_out_cells(results: list[dict]) -> list[str]:
     """The held-out pairs of several seeds' evaluations (their "tasks" parts) as table cells (HELD_OUT_HEAD):
     pairs summed over the seeds, margins the mean ± 95 % CI of the per-seed means, with the losing pairs."""
-    from pmrobot.experiments.task_evaluation import summarise
+    from pmrobot.experiments.evaluation.tasks import summarise
 
     summaries = [summarise(r["pairs"]) for r in results]  # derived from the pairs, whatever the file's version
     cells = []
@@ -113,7 +114,7 @@ def held_out_cells(results: list[dict]) -> list[str]:
 
 
 def tasks_table(families: dict[str, list[dict]]) -> list[str]:
-    """One row per arm whose evaluations ran held-out tasks (`pmrobot.experiments.task_evaluation`); [] if none did."""
+    """One row per arm whose evaluations ran held-out tasks (`pmrobot.experiments.evaluation.tasks`); [] if none did."""
     arms: dict[str, list[dict]] = {}
     for cells in families.values():
         for cell in cells:
@@ -180,7 +181,7 @@ def optimum_table(families: dict[str, list[dict]]) -> list[str]:
 
 def report(sweep_dir: str | Path) -> Path:
     """Write report.md, curves-<family>.png and thresholds-<family>.png into the sweep folder; returns report.md."""
-    from pmrobot.experiments.plots import plot_group_curves, plot_thresholds
+    from pmrobot.experiments.media.plots import plot_group_curves, plot_thresholds
 
     sweep_dir = Path(sweep_dir)
     manifest_path = sweep_dir / "sweep.json"

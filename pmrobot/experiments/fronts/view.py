@@ -1,12 +1,12 @@
 """What `pmrobot pareto` shows: its Markdown tables (`format_pareto`) and its figure (`plot_pareto`),
-from the result of `pmrobot.experiments.pareto.pareto`."""
+from the result of `pmrobot.experiments.fronts.pareto.pareto`."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.experiments.front import METRIC_LABELS
+from pmrobot.experiments.fronts.front import METRIC_LABELS
 
 
 def format_pareto(result: dict) -> str:

@@ -1,5 +1,5 @@
 """What learning adds, read from an evaluation's metrics (no torch): each behaviour against the best
-constant torque pair on its controller (`pmrobot.experiments.baselines` finds it), on the
+constant torque pair on its controller (`pmrobot.experiments.evaluation.baselines` finds it), on the
 behaviour's own objective. Own objectives (among the rollouts that arrive, those without a collision
 first): energy, the least energy; hasty, the least time; safe, the least time in danger, then the
 largest minimum distance from it."""
@@ -54,7 +54,7 @@ def learning_claims(behaviours: dict[str, dict], optimum: dict | None = None) ->
     """For each behaviour whose baseline was evaluated: '<b>_beats_best_constant_at_all' (by any
     margin) and '<b>_beats_best_constant_by_margin' (by MARGINS; or, where the best constant is already
     within MARGINS of the reference optimum's figure for that objective (`optimum`, a summary of
-    `pmrobot.experiments.optimum_gaps`), by being within MARGINS of the optimum too: `bar_exceptions`)."""
+    `pmrobot.experiments.optimum.gaps`), by being within MARGINS of the optimum too: `bar_exceptions`)."""
     out = {}
     for b in OBJECTIVES:
         if PREFIX + b not in behaviours:

@@ -81,7 +81,7 @@ class OptimumSettings:
 
 def settings_for(cfg: EnvConfig, **changes) -> OptimumSettings:
     """The settings whose torque box is this configuration's: forward torque plus the Q-net's bound."""
-    from pmrobot.experiments.optimum_gaps import torque_box
+    from pmrobot.experiments.optimum.gaps import torque_box
 
     return OptimumSettings(torque_bound=torque_box(cfg), **changes)
 
@@ -573,7 +573,7 @@ def optimum(world: World, cfg: EnvConfig, settings: OptimumSettings | None = Non
     """{"world", "settings", objective: its optimum} for each objective (safe only where there is danger)."""
     settings = settings or settings_for(cfg)
     problem = _Problem(world, cfg, settings)
-    from pmrobot.experiments.optimum_gaps import energy_key, fingerprint
+    from pmrobot.experiments.optimum.gaps import energy_key, fingerprint
 
     limit = time_limit(cfg, world, world_fields(cfg, world))
     out = {"world": world.name, "fingerprint": fingerprint(world), "settings": asdict(settings), "dt": cfg.dt, "time_limit_s": round(limit, 6), **energy_key(cfg)}

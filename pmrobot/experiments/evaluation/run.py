@@ -6,10 +6,10 @@ import json
 from pathlib import Path
 
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.experiments.baselines import best_constants
-from pmrobot.experiments.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
-from pmrobot.experiments.optimum_gaps import beaten, gaps, optimum_for, summary
-from pmrobot.experiments.task_evaluation import DEFAULT_TASKS, evaluate_tasks, format_tasks, plot_task_routes
+from pmrobot.experiments.evaluation.baselines import best_constants
+from pmrobot.experiments.evaluation.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
+from pmrobot.experiments.evaluation.tasks import DEFAULT_TASKS, evaluate_tasks, format_tasks, plot_task_routes
+from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_for, summary
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
 from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
@@ -61,7 +61,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     "selector" with the time each behaviour was in charge, and drawn beside the behaviours. `optimum`: a
     file of `pmrobot optimum` to measure the gaps against (default: the shipped one of this world and
     torque box, if any). `tasks`: also that many held-out (start, target) pairs of the world's tasks
-    section, under "tasks" (`pmrobot.experiments.task_evaluation`; default: 20 for a run trained
+    section, under "tasks" (`pmrobot.experiments.evaluation.tasks`; default: 20 for a run trained
     across tasks, else none), drawn with `task_seed`. `world`: evaluate on another world than the one
     trained on (a transfer test; the inputs must have the same layout, as with `env.position_inputs:
     false`), written to evaluation-<world>.json and figures named likewise, beside the run's own.
@@ -119,7 +119,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     if recorded:
         plot_task_routes(env.base_world, result["tasks"]["pairs"], recorded, run_dir / f"task-routes{suffix}.png")
     if figures:
-        from pmrobot.experiments.plots import plot_learning_curves, plot_torques, plot_trajectories
+        from pmrobot.experiments.media.plots import plot_learning_curves, plot_torques, plot_trajectories
 
         plot_trajectories(env.base_world, episodes + ([selected] if selected is not None else []), run_dir / f"trajectories{suffix}.png")
         plot_torques(episodes, run_dir / f"torques{suffix}.png")

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from pmrobot.experiments.front import METRICS
+from pmrobot.experiments.fronts.front import METRICS
 
 
 class PeerFileError(Exception):

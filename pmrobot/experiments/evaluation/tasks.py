@@ -2,7 +2,7 @@
 the policies that need no learning on that same pair, then the rates and margins over all pairs.
 
 Per pair: every behaviour greedily, the controller alone, and the best constant torque pair per
-behaviour (`pmrobot.experiments.baselines`), all from the pair's start to its target; the paper's
+behaviour (`pmrobot.experiments.evaluation.baselines`), all from the pair's start to its target; the paper's
 claims (`evaluation.orderings`) and what learning adds (`claims.learning_claims`, `learning_margins`).
 Over the pairs: how often all three arrive, the claims hold and each behaviour beats its constant by
 the margins, and each margin's distribution (mean with its 95 % CI, median, extremes, losses).
@@ -18,10 +18,10 @@ import numpy as np
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.settings import field_resolution
 from pmrobot.env.tasks import task_set
-from pmrobot.experiments.baselines import best_constants
-from pmrobot.experiments.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
-from pmrobot.experiments.optimum_gaps import gaps, summary
-from pmrobot.experiments.runstats import ci95
+from pmrobot.experiments.evaluation.baselines import best_constants
+from pmrobot.experiments.evaluation.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
+from pmrobot.experiments.evaluation.stats import ci95
+from pmrobot.experiments.optimum.gaps import gaps, summary
 from pmrobot.learn.rollouts import evaluate_greedy
 
 MARGIN_KEYS = ("energy_over_constant_pct", "hasty_over_constant_pct", "safe_over_constant_m", "safe_danger_time_saved_s")
@@ -40,7 +40,7 @@ def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0,
                    with_optimum: bool = False, progress=None) -> tuple[dict, list]:
     """({"count", "seed", "pairs": [...], "summary": {...}}, the recorded episodes per pair if `record`).
     `metrics(episode) -> dict` and `orderings(behaviours) -> dict` are the evaluation's own.
-    `with_optimum`: also solve each pair's reference optimum (`pmrobot.experiments.optimum`, the
+    `with_optimum`: also solve each pair's reference optimum (`pmrobot.experiments.optimum.solve`, the
     optimum extra; a minute or more a pair), judge the claims' exceptions against it and report each
     behaviour's gap to it. `progress(k, count)` after each pair."""
     tasks = task_set(env.base_world, field_resolution(cfg.env, env.base_world)).held_out_tasks(count, seed)
@@ -52,7 +52,7 @@ def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0,
         behaviours.update({PREFIX + b: m for b, m in best_constants(env, cfg.env.qnet_torque_bound, cfg.learner.grid_size, metrics, options).items()})
         best = None
         if with_optimum:
-            from pmrobot.experiments.optimum import optimum
+            from pmrobot.experiments.optimum.solve import optimum
 
             best = summary(optimum(task_world(env.base_world, task), cfg.env))
         claims = {**orderings(behaviours), **learning_claims(behaviours, best)}

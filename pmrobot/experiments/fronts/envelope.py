@@ -19,7 +19,7 @@ Known trap, and how it is avoided: morl-baselines 1.3.0's `train` computes evalu
 then runs with `random_state=None` (with pymoo 0.6.2 here it does not raise, but the seed has no
 effect: seeds 1 and 42 give the same weights; other pymoo releases fail there). `train` never uses
 them without wandb, so during training this module replaces the name `equally_spaced_weights` in
-the Envelope module's namespace with the simplex grid of `pmrobot.experiments.pareto` (`_no_energy_weights`),
+the Envelope module's namespace with the simplex grid of `pmrobot.experiments.fronts.pareto` (`_no_energy_weights`),
 restoring it afterwards; the installed package is not edited.
 """
 
@@ -34,7 +34,7 @@ import numpy as np
 
 from pmrobot.env.world_env import WorldEnv
 from pmrobot.env.wrappers import DiscreteTorques
-from pmrobot.experiments.pareto import METRICS, simplex_weights
+from pmrobot.experiments.fronts.pareto import METRICS, simplex_weights
 from pmrobot.learn.config import TrainConfig
 
 EXTRA = "pip install -e '.[morl]'"
@@ -109,7 +109,7 @@ def train_envelope(world, cfg: TrainConfig, seed: int, steps: int):
 
 def greedy_points(agent, env, divisions: int) -> list[dict]:
     """One greedy rollout per weight vector of the simplex grid, on pareto's metrics."""
-    from pmrobot.experiments.evaluation import episode_metrics
+    from pmrobot.experiments.evaluation.run import episode_metrics
     from pmrobot.learn.rollouts import run_actions
 
     base = env.unwrapped
@@ -139,7 +139,7 @@ def envelope_peer(world, cfg: TrainConfig, seeds: list[int], steps: list[int], d
         "world": world.name,
         "recipe": cfg.recipe,
         "weights_grid": divisions,
-        "settings": "see pmrobot/experiments/envelope.py: Adam 3e-4, layers [128, 128], batch 64, PER, epsilon 1->0.05 and homotopy 0->1 over half the steps, gamma 0.98",
+        "settings": "see pmrobot/experiments/fronts/envelope.py: Adam 3e-4, layers [128, 128], batch 64, PER, epsilon 1->0.05 and homotopy 0->1 over half the steps, gamma 0.98",
         "runs": [],
     }
     for seed, n in zip(seeds, steps):

@@ -27,10 +27,10 @@ from pathlib import Path
 import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
-from pmrobot.experiments.claims import PREFIX
-from pmrobot.experiments.front import EXTRA_METRICS, METRICS, REFERENCE_FACTOR, hypervolume, non_dominated, simplex_weights
-from pmrobot.experiments.optimum_gaps import optimum_of_run
-from pmrobot.experiments.peers import load_peer
+from pmrobot.experiments.evaluation.claims import PREFIX
+from pmrobot.experiments.fronts.front import EXTRA_METRICS, METRICS, REFERENCE_FACTOR, hypervolume, non_dominated, simplex_weights
+from pmrobot.experiments.fronts.peers import load_peer
+from pmrobot.experiments.optimum.gaps import optimum_of_run
 
 
 class ParetoError(Exception):
@@ -39,7 +39,7 @@ class ParetoError(Exception):
 
 def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> dict:
     """The points of one trained run: {"seed", "world", "points": [{"method", "label", "kind", ...metrics}]}."""
-    from pmrobot.experiments.evaluation import episode_metrics
+    from pmrobot.experiments.evaluation.run import episode_metrics
     from pmrobot.learn.build import load_learner
     from pmrobot.learn.policy import Policy
     from pmrobot.learn.rollouts import evaluate_greedy, run_policy
@@ -82,7 +82,7 @@ def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> 
 
 def pareto(run_dirs: list[str | Path], divisions: int = 4, rules: list[str | Path] = (), peers: list[str | Path] = ()) -> dict:
     """Every run's points, each method's front and hypervolume per seed, and the summary."""
-    from pmrobot.experiments.runstats import ci95
+    from pmrobot.experiments.evaluation.stats import ci95
 
     peer_data = [load_peer(p) for p in peers]  # a bad peer file is said before any rollout
     runs = [run_points(d, divisions, list(rules)) for d in run_dirs]

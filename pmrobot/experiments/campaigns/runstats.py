@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
+from pmrobot.experiments.evaluation.stats import ci95
 from pmrobot.learn.runfolder import read_csv
 
 THRESHOLD_FRACTION = 0.8
@@ -68,12 +69,12 @@ def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
         if path.exists():
             result = json.loads(path.read_text())
         else:  # only then torch: a run to evaluate first
-            from pmrobot.experiments.evaluation import evaluate_run
+            from pmrobot.experiments.evaluation.run import evaluate_run
 
             result = evaluate_run(run_dir, figures=False)
         result["run"] = str(run_dir)  # where it is now, for the curves
         if result.get("optimum") is None:  # evaluated before the optimum existed, or without a match
-            from pmrobot.experiments.optimum_gaps import optimum_of_run
+            from pmrobot.experiments.optimum.gaps import optimum_of_run
 
             result["optimum"] = optimum_of_run(run_dir)
         evals = read_csv(run_dir / "evals.csv") if (run_dir / "evals.csv").exists() else []
@@ -159,16 +160,6 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
         "(mean over all runs compared of the greedy evaluations in the last 200 trials)."
     )
     return "\n".join(lines)
-
-
-def ci95(values: np.ndarray, axis: int = 0) -> np.ndarray:
-    """Half-width of the 95 % confidence interval of the mean (Student's t); 0 for one value."""
-    from scipy.stats import t as student
-
-    n = values.shape[axis]
-    if n < 2:
-        return np.zeros_like(values.mean(axis))
-    return student.ppf(0.975, n - 1) * values.std(axis, ddof=1) / np.sqrt(n)
 
 
 def mean_curves(groups: dict[str, list[dict]], interval: str = "std") -> dict[str, dict[str, tuple[np.ndarray, ...]]]:

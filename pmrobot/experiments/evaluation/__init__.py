@@ -1,0 +1,1 @@
+"""A trained run evaluated: greedy rollouts and the paper's orderings (`run`), the best constant torques on the same controller (`baselines`), what learning adds over them (`claims`), held-out tasks (`tasks`), the 95 % interval (`stats`)."""

@@ -1,0 +1,1 @@
+"""Pareto fronts in (time, energy, danger exposure): fronts and exact hypervolumes (`front`), behaviours, weights and rule selectors on them (`pareto`), their tables and figure (`view`), peers' fronts read from files (`peers`), and MORL-Baselines' Envelope Q-learning trained as a peer (`envelope`)."""

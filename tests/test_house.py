@@ -3,9 +3,13 @@ another's private names, and the light layers stay light (the layer contracts th
 import-linter's, run by CI: `lint-imports`)."""
 
 import ast
+import glob
+import re
 import subprocess
 import sys
+from pathlib import Path
 
+import pytest
 import tomllib
 
 from tests.paths import ROOT
@@ -69,3 +73,54 @@ def test_the_readme_stays_a_front_page():
     """Under 250 lines: the results as one short table, the details in docs/ (the README grew past 300 twice)."""
     lines = (ROOT / "README.md").read_text(encoding="utf-8").splitlines()
     assert len(lines) < 250, f"README.md is {len(lines)} lines: move details into docs/"
+
+
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")), *sorted((ROOT / "train" / "studies").glob("*/README.md"))]
+_LINK = re.compile(r"\]\(([^)\s#]+)(?:#[^)]*)?\)")
+_PATH = re.compile(r"(?<![\w/.-])((?:train|docs|worlds|tests|benchmarks|pmrobot)/[A-Za-z0-9_.,*{}/-]*[A-Za-z0-9_*}/])")
+
+
+def missing_paths(doc: Path) -> list[str]:
+    """The relative links and the repository paths (train/..., docs/..., worlds/..., tests/...,
+    benchmarks/..., pmrobot/....py) that `doc` names and that do not exist. `{a,b}` and `*` are
+    patterns; a path with a placeholder part in capitals (train/X.yaml, worlds/optima/WORLD.json) is
+    an example, not a claim."""
+    text = doc.read_text(encoding="utf-8")
+    missing = [f"link {t}" for t in _LINK.findall(text) if not re.match(r"[a-z]+:", t) and not (doc.parent / t).exists()]
+    for t in _PATH.findall(text):
+        if t.startswith("pmrobot/") and not t.endswith((".py", "/")):
+            continue  # pmrobot/World-v0 is a Gymnasium id
+        if any(re.fullmatch(r"[A-Z]+(\.[a-z]+)?", part) for part in t.split("/")):
+            continue
+        if not glob.glob(str(ROOT / re.sub(r"\{[^}]*\}", "*", t))):
+            missing.append(f"path {t}")
+    return missing
+
+
+def test_the_path_scanner_finds_a_missing_path(tmp_path):
+    doc = tmp_path / "d.md"
+    doc.write_text("see `train/no-such.yaml`, [x](nowhere.md), `train/X.yaml`, `worlds/{paper,gap}.yaml`, `pmrobot/World-v0`\n")
+    assert missing_paths(doc) == ["link nowhere.md", "path train/no-such.yaml"]
+
+
+@pytest.mark.parametrize("doc", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_path_the_docs_name_exists(doc):
+    assert missing_paths(doc) == []
+
+
+def test_results_page_is_one_short_page():
+    """Under 300 lines: one table per question, the studies' READMEs hold the rest (it had grown to 1,409)."""
+    lines = (ROOT / "docs" / "results.md").read_text(encoding="utf-8").splitlines()
+    assert len(lines) < 300, f"docs/results.md is {len(lines)} lines: move the detail into its study's README"
+
+
+def test_train_holds_recipes_and_studies_apart():
+    """train/*.yaml are the recipes a user trains with (configs, no sweep files); every study folder has
+    a README with its question, its command and its answer."""
+    assert not [p.name for p in (ROOT / "train").glob("*.yaml") if "\nconfigs:" in p.read_text(encoding="utf-8")]
+    studies = sorted(p for p in (ROOT / "train" / "studies").iterdir() if p.is_dir())
+    assert studies
+    for study in studies:
+        text = (study / "README.md").read_text(encoding="utf-8")
+        for part in ("**Question.**", "**Command.**", "**Answer.**"):
+            assert part in text, f"{study.name}/README.md has no {part}"

@@ -6,7 +6,7 @@
 # Q-net's torques reach +-0.008 (two thirds of the forward torque: enough to turn off the controller's
 # route), and it sees the nearest danger (distance, angle) and the bearings of the terrain and safe
 # fields' descent. Energy is discounted less (0.97: the arrival is in view), so that it does not
-# learn to crawl. Designed on worlds/paper.yaml with seed 100 (docs/results.md, "Learning that
+# learn to crawl. Designed on worlds/paper.yaml with seed 100 (train/studies/online-learner/README.md, "Learning that
 # carries the behaviours"); reported on seeds 10-14 and on worlds it was not designed on.
 #   pmrobot train paper --config train/learned-online.yaml
 seed: 0

@@ -5,7 +5,7 @@
 # and it sees the nearest danger (distance, angle) and the bearings of the terrain and safe fields'
 # descent. The learner is the fitted one (learner.kind: fitted, docs/learning.md): every transition
 # is kept and the vector Q-net refitted on all of them every 30 trials, cross-criticism joining all
-# three objectives. Designed on seeds 100-102 (docs/results.md); reported on seeds 30-34, never used
+# three objectives. Designed on seeds 100-102 (train/studies/fitted-design/README.md); reported on seeds 30-34, never used
 # while designing. train/learned-online.yaml is the same recipe with the paper's online learner.
 #   pmrobot train paper --config train/learned.yaml
 seed: 0

@@ -8,8 +8,9 @@ import sys
 
 import pytest
 
-from pmrobot.experiments.sweep import run_sweep
-from pmrobot.experiments.sweepfile import SweepError, load_sweep
+from pmrobot.experiments.campaigns.sweep import run_sweep
+from pmrobot.experiments.campaigns.sweepfile import SweepError, load_sweep
+from pmrobot.learn.config import load_config
 from pmrobot.learn.training import train
 from tests.paths import ROOT
 
@@ -291,10 +292,19 @@ def test_any_sweep_document_loads_or_raises_sweep_error(tmp_path_factory):
 
 
 def test_the_shipped_ablation_sweep_is_ten_seeds_per_arm():
-    from pmrobot.experiments.sweepfile import load_sweep
+    from pmrobot.experiments.campaigns.sweepfile import load_sweep
 
-    sweep = load_sweep(ROOT / "train" / "ablation.yaml")
+    sweep = load_sweep(ROOT / "train" / "studies" / "ablation" / "ablation.yaml")
     arms = {c.arm for c in sweep.cells}
     assert len(arms) == 4 and len(sweep.cells) == 40
     assert {c.config.recipe for c in sweep.cells} == {"paper", "aligned"}
     assert {c.config.learner.cross_criticism for c in sweep.cells} == {True, False}
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "train" / "studies").glob("*/*.yaml")), ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_every_study_file_loads(path):
+    """A study's sweep files load from their folder (worlds and configs relative to it), and so do its configs."""
+    if "\nconfigs:" in path.read_text(encoding="utf-8"):
+        assert load_sweep(path).cells
+    else:
+        load_config(path)

@@ -7,8 +7,10 @@ from hypothesis import strategies as st
 from pmrobot.learn.config import ConfigError, TrainConfig, load_config, parse_config
 from tests.paths import ROOT
 
-SWEEPS = {p.name for p in (ROOT / "train").glob("*.yaml") if "\nconfigs:" in p.read_text(encoding="utf-8")}
-"""the sweep files among train/*.yaml (tests/experiments/test_sweep.py loads them)"""
+SHIPPED = sorted([*(ROOT / "train").glob("*.yaml"), *(ROOT / "train" / "studies").glob("*/*.yaml")])
+"""the recipes (train/*.yaml) and the studies' files (train/studies/*/*.yaml)"""
+SWEEPS = {p for p in SHIPPED if "\nconfigs:" in p.read_text(encoding="utf-8")}
+"""the sweep files among them (tests/experiments/test_sweep.py loads them)"""
 
 
 _config_keys = st.sampled_from(["seed", "trials", "env", "learner", "rewards", "controller", "dt", "gamma", "recipe", "lr", "grid_size", "walls", "x"])
@@ -34,7 +36,7 @@ def test_config_errors_name_line_and_key():
         parse_config("learner: {n_step: 0}")
 
 
-@pytest.mark.parametrize("path", sorted(p for p in (ROOT / "train").glob("*.yaml") if p.name not in SWEEPS), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [p for p in SHIPPED if p not in SWEEPS], ids=lambda p: p.name)
 def test_shipped_configs_load(path):
     cfg = load_config(path)
     assert cfg.trials == 1000 and cfg.recipe in ("paper", "aligned")
@@ -58,7 +60,7 @@ def test_random_configs_never_crash_the_loader(doc):
 def test_exponents_without_a_decimal_point_or_sign_are_numbers_in_every_file(tmp_path):
     """YAML 1.1 reads 1e5 and 1.0e5 as text; world, config, sweep and rules files read them as
     numbers (as JSON and YAML 1.2 do), and a quoted one still says what to write."""
-    from pmrobot.experiments.sweepfile import load_sweep
+    from pmrobot.experiments.campaigns.sweepfile import load_sweep
     from pmrobot.learn.selection import parse_rules
     from pmrobot.world.worldfile import load_world_text
     from tests.paths import ROOT

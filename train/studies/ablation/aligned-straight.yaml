@@ -1,5 +1,5 @@
 # The aligned recipe as it was before the cost-to-go fields (kept to reproduce the cross-criticism
-# ablation in docs/results.md, and as the baseline the fields are measured against): progress along
+# ablation in train/studies/ablation/README.md, and as the baseline the fields are measured against): progress along
 # the straight line to the target with terrain surcharges, safe's look-ahead of the danger on that
 # line, the Khatib potential field, a fixed 40 s time limit. Unchanged otherwise from aligned.yaml.
 seed: 0

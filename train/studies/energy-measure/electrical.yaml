@@ -1,7 +1,7 @@
 # The aligned recipe with the motors' electrical energy as the energy metric (env.energy_measure:
 # electrical; docs/deviations.md): shaft power plus copper loss, in which driving faster costs more
 # per metre. Everything else is train/aligned.yaml. The reference optimum in this measure:
-#   pmrobot optimum paper --config train/electrical.yaml
+#   pmrobot optimum paper --config train/studies/energy-measure/electrical.yaml
 seed: 0
 trials: 1000            # the paper's 1000 trials, behaviours in turn, every other one random
 eval_every: 30          # greedy rollouts of all behaviours every 30 trials (learning curves)

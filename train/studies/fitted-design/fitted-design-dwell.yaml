@@ -4,10 +4,10 @@
 # sharing one network (as in rounds one and two) and with one network each (learner.fit_shared
 # false). Design seeds 100-102 on the paper world and on gap, where round one's safe behaviour
 # lingered in the pit.
-#   pmrobot sweep train/fitted-design-dwell.yaml && pmrobot report runs/fitted-design-dwell
+#   pmrobot sweep train/studies/fitted-design/fitted-design-dwell.yaml && pmrobot report runs/fitted-design-dwell
 name: fitted-design-dwell
-worlds: [../worlds/paper.yaml, ../worlds/gap.yaml]
-configs: [learned-online.yaml]  # named learned.yaml when these cells ran: their names say "learned"
+worlds: [../../../worlds/paper.yaml, ../../../worlds/gap.yaml]
+configs: [../../learned-online.yaml]  # named learned.yaml when these cells ran: their names say "learned"
 seeds: 100-102
 grid:
   learner.kind: [fitted]

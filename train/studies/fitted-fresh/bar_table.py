@@ -6,7 +6,7 @@ hold at once; then the margins over the best constants (where the behaviour arri
 the reference optimum, and the margins over the controller alone, mean ± 95 % CI over the seeds (n
 where fewer count).
 
-    python train/results/learned-fresh/bar_table.py runs/learned-ablation runs/learned-fresh > bar.md
+    python train/studies/fitted-fresh/bar_table.py runs/learned-ablation runs/learned-fresh > bar.md
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pmrobot.experiments.claims import bar_exceptions, learning_claims
-from pmrobot.experiments.runstats import ci95
+from pmrobot.experiments.evaluation.claims import bar_exceptions, learning_claims
+from pmrobot.experiments.evaluation.stats import ci95
 
 PAPER_CLAIMS = ("all_reach", "energy_least_energy", "hasty_fastest", "safe_least_danger", "safe_slower_than_hasty",
                 "energy_beats_controller", "hasty_beats_controller", "safe_beats_controller", "safe_beats_its_controller")

@@ -6,7 +6,7 @@ recipe adds), over a small grid of forward offsets f and gains k. It prints ever
 then the best per objective (arriving without a contact): a hand-set feedback that needs no
 learning, to set beside the best constant torques and the learned behaviours.
 
-    python train/results/learned-design/bearing_feedback.py WORLD CONFIG
+    python train/studies/online-learner/bearing_feedback.py WORLD CONFIG
 """
 
 import sys

@@ -4,7 +4,7 @@ trials, from the start), arriving without a contact, against that cell's best co
 (evaluation.json), by the issue's margins: energy 2 % less, time 5 % less, 0.5 m farther from danger
 or 0.5 s less in it.
 
-    python train/results/best_snapshots.py runs/learned-sweep runs/learned-standby ...
+    python train/studies/online-learner/best_snapshots.py runs/learned-sweep runs/learned-standby ...
 """
 
 import csv

@@ -4,7 +4,7 @@ inside the box), driven through the same controller in the environment, started 
 constant pair. The best sequence found for each objective, arriving without a contact, beside the
 best constant: a lower bound on what any policy in this box can reach from the world's start.
 
-    python train/results/learned-design/box_search.py WORLD CONFIG [OBJECTIVE ...]
+    python train/studies/online-learner/box_search.py WORLD CONFIG [OBJECTIVE ...]
 """
 
 import sys

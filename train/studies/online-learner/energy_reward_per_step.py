@@ -3,7 +3,7 @@ a 37 m straight with no regions, both wheels at the controller's 0.012 plus one 
 torque, the reward averaged over steps 80-150 (the pace settled). The differences between paces are
 what the energy net has to learn.
 
-    python train/results/learned-design/energy_reward_per_step.py [CONFIG]
+    python train/studies/online-learner/energy_reward_per_step.py [CONFIG]
 """
 
 import dataclasses

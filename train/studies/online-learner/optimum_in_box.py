@@ -3,7 +3,7 @@ torques (a `pmrobot optimum` file) replayed through the controller: at each step
 the plan needs, u - u_c, against the box |u_q| <= bound; the steps that need more than the box, and
 what the replay becomes when the box clips them.
 
-    python train/results/learned-design/optimum_in_box.py WORLD CONFIG OPTIMUM.json
+    python train/studies/online-learner/optimum_in_box.py WORLD CONFIG OPTIMUM.json
 """
 
 import json

@@ -3,11 +3,11 @@ behaviour over its own best constant, drawn as a strip per behaviour (a dot a pa
 nothing averaged away, every loss visible), and the table of rates and margins per seed, over the best
 constants and over the controller alone.
 
-    python train/results/tasks-fresh/margins.py train/results/tasks-fresh/evaluations/*.json \
+    python train/studies/tasks/margins.py train/results/tasks-fresh/evaluations/*.json \
         --out train/results/tasks-fresh/margins.png > train/results/tasks-fresh/margins.md
 
 Each file is an evaluation.json of `pmrobot evaluate` (its "tasks" part); the kept ones are the
-sweep train/tasks-fresh.yaml's cells, seeds 40-44.
+sweep train/studies/tasks/tasks-fresh.yaml's cells, seeds 40-44.
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from pmrobot.experiments.claims import MARGINS  # noqa: E402
-from pmrobot.experiments.task_evaluation import CONTROLLER_KEYS, summarise  # noqa: E402
+from pmrobot.experiments.evaluation.claims import MARGINS  # noqa: E402
+from pmrobot.experiments.evaluation.tasks import CONTROLLER_KEYS, summarise  # noqa: E402
 
 PANELS = (("energy_over_constant_pct", "energy", "energy saved over the best constant [%]", MARGINS["energy"]),
           ("hasty_over_constant_pct", "hasty", "time saved over the best constant [%]", MARGINS["hasty"]),

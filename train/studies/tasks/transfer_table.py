@@ -2,13 +2,13 @@
 held-out pairs over the seeds where all three arrive, where the paper's eight claims hold and where
 each behaviour beats its own best constant by the margin, and each margin's per-seed mean (mean ±
 95 % CI over the seeds) with the pairs that lose, over the best constants and over the controller
-alone (the table of `pmrobot report`'s held-out tasks, `pmrobot.experiments.report.held_out_cells`).
+alone (the table of `pmrobot report`'s held-out tasks, `pmrobot.experiments.campaigns.report.held_out_cells`).
 
-    python train/results/transfer-fresh/transfer_table.py train/results/transfer-fresh/evaluations/*.json \
+    python train/studies/tasks/transfer_table.py train/results/transfer-fresh/evaluations/*.json \
         > train/results/transfer-fresh/transfer.md
 
 Each file is an evaluation.json (the run's own world) or evaluation-<world>.json (`pmrobot evaluate
-RUN --world OTHER`) of the sweep train/transfer-fresh.yaml's cells, seeds 40-42.
+RUN --world OTHER`) of the sweep train/studies/tasks/transfer-fresh.yaml's cells, seeds 40-42.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import json
 import sys
 from pathlib import Path
 
-from pmrobot.experiments.report import HELD_OUT_HEAD, held_out_cells
+from pmrobot.experiments.campaigns.report import HELD_OUT_HEAD, held_out_cells
 
 
 def main(paths: list[Path]) -> None:

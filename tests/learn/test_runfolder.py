@@ -15,6 +15,7 @@ from pmrobot.learn.config import TrainConfig
 from pmrobot.learn.runfolder import LOCK_NAME, RunFileError, RunFolderBusy, RunLock, load_checkpoint, load_model, read_csv
 from pmrobot.learn.training import train
 from tests.paths import ROOT
+from tests.processes import training_with_a_checkpoint
 
 PAPER = str(ROOT / "worlds" / "paper.yaml")
 TINY = TrainConfig(trials=3, eval_every=0, checkpoint_every=2)
@@ -99,18 +100,9 @@ def test_files_written_now_and_before_the_format_key_load(trained, tmp_path):
 
 @pytest.mark.expensive
 def test_sigterm_checkpoints_like_ctrl_c(tmp_path):
-    config = tmp_path / "c.yaml"
-    config.write_text("trials: 400\ncheckpoint_every: 1000\ncheckpoint_every_s: 1.0\neval_every: 0\n")
-    run = tmp_path / "run"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "pmrobot.cli", "train", PAPER, "--config", str(config), "--out", str(run), "--quiet"],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )
-    deadline = time.time() + 60
-    while not (run / "checkpoint.pt").exists() and time.time() < deadline:  # the 1 s checkpoint, not the 1000-trial one
-        time.sleep(0.2)
+    # the 1 s checkpoint, not the 1000-trial one
+    proc, run = training_with_a_checkpoint(tmp_path, "trials: 400\ncheckpoint_every: 1000\ncheckpoint_every_s: 1.0\neval_every: 0\n", PAPER)
     assert (run / "checkpoint.pt").exists(), "a checkpoint on the time interval"
-    time.sleep(0.5)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 143 and "Traceback" not in err, err  # 128 + SIGTERM, as shells report it

@@ -13,6 +13,7 @@ from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.runfolder import read_csv
 from pmrobot.learn.training import TrainingRefused, schedule, train, train_seeds
 from tests.paths import ROOT
+from tests.processes import training_with_a_checkpoint
 
 TINY = TrainConfig(trials=6, eval_every=3, checkpoint_every=2)
 PAPER = str(ROOT / "worlds" / "paper.yaml")
@@ -229,19 +230,8 @@ def test_resume_takes_no_new_configuration(tmp_path):
 @pytest.mark.expensive
 def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
     import signal
-    import time
 
-    config = tmp_path / "c.yaml"
-    config.write_text("trials: 400\ncheckpoint_every: 3\neval_every: 0\n")
-    run = tmp_path / "run"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "pmrobot.cli", "train", "paper", "--config", str(config), "--out", str(run), "--quiet"],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )
-    deadline = time.time() + 60
-    while not (run / "checkpoint.pt").exists() and time.time() < deadline:
-        time.sleep(0.2)
-    time.sleep(0.5)
+    proc, run = training_with_a_checkpoint(tmp_path, "trials: 400\ncheckpoint_every: 3\neval_every: 0\n")
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -258,8 +248,8 @@ def test_ctrl_c_keeps_the_last_checkpoint_and_resume_finishes_the_run(tmp_path):
 REFERENCE_RUNS = {
     # (steps, return_energy, return_hasty, return_safe, energy) of trials 1-6, seed 0, recorded with the
     # code that made the README's tables. A change that moves them changes what training computes: it
-    # needs a reason, and the tables rerun (pmrobot sweep train/ablation.yaml && pmrobot report runs/ablation;
-    # pmrobot sweep train/worlds.yaml && pmrobot report runs/worlds).
+    # needs a reason, and the tables rerun (pmrobot sweep train/studies/ablation/ablation.yaml && pmrobot report runs/ablation;
+    # pmrobot sweep train/studies/worlds/worlds.yaml && pmrobot report runs/worlds).
     "paper": [
         (221, 387.234515, 719.809946, -7569.453399, 0.350675),
         (200, 288.561205, 670.840189, -7271.777145, 0.412653),
@@ -276,7 +266,7 @@ REFERENCE_RUNS = {
         (158, 55.844768, 40.730955, 125.836738, 0.342927),
         (159, 56.480553, 39.19988, 124.908548, 0.340126),
     ],
-    "aligned": [  # a controller per behaviour, safe's length cost, wheel-priced fields, danger margin (docs/results.md)
+    "aligned": [  # a controller per behaviour, safe's length cost, wheel-priced fields, danger margin (train/studies/worlds/README.md)
         (140, 3.43927, -26.428019, -62.567379, 0.264319),
         (98, -0.222122, 15.571981, -56.323034, 0.273106),
         (177, -19.886015, -63.428019, 4.740063, 0.320299),
@@ -300,7 +290,7 @@ def test_reference_run_is_unchanged(recipe, tmp_path):
 PREVIOUS_ALIGNED = {
     # train/aligned.yaml as it was before a later setting was added: those settings, turned off, and
     # what trials 1-6 computed then. Training with them off is that recipe step for step, so the
-    # sweeps made with it stand for that arm (docs/results.md).
+    # sweeps made with it stand for that arm (train/studies/worlds/README.md).
     "one-controller": (  # one controller for all behaviours: the recipe-steps sweep's behaviour_fields=false arm
         {"field_terrain_at": "centre", "field_danger_margin_m": 0.0, "behaviour_fields": False, "safe_length_cost": False},
         [
@@ -312,7 +302,7 @@ PREVIOUS_ALIGNED = {
             (111, 0.601467, -0.170737, 37.243596, 0.264547),
         ],
     ),
-    "no-danger-margin": (  # the previous worlds sweep ("without the danger margin", train/danger-margin.yaml)
+    "no-danger-margin": (  # the previous worlds sweep ("without the danger margin", train/studies/worlds/danger-margin.yaml)
         {"field_danger_margin_m": 0.0},
         [
             (138, 3.199198, -25.835891, -67.164338, 0.261516),
@@ -357,7 +347,7 @@ def test_a_short_run_learns_to_beat_the_controller_alone(tmp_path):
     """A learning check that can fail: 30 trials of the aligned recipe on a 6 m corridor. The hasty
     behaviour must be faster than the controller alone and the energy behaviour cheaper, in most of
     three seeds (at this budget seeds 0 and 2 learn it and seed 1 does not: hasty then drives no faster)."""
-    from pmrobot.experiments.evaluation import evaluate_run
+    from pmrobot.experiments.evaluation.run import evaluate_run
 
     world = tmp_path / "corridor.yaml"
     world.write_text(CORRIDOR)

@@ -11,7 +11,7 @@ from pmrobot.experiments.evaluation.claims import PREFIX, beats, own_score
 from pmrobot.experiments.evaluation.run import episode_metrics, evaluate_run
 from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.training import train
-from tests.paths import ROOT
+from tests.paths import config_file
 
 
 def by_hand(env: WorldEnv, behaviour: str, u_q) -> dict:
@@ -31,7 +31,7 @@ def by_hand(env: WorldEnv, behaviour: str, u_q) -> dict:
 
 @pytest.mark.parametrize("recipe", ["paper", "aligned"])
 def test_each_best_constant_is_the_best_of_the_grid_by_hand(recipe):
-    cfg = load_config(ROOT / "train" / f"{recipe}.yaml")
+    cfg = load_config(config_file(recipe))
     env = WorldEnv("paper", cfg.env)
     best = best_constants(env, cfg.env.qnet_torque_bound, 3, episode_metrics)  # a 3 x 3 grid: 9 pairs a controller
     levels = (-cfg.env.qnet_torque_bound, 0.0, cfg.env.qnet_torque_bound)

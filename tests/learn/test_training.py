@@ -12,7 +12,7 @@ import torch
 from pmrobot.learn.config import TrainConfig, load_config
 from pmrobot.learn.runfolder import read_csv
 from pmrobot.learn.training import TrainingRefused, schedule, train, train_seeds
-from tests.paths import ROOT
+from tests.paths import ROOT, config_file
 from tests.processes import training_with_a_checkpoint
 
 TINY = TrainConfig(trials=6, eval_every=3, checkpoint_every=2)
@@ -120,7 +120,7 @@ def _same_run(a, b) -> None:
 
 @pytest.mark.parametrize("recipe", ["paper", "aligned"])
 def test_seeds_side_by_side_equal_seeds_trained_alone(tmp_path, recipe):
-    base = load_config(ROOT / "train" / f"{recipe}.yaml")
+    base = load_config(config_file(recipe))
     cfgs = [dataclasses.replace(base, trials=6, eval_every=3, checkpoint_every=2, seed=s) for s in (0, 1, 2)]
     together = train_seeds(PAPER, cfgs, [tmp_path / f"together{c.seed}" for c in cfgs])
     for cfg, run in zip(cfgs, together):
@@ -279,7 +279,7 @@ REFERENCE_RUNS = {
 
 @pytest.mark.parametrize("recipe", sorted(REFERENCE_RUNS))
 def test_reference_run_is_unchanged(recipe, tmp_path):
-    cfg = dataclasses.replace(load_config(ROOT / "train" / f"{recipe}.yaml"), trials=6, eval_every=3)
+    cfg = dataclasses.replace(load_config(config_file(recipe)), trials=6, eval_every=3)
     rows = read_csv(train(PAPER, cfg, tmp_path / "run") / "metrics.csv")
     got = [(int(r["steps"]), float(r["return_energy"]), float(r["return_hasty"]), float(r["return_safe"]), float(r["energy"])) for r in rows]
     for trial, (g, want) in enumerate(zip(got, REFERENCE_RUNS[recipe]), start=1):

@@ -27,9 +27,9 @@ from pmrobot.env.fields import TERRAIN_AT
 from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
-from pmrobot.learn.learner_config import FIT_LOSSES, LEARNER_KINDS, LearnerConfig
+from pmrobot.learn.learner_config import FIT_LOSSES, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
 
-CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES}
+CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "safe_backup"): SAFE_BACKUPS}
 
 
 
@@ -170,6 +170,11 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.epsilon_start", 0 <= cfg.learner.epsilon_start <= 1, "must be in [0, 1]"),
         ("learner.epsilon_end", 0 <= cfg.learner.epsilon_end <= 1, "must be in [0, 1]"),
         ("learner.random_segment", cfg.learner.random_segment == 0 or 1 <= cfg.learner.random_segment <= 100_000, "must be 0 (a fresh random torque every choice) or a mean of 1 to 100,000 choices"),
+        ("learner.safe_margin_cap_m", 0 < cfg.learner.safe_margin_cap_m <= 1000, "must be in (0, 1000] m"),
+        ("learner.safe_contact_margin", -1000 <= cfg.learner.safe_contact_margin <= 0, "must be in [-1000, 0]: a contact is no safer than touching danger"),
+        ("learner.safe_timeout_margin", -1000 <= cfg.learner.safe_timeout_margin <= 0, "must be in [-1000, 0]: a run that never arrives is no safer than touching danger"),
+        ("learner.safe_backup", cfg.learner.safe_backup == "sum" or cfg.learner.kind == "fitted" or (cfg.learner.n_step == 1 and cfg.learner.replay == 0),
+         "maximin with the online learner needs learner.n_step 1 and learner.replay 0 (its one-step target)"),
         ("learner.store_capacity", 1 <= cfg.learner.store_capacity <= MAX_STORE_CAPACITY, f"must be in [1, {MAX_STORE_CAPACITY:,}] transitions per seed (about 200 bytes each)"),
     ]
     for path, ok, message in checks:

@@ -24,6 +24,7 @@ import time
 import numpy as np
 import torch
 
+from pmrobot.learn.backups import SAFE, backup, backup_kinds
 from pmrobot.learn.learner import GridActing
 from pmrobot.learn.learner_config import LearnerConfig
 
@@ -178,6 +179,8 @@ class FittedLearner(GridActing):
         self.fit_rngs = [np.random.default_rng([seed, 2]) for seed in self.seeds]
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float64)
         self._powers = self._gammas[None, :] ** np.arange(cfg.action_hold + 1)[:, None]  # gamma^k per step of a hold
+        self._kinds = backup_kinds(cfg.safe_backup, objectives)
+        self._maximin = "maximin" in self._kinds  # the safe column of a hold's returns is its least margin
         self._epsilon = np.full(len(self.seeds), cfg.epsilon_start)
         self._segment_left = np.zeros(len(self.seeds), dtype=int)  # random_segment: choices left of the running pair
         self._segment_pair = np.zeros((len(self.seeds), 2))
@@ -249,11 +252,18 @@ class FittedLearner(GridActing):
             if k == 0:
                 self._start[s], self._action[s] = states[s], self.action_inputs(u_q[s])
                 self._returns[s] = 0.0
+                if self._maximin:
+                    self._returns[s, SAFE] = np.inf
+            margin = self._returns[s, SAFE]
             self._returns[s] += self._powers[k] * rewards[s]
+            if self._maximin:
+                self._returns[s, SAFE] = min(margin, float(rewards[s, SAFE]))
             k += 1
             if ended[s] or k >= self.cfg.action_hold:
                 if mask[s].any():
-                    reach = np.zeros(self.objectives) if terminal[s] else self._powers[k]
+                    reach = np.zeros(self.objectives) if terminal[s] else self._powers[k].copy()
+                    if self._maximin and ended[s]:
+                        reach[SAFE] = 0.0  # a run cut off by the time limit ends there for the safe margin
                     self.stores[s].push(states=self._start[s], actions=self._action[s], returns=self._returns[s], next_states=next_states[s], reach=reach, masks=mask[s])
                 k = 0
                 if not ended[s]:
@@ -302,7 +312,7 @@ class FittedLearner(GridActing):
         counts = masks.sum(0)
         for _ in range(cfg.fit_iterations):
             with torch.no_grad():
-                targets = returns + reach * self._best_next(seed, next_states)
+                targets = backup(returns, reach, self._best_next(seed, next_states), self._kinds)
                 if cfg.fit_normalise_targets:
                     mean = (targets * masks).sum(0) / counts.clamp(min=1)
                     var = (((targets - mean) ** 2) * masks).sum(0) / counts.clamp(min=1)

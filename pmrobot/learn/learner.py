@@ -15,6 +15,7 @@ import math
 import numpy as np
 import torch
 
+from pmrobot.learn.backups import SAFE, backup, backup_kinds
 from pmrobot.learn.learner_config import LearnerConfig
 from pmrobot.learn.qnet import VectorQNet
 from pmrobot.physics.torques import torque_grid
@@ -146,6 +147,9 @@ class Learner(GridActing):
         self.sigma_max = cfg.sigma_max_factor * bound
         self._lr = np.full((len(self.seeds), 1), cfg.lr, dtype=np.float32)
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
+        self._kinds = backup_kinds(cfg.safe_backup, objectives)
+        self._maximin = "maximin" in self._kinds
+        self._ended: np.ndarray | None = None
         self._pending: list[list] | None = [[] for _ in self.seeds] if cfg.n_step > 1 else None  # n-step: (s, a), r, mask
         # Sum of |TD error| and count of updates per seed and component, since `take_td_error`.
         self._td_sum = np.zeros((len(self.seeds), objectives))
@@ -184,6 +188,7 @@ class Learner(GridActing):
         if self._pending is not None:
             return self._n_step(transition, states, u_q, rewards, next_states, terminal, mask, terminal if ended is None else ended)
         self._inputs[:, :, 0] = transition
+        self._ended = None if ended is None else np.asarray(ended, dtype=bool)
         hidden, q = self._forward(next_states)
         q_next = q[:, :, self._candidates]
         if mask.any():
@@ -199,7 +204,10 @@ class Learner(GridActing):
         `returns + reach * max_a Q(s', a)`, or `returns` alone where `terminal`: the max over the grid
         at s' from the forward pass (`q`), or from the target network if there is one."""
         ahead = q[:, :, self._candidates] if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
-        targets = np.where(np.asarray(terminal, dtype=bool)[:, None], returns, returns + reach * ahead.max(axis=2)).astype(np.float32)
+        reach = np.where(np.asarray(terminal, dtype=bool)[:, None], 0.0, np.broadcast_to(reach, returns.shape))
+        if self._maximin and self._ended is not None:
+            reach[self._ended, SAFE] = 0.0  # a run cut off by the time limit ends there for the safe margin
+        targets = backup(returns, reach, ahead.max(axis=2), self._kinds).astype(np.float32)
         td = targets - q[:, :, 0]
         if self.track_td:
             self._td_sum += np.abs(td) * mask

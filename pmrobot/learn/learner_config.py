@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 LEARNER_KINDS = ("online", "fitted")
 FIT_LOSSES = ("mse", "huber")
+SAFE_BACKUPS = ("sum", "maximin")
+"""the safe objective's Bellman backups (`pmrobot.learn.backups`)"""
 
 
 @dataclass(frozen=True)
@@ -99,3 +101,20 @@ class LearnerConfig:
     Dabney et al.'s ez-greedy, 2021), restarting with each trial"""
     store_capacity: int = 500_000
     """fitted: transitions the store keeps per seed (the oldest go first); it grows as filled"""
+    safe_backup: str = "sum"
+    """the safe objective's Bellman backup (`pmrobot.learn.backups`): `sum`, the return of its
+    rewards (as every objective's); or `maximin`, the discounted safety Bellman equation on the
+    step's safety margin (the capped distance from danger), whose value is the least margin still
+    to come. Both learners take it (the online one with n_step 1 and no replay)"""
+    safe_margin_cap_m: float = 3.0
+    """maximin: the margin is the distance from danger up to this [m]; beyond it every route is as safe"""
+    safe_contact_margin: float = -1.0
+    """maximin: the margin of a step whose contact with an obstacle or wall begins"""
+    safe_timeout_margin: float = -1.0
+    """maximin: a run cut off by the time limit ends there with this margin (its last transition is
+    terminal for the safe objective), so that a route that never arrives is never the safest"""
+    constant_trials: bool = False
+    """before the first trial of a new run, drive every constant grid torque pair once on each
+    behaviour's controller (the policies that need no learning, as `pmrobot evaluate` drives them)
+    and learn from those episodes as from any trial: the store then holds the constants' routes,
+    the best one's among them, from the start (demonstrations, as in DQfD)"""

@@ -17,6 +17,7 @@ import numpy as np
 from pmrobot.env.controller import steered_field
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.world_env import WorldEnv
+from pmrobot.learn.backups import SAFE, safe_margin
 from pmrobot.learn.learner import GridActing
 
 METRIC_FIELDS = ("reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m")
@@ -69,6 +70,8 @@ class EpisodeSpec:
     record: bool = False
     options: dict | None = None
     """the environment's reset options: the task (`{"start": [x, y, heading_deg], "target": [x, y]}`)"""
+    constant: tuple[float, float] | None = None
+    """'learn' only: drive this Q-net torque pair throughout instead of choosing (`learner.constant_trials`)"""
 
 
 def episode_label(spec: EpisodeSpec) -> str:
@@ -164,6 +167,8 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
         spec = rollouts[i].spec
         if spec.mode == "controller":
             return np.zeros(2)
+        if spec.constant is not None:
+            return np.asarray(spec.constant, dtype=float)
         if learner.holding(i):  # within the fitted learner's action hold
             return u_q[i]
         if spec.random:
@@ -193,6 +198,13 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
     states = first_actions([i for i in range(seeds) if start(i, None)])
     mask = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
+    cfg = learner.cfg if learner is not None else None
+    margins = np.zeros(seeds, dtype=np.float32) if cfg is not None and cfg.safe_backup == "maximin" else None
+
+    def margin_of(info: dict, before: dict, terminated: bool, truncated: bool) -> float:
+        """The step's safety margin (`backups.safe_margin`); a run cut off by the time limit ends with at most its timeout margin."""
+        margin = safe_margin(info["danger_distance"], info["collisions"] > before["collisions"], cfg.safe_margin_cap_m, cfg.safe_contact_margin)
+        return min(margin, cfg.safe_timeout_margin) if truncated and not terminated else margin
     while any(r is not None for r in rollouts):
         if stop is not None and stop.now:
             raise Interrupted(stop.now, now=True)
@@ -205,6 +217,8 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
             if rollout is None:
                 continue
             o, reward, terminated, truncated, info = rollout.env.step(u_q[i])
+            if margins is not None:
+                margins[i] = margin_of(info, rollout.info, terminated, truncated)
             rollout.add(o, reward, info, u_q[i])
             obs[i], rewards[i], terminal[i] = o, reward, terminated or (truncated and rollout.env.config.time_input)  # time left is seen: the limit ends it
             reached[i] = terminated
@@ -213,7 +227,12 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
             if terminated or truncated:
                 ended[i], finished[i] = info, True
         next_states = learner.state_inputs(obs) if learner is not None else None
-        q_next = learner.step(states, u_q, rewards, next_states, terminal, mask, finished) if learner is not None else None
+        if margins is not None:  # the safe objective learns its margin, not its reward (learner.safe_backup)
+            learned = rewards.copy()
+            learned[:, SAFE] = margins
+        else:
+            learned = rewards
+        q_next = learner.step(states, u_q, learned, next_states, terminal, mask, finished) if learner is not None else None
         states = next_states
         started = []
         for i, rollout in enumerate(rollouts):

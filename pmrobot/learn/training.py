@@ -73,6 +73,14 @@ def schedule(trial: int) -> tuple[int, bool]:
 # -- run folders ------------------------------------------------------------------------------
 
 
+def constant_trials(cfg: TrainConfig, grid: np.ndarray) -> list[EpisodeSpec]:
+    """`learner.constant_trials`: one learning episode per constant grid torque pair, on each
+    behaviour's controller where they differ (`controller.behaviour_fields`), else on the one they share
+    (each behaviour's too without cross-criticism, so that every component learns from them)."""
+    shared = not cfg.env.controller.behaviour_fields and cfg.learner.cross_criticism
+    return [EpisodeSpec(b, "learn", constant=(float(u[0]), float(u[1]))) for b in ((0,) if shared else range(len(OBJECTIVES))) for u in grid]
+
+
 def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -> Path:
     """runs/<world>-<recipe>-seed<S>, with -2, -3, ... appended if taken."""
     base = root / f"{world.name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}"
@@ -250,6 +258,9 @@ def _program(run: _SeedRun, env: WorldEnv, learner: GridActing, index: int, inte
     if not run.resume and cfg.eval_every:
         for spec in greedy:
             evaluated(0, (yield spec))
+    if not run.resume and cfg.learner.constant_trials:
+        for spec in constant_trials(cfg, learner.grid):
+            yield spec
     done_here = 0
     saved_at = time.monotonic()
     for trial in range(run.start, cfg.trials):

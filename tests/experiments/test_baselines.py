@@ -79,10 +79,11 @@ def test_a_q_net_that_drives_a_constant_does_not_beat_the_best_constant(tmp_path
     assert margins["energy_over_constant_pct"] <= 1e-9 and margins["hasty_over_constant_s"] <= 1e-9
 
 
-def test_the_margin_test_and_its_exception_near_the_optimum():
-    """by margin: energy 2 %, time 5 %, safe 0.5 m or 0.5 s; where the constant is already within that
-    margin of the optimum, the behaviour counts if it is within the margin of the optimum too."""
-    from pmrobot.experiments.evaluation.claims import bar_exceptions, learning_claims
+def test_the_margin_test_and_the_bars_rule():
+    """by margin: energy 2 %, time 5 %, safe 0.5 m or 0.5 s; the bar's rule (its own flag) counts a
+    behaviour that beats its constant by that margin or is within that margin of the optimum, whatever
+    the constant's own gap to the optimum, and says which half held."""
+    from pmrobot.experiments.evaluation.claims import RULE, bar_halves, learning_claims, room_closed
 
     def m(energy=1.0, time_s=10.0, danger=0.0, distance=1.0, reached=True, collisions=0):
         return {"energy": energy, "time_s": time_s, "danger_time_s": danger, "min_danger_distance_m": distance, "reached": reached, "collisions": collisions}
@@ -91,14 +92,24 @@ def test_the_margin_test_and_its_exception_near_the_optimum():
     just = {"energy": m(energy=0.979), "hasty": m(time_s=9.49), "safe": m(distance=1.51), **constant}
     short = {"energy": m(energy=0.99), "hasty": m(time_s=9.6), "safe": m(distance=1.4), **constant}
     claims = learning_claims(just)
-    assert all(claims[f"{b}_beats_best_constant_by_margin"] for b in ("energy", "hasty", "safe"))
+    assert all(claims[f"{b}_beats_best_constant_by_margin"] and claims[f"{b}_{RULE}"] for b in ("energy", "hasty", "safe"))
+    assert not any(k.endswith("_within_margin_of_optimum") for k in claims), "no optimum, no such flag"
     claims = learning_claims(short)
     assert all(claims[f"{b}_beats_best_constant_at_all"] and not claims[f"{b}_beats_best_constant_by_margin"] for b in ("energy", "hasty", "safe"))
     assert learning_claims({**short, "safe": m(distance=0.2, danger=0.0), PREFIX + "safe": m(distance=0.0, danger=1.0)})["safe_beats_best_constant_by_margin"]
     assert not learning_claims({**just, "energy": m(energy=0.5, collisions=1)})["energy_beats_best_constant_by_margin"]
-    # The optimum is only 1 % below the energy constant: within 2 % of the optimum counts.
-    optimum = {"energy": m(energy=0.99), "hasty": m(time_s=5.0), "safe": m(distance=3.0)}
+    # The optimum's energy 0.975: the constant is 2.6 % above it (not within the margin), the learned
+    # 0.99 is 1.5 % above it: it counts by the second half, and "beats ... by margin" stays false.
+    optimum = {"energy": m(energy=0.975), "hasty": m(time_s=5.0), "safe": m(distance=3.0)}
     near = learning_claims(short, optimum)
-    assert near["energy_beats_best_constant_by_margin"] and not near["hasty_beats_best_constant_by_margin"]
-    assert bar_exceptions(short, optimum) == ["energy"]
-    assert not learning_claims({**short, "energy": m(energy=1.02)}, optimum)["energy_beats_best_constant_by_margin"]
+    assert near["energy_within_margin_of_optimum"] and near[f"energy_{RULE}"] and not near["energy_beats_best_constant_by_margin"]
+    assert not near[f"hasty_{RULE}"] and not near["hasty_within_margin_of_optimum"]
+    assert bar_halves(near) == {"energy": "near the optimum", "hasty": "neither", "safe": "neither"}
+    assert bar_halves(learning_claims(just, {"energy": m(energy=0.97)}))["energy"] == "both"
+    assert not learning_claims({**short, "energy": m(energy=1.02)}, optimum)[f"energy_{RULE}"]
+    # The share of the room closed: the constant 0, the optimum 1.
+    closed = room_closed(short, optimum)
+    assert closed == pytest.approx({"energy": 0.01 / 0.025, "hasty": 0.4 / 5.0, "safe": 0.4 / 2.0}, abs=1e-4)
+    assert room_closed(short, {"energy": m(energy=1.0)})["energy"] is None, "no room: the constant is the optimum"
+    through = {**short, "safe": m(distance=0.0, danger=2.0), PREFIX + "safe": m(distance=0.0, danger=4.0)}
+    assert room_closed(through, {"safe": m(distance=0.0, danger=1.0)})["safe"] == pytest.approx(2.0 / 3.0, abs=1e-4), "every route crosses danger: the time in it"

@@ -85,6 +85,6 @@ def test_each_held_out_pair_can_be_judged_against_its_own_optimum(tmp_path, monk
         energy = pair["rows"]["energy"]
         if energy["reached"]:
             assert np.isclose(pair["optimum_gaps"]["energy"]["energy_pct"], 100 * (energy["energy"] / 0.1 - 1), atol=1e-2)
-        assert pair["optimum"]["safe"]["min_danger_distance_m"] == 3.0 and "bar_exceptions" in pair
+        assert pair["optimum"]["safe"]["min_danger_distance_m"] == 3.0 and "bar_halves" in pair and "room_closed" in pair
     assert set(result["tasks"]["summary"]["optimum_gaps"]) == {"energy", "hasty", "safe"}
     assert "gaps to each pair's reference optimum" in format_evaluation(result)

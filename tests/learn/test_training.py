@@ -182,6 +182,8 @@ def test_train_and_evaluate_cli_end_to_end(tmp_path):
     assert out["world"] == "paper" and out["recipe"] == "paper" and out["seed"] == 2
     assert set(out["behaviours"]) == {"energy", "hasty", "safe", "potential_field", "constant_energy", "constant_hasty", "constant_safe"}
     assert {f"{b}_beats_best_constant_{how}" for b in ("energy", "hasty", "safe") for how in ("at_all", "by_margin")} <= set(out["orderings"])
+    assert {f"{b}_beats_constant_or_near_optimum" for b in ("energy", "hasty", "safe")} <= set(out["orderings"])  # the bar's rule, its own flag
+    assert set(out["bar_halves"]) == set(out["room_closed"]) == {"energy", "hasty", "safe"}
     for metrics in out["behaviours"].values():
         assert set(metrics) >= {"reached", "time_s", "energy", "danger_time_s", "min_danger_distance_m", "collisions", "path_length_m"}
     for figure in ("trajectories.png", "torques.png", "learning_curves.png"):

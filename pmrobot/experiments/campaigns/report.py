@@ -11,7 +11,7 @@ import numpy as np
 
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.campaigns.runstats import compare_runs, format_comparison, held_count, mean_curves, median_trials
-from pmrobot.experiments.evaluation.claims import PREFIX, learning_margins
+from pmrobot.experiments.evaluation.claims import PREFIX, RULE, learning_margins, room_closed
 from pmrobot.experiments.evaluation.stats import ci95
 from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_of_run
 from pmrobot.files.atomic import atomic_write_text
@@ -74,14 +74,15 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
             cells_out.append(_mean_ci(list(values)))
         cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES)))
         rows.append("| " + " | ".join(cells_out) + " |")
-        named = sorted({b for r in results for b in r.get("bar_exceptions", [])})
+        named = sorted({b for r in results for b, half in r.get("bar_halves", {}).items() if half in ("near the optimum", "both")}
+                       | {b for r in results for b in r.get("bar_exceptions", [])})  # evaluations made before the bar's rule had its flag
         if named:
             exceptions.append(f"{arm}: {', '.join(named)}")
     head = ["world-config[-overrides]", "seeds", *(c.replace("_", " ") for c in claims), "every claim by margin", "energy saving [%]", "hasty lead [s]",
             "safe extra distance [m]", "energy over best constant [%]", "hasty over best constant [s]", "safe over best constant [m]", "collisions"]
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
     if exceptions:
-        out += ["", "Judged against the reference optimum, their best constant being already within the margin of it: " + "; ".join(exceptions) + "."]
+        out += ["", "Within the margin of the reference optimum in some seed (the bar's second half): " + "; ".join(exceptions) + "."]
     return out
 
 
@@ -133,7 +134,13 @@ def bar_count(results: list[dict]) -> str:
     """'k/n': the evaluations where every claim holds, the margins over the best constants included
     (evaluations made before the margin test: 'n/a')."""
     checked = [r for r in results if any(c.endswith("_by_margin") for c in r["orderings"])]
-    held = sum(all(v for c, v in r["orderings"].items() if not c.endswith("_at_all")) for r in checked)
+
+    def counted(claim: str, orderings: dict) -> bool:  # the paper's claims and the bar's rule (its halves are in it)
+        if claim.endswith(("_at_all", "_within_margin_of_optimum")):
+            return False
+        return not (claim.endswith("_by_margin") and claim.replace("beats_best_constant_by_margin", RULE) in orderings)
+
+    held = sum(all(v for c, v in r["orderings"].items() if counted(c, r["orderings"])) for r in checked)
     return f"{held}/{len(checked)}" if checked else "n/a"
 
 
@@ -176,6 +183,84 @@ def optimum_table(families: dict[str, list[dict]]) -> list[str]:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows]
     if missing:
         lines += ["", f"No reference optimum for: {', '.join(sorted(set(missing)))} (pmrobot optimum WORLD --config CONFIG -o worlds/optima/WORLD.json)."]
+    return lines
+
+
+def _room_closed(evaluation: dict) -> dict:
+    """An evaluation's share of the room closed per behaviour, recomputed from its metrics and optimum
+    (so that evaluations made before the read-out existed read alike)."""
+    optimum = {k: v for k, v in (evaluation.get("optimum") or {}).items() if k != "source"} or None
+    return room_closed(evaluation["behaviours"], optimum)
+
+
+def room_table(families: dict[str, list[dict]]) -> tuple[list[str], dict[str, dict[str, dict[str, list]]]]:
+    """Per arm, each behaviour's share of the room from its best constant to the reference optimum
+    closed (mean ± 95 % CI across seeds, n where some leave no room or do not arrive); and the values
+    by recipe arm (the arm without its world), world and seed, for `aggregate_lines`."""
+    rows = []
+    by_recipe: dict[str, dict[str, dict[str, list]]] = {}
+    for cells in families.values():
+        arms: dict[str, list[dict]] = {}
+        for cell in cells:
+            evaluation = json.loads((cell["run"] / "evaluation.json").read_text())
+            closed = _room_closed(evaluation)
+            arms.setdefault(cell["arm"], []).append(closed)
+            recipe = cell["arm"][len(evaluation["world"]) + 1:]
+            for b in OBJECTIVES:
+                by_recipe.setdefault(recipe, {}).setdefault(b, {}).setdefault(evaluation["world"], []).append(closed.get(b))
+        for arm, per_seed in arms.items():
+            rows.append("| " + " | ".join([arm, str(len(per_seed)), *(_mean_ci([c.get(b) for c in per_seed]) for b in OBJECTIVES)]) + " |")
+    head = ["world-config[-overrides]", "seeds", *(f"{b}: share of the room closed" for b in OBJECTIVES)]
+    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head), *rows], by_recipe
+
+
+def aggregate_lines(by_recipe: dict[str, dict[str, dict[str, list]]], reps: int = 2000) -> list[str]:
+    """rliable's aggregates of the share of the room closed (Agarwal et al., NeurIPS 2021): per recipe
+    arm and behaviour the interquartile mean over worlds and seeds with a 95 % stratified bootstrap
+    interval, and between every two recipe arms the probability of improvement with its interval.
+    Worlds where some seed has no value (no room, or not arriving) are left out and named. Needs the
+    `stats` extra; without it, one line that says so."""
+    import warnings
+
+    try:
+        from rliable import library as rly
+        from rliable import metrics
+    except ImportError:
+        return ["(the interquartile means and probabilities of improvement need rliable: pip install 'pmrobot[stats]')"]
+
+    def matrix(worlds: dict[str, list]) -> tuple[np.ndarray | None, list[str]]:
+        kept = {w: v for w, v in worlds.items() if v and all(x is not None for x in v)}
+        if not kept or len({len(v) for v in kept.values()}) != 1:
+            return None, sorted(worlds)
+        return np.array([kept[w] for w in sorted(kept)], dtype=float).T, sorted(set(worlds) - set(kept))  # (seeds, worlds)
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)  # rliable's call into arch
+        return _aggregates(rly, metrics, by_recipe, matrix, reps)
+
+
+def _aggregates(rly, metrics, by_recipe: dict, matrix, reps: int) -> list[str]:
+    lines = ["| recipe arm | behaviour | worlds | seeds | IQM of the share of the room closed [95 % CI] | worlds left out |", "|---|---|---|---|---|---|"]
+    scores: dict[str, dict[str, np.ndarray]] = {}
+    for recipe, per in by_recipe.items():
+        for b in OBJECTIVES:
+            m, left = matrix(per.get(b, {}))
+            if m is None:
+                lines.append(f"| {recipe} | {b} | 0 | - | - | {', '.join(left) or '-'} |")
+                continue
+            scores.setdefault(b, {})[recipe] = m
+            point, ci = rly.get_interval_estimates({recipe: m}, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=reps,
+                                                   random_state=np.random.RandomState(0))
+            lines.append(f"| {recipe} | {b} | {m.shape[1]} | {m.shape[0]} | {float(point[recipe][0]):+.2f} [{float(ci[recipe][0, 0]):+.2f}, "
+                         f"{float(ci[recipe][1, 0]):+.2f}] | {', '.join(left) or '-'} |")
+    pairs = [(b, x, y) for b, arms in scores.items() for i, x in enumerate(arms) for y in list(arms)[i + 1:] if arms[x].shape == arms[y].shape]
+    if pairs:
+        lines += ["", "| behaviour | P(first arm > second arm) [95 % CI] |", "|---|---|"]
+        for b, x, y in pairs:
+            key = f"{x},{y}"
+            point, ci = rly.get_interval_estimates({key: (scores[b][x], scores[b][y])}, metrics.probability_of_improvement, reps=reps,
+                                                   random_state=np.random.RandomState(0))
+            lines.append(f"| {b}: {x} over {y} | {float(np.ravel(point[key])[0]):.2f} [{float(np.ravel(ci[key])[0]):.2f}, {float(np.ravel(ci[key])[1]):.2f}] |")
     return lines
 
 
@@ -225,6 +310,13 @@ def report(sweep_dir: str | Path) -> Path:
         "tolerance (2 %, 0.05 m), each a bug in one of the two.",
         "",
     ]
+    closed, by_recipe = room_table(families)
+    lines += ["## Share of the room closed per arm", "", *closed, "",
+              "Each behaviour's share of the gap from its best constant torque pair to the reference optimum that it closed on its own "
+              "objective: 0 is the constant, 1 the optimum, below 0 worse than the constant (safe: by the minimum distance from danger, or "
+              "by the time in danger where the optimum's distance is 0). Mean ± 95 % CI across seeds; '(n=k)': the seeds where the "
+              "constant leaves room and both arrive. Aggregated over worlds and seeds (interquartile mean, stratified bootstrap; "
+              "probability of improvement between arms of the same worlds and seeds):", "", *aggregate_lines(by_recipe), ""]
     held_out = tasks_table(families)
     if held_out:
         lines += ["## Held-out tasks per arm (runs trained across a world's tasks)", "", *held_out, "",

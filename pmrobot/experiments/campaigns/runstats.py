@@ -139,6 +139,12 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
                         f"| optimum: {o} | {'1/1' if m['reached'] else '0/1'} | {m['time_s']:.2f} | {m['energy']:.4g} | {m['danger_time_s']:.2f} | "
                         f"{'-' if m['min_danger_distance_m'] is None else format(m['min_danger_distance_m'], '.2f')} | {m['collisions']} | - |"
                     )
+        closed = [r.get("room_closed") or {} for r in results]
+        if any(closed):
+            lines += ["", "| behaviour | share of the room from its best constant to the optimum closed (0: the constant, 1: the optimum) |", "|---|---|"]
+            for o in OBJECTIVES:
+                values = [c[o] for c in closed if c.get(o) is not None]
+                lines.append(f"| {o} | {_mean_std(values)} (n={len(values)}) |")
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]
         for claim in dict.fromkeys(c for r in results for c in r["orderings"]):
             lines.append(f"| {claim.replace('_', ' ')} | {held_count(results, claim)} |")

@@ -50,27 +50,68 @@ def by_margin(behaviour: str, learned: dict, reference: dict, sign: int = 1) -> 
     return less_in >= -m and farther >= -m  # within the margin on both
 
 
+RULE = "beats_constant_or_near_optimum"
+"""the bar's rule, a flag of its own per behaviour: `<b>_beats_constant_or_near_optimum` holds where the
+behaviour beats its best constant by MARGINS (`<b>_beats_best_constant_by_margin`) or is within MARGINS
+of the reference optimum (`<b>_within_margin_of_optimum`), whichever half it is"""
+
+
 def learning_claims(behaviours: dict[str, dict], optimum: dict | None = None) -> dict[str, bool]:
     """For each behaviour whose baseline was evaluated: '<b>_beats_best_constant_at_all' (by any
-    margin) and '<b>_beats_best_constant_by_margin' (by MARGINS; or, where the best constant is already
-    within MARGINS of the reference optimum's figure for that objective (`optimum`, a summary of
-    `pmrobot.experiments.optimum.gaps`), by being within MARGINS of the optimum too: `bar_exceptions`)."""
+    margin), '<b>_beats_best_constant_by_margin' (by MARGINS, nothing else), and where the reference
+    optimum's figure for that objective is known (`optimum`, a summary of
+    `pmrobot.experiments.optimum.gaps`) '<b>_within_margin_of_optimum'; then the bar's rule
+    '<b>_beats_constant_or_near_optimum' (RULE): either of the two."""
     out = {}
     for b in OBJECTIVES:
         if PREFIX + b not in behaviours:
             continue
         learned, constant = behaviours[b], behaviours[PREFIX + b]
         out[f"{b}_beats_best_constant_at_all"] = beats(b, learned, constant)
-        near = optimum is not None and b in optimum and by_margin(b, constant, optimum[b], sign=-1)
-        out[f"{b}_beats_best_constant_by_margin"] = by_margin(b, learned, constant) or (near and by_margin(b, learned, optimum[b], sign=-1))
+        out[f"{b}_beats_best_constant_by_margin"] = beaten = by_margin(b, learned, constant)
+        near = False
+        if optimum is not None and b in optimum:
+            out[f"{b}_within_margin_of_optimum"] = near = by_margin(b, learned, optimum[b], sign=-1)
+        out[f"{b}_{RULE}"] = beaten or near
     return out
 
 
-def bar_exceptions(behaviours: dict[str, dict], optimum: dict | None) -> list[str]:
-    """The behaviours whose best constant is already within MARGINS of the optimum (judged against the optimum instead)."""
-    if optimum is None:
-        return []
-    return [b for b in OBJECTIVES if PREFIX + b in behaviours and b in optimum and by_margin(b, behaviours[PREFIX + b], optimum[b], sign=-1)]
+def bar_halves(claims: dict[str, bool]) -> dict[str, str]:
+    """Which half of the bar's rule held per behaviour: 'by margin', 'near the optimum', 'both' or 'neither'."""
+    out = {}
+    for b in OBJECTIVES:
+        if f"{b}_{RULE}" not in claims:
+            continue
+        beaten, near = claims[f"{b}_beats_best_constant_by_margin"], claims.get(f"{b}_within_margin_of_optimum", False)
+        out[b] = "both" if beaten and near else "by margin" if beaten else "near the optimum" if near else "neither"
+    return out
+
+
+def room_closed(behaviours: dict[str, dict], optimum: dict | None) -> dict[str, float | None]:
+    """Per behaviour, the share of the gap from its best constant to the reference optimum that it
+    closed on its own objective: 0 is the constant, 1 the optimum, negative worse than the constant
+    (the field's normalised score). Energy and hasty by energy and time; safe by the minimum distance
+    from danger, or by the time in danger where the optimum's distance is 0. None where a row does not
+    arrive, where no optimum is known, or where the constant leaves no room (within 1e-9 of the optimum)."""
+    out: dict[str, float | None] = {}
+    for b in OBJECTIVES:
+        learned, constant = behaviours.get(b), behaviours.get(PREFIX + b)
+        if learned is None or constant is None:
+            continue
+        best = (optimum or {}).get(b)
+        if best is None or not (learned["reached"] and constant["reached"]):
+            out[b] = None
+            continue
+        if b == "energy":
+            gained, room = constant["energy"] - learned["energy"], constant["energy"] - best["energy"]
+        elif b == "hasty":
+            gained, room = constant["time_s"] - learned["time_s"], constant["time_s"] - best["time_s"]
+        elif best["min_danger_distance_m"] > 0:
+            gained, room = learned["min_danger_distance_m"] - constant["min_danger_distance_m"], best["min_danger_distance_m"] - constant["min_danger_distance_m"]
+        else:
+            gained, room = constant["danger_time_s"] - learned["danger_time_s"], constant["danger_time_s"] - best["danger_time_s"]
+        out[b] = round(gained / room, 4) if room > 1e-9 else None
+    return out
 
 
 def learning_margins(behaviours: dict[str, dict]) -> dict[str, float]:

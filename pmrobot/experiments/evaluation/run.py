@@ -7,7 +7,7 @@ from pathlib import Path
 
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.evaluation.baselines import best_constants
-from pmrobot.experiments.evaluation.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
+from pmrobot.experiments.evaluation.claims import PREFIX, bar_halves, learning_claims, learning_margins, room_closed
 from pmrobot.experiments.evaluation.tasks import DEFAULT_TASKS, evaluate_tasks, format_tasks, plot_task_routes
 from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_for, summary
 from pmrobot.files.atomic import atomic_write_text
@@ -100,7 +100,8 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     }
     best = summary(reference) if reference is not None else None
     result["orderings"] = {**orderings(behaviours), **learning_claims(behaviours, best)}
-    result["bar_exceptions"] = bar_exceptions(behaviours, best)
+    result["bar_halves"] = bar_halves(result["orderings"])
+    result["room_closed"] = room_closed(behaviours, best)
     if reference is not None:
         result["optimum"] = {"source": reference["source"], **best}
         result["optimum_gaps"] = gaps(behaviours, best)
@@ -188,6 +189,13 @@ def format_evaluation(result: dict) -> str:
             f"{said(lm['hasty_over_constant_s'], ' s', 'less', 'more')}, safe passes {said(lm['safe_over_constant_m'], ' m', 'farther from', 'nearer to', 2)} "
             f"danger and spends {said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it",
         ]
+    closed = result.get("room_closed")
+    if closed:
+        rows += ["", "share of the room from the best constant to the reference optimum closed (0: the constant, 1: the optimum): " + ", ".join(
+            f"{b} {'-' if v is None else f'{v:+.2f}'}" for b, v in closed.items())]
+    halves = result.get("bar_halves")
+    if halves:
+        rows.append("the bar (beats its constant by the margin, or within the margin of the optimum): " + ", ".join(f"{b} {h}" for b, h in halves.items()))
     rows += ["", *format_gaps(result)]
     if result.get("tasks"):
         rows += ["", *format_tasks(result["tasks"])]

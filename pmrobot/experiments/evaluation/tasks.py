@@ -19,7 +19,7 @@ from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.settings import field_resolution
 from pmrobot.env.tasks import task_set
 from pmrobot.experiments.evaluation.baselines import best_constants
-from pmrobot.experiments.evaluation.claims import PREFIX, bar_exceptions, learning_claims, learning_margins
+from pmrobot.experiments.evaluation.claims import PREFIX, RULE, bar_halves, learning_claims, learning_margins, room_closed
 from pmrobot.experiments.evaluation.stats import ci95
 from pmrobot.experiments.optimum.gaps import gaps, summary
 from pmrobot.learn.rollouts import evaluate_greedy
@@ -69,7 +69,8 @@ def evaluate_tasks(env, learner, cfg, count: int = DEFAULT_TASKS, seed: int = 0,
         if best is not None:
             pairs[-1]["optimum"] = best
             pairs[-1]["optimum_gaps"] = {b: g for b, g in gaps(behaviours, best).items() if b in OBJECTIVES or b.startswith(PREFIX)}
-            pairs[-1]["bar_exceptions"] = bar_exceptions(behaviours, best)
+            pairs[-1]["bar_halves"] = bar_halves(claims)
+            pairs[-1]["room_closed"] = room_closed(behaviours, best)
         if record:
             recorded.append(episodes[: len(OBJECTIVES)])
         if progress is not None:
@@ -117,6 +118,9 @@ def summarise(pairs: list[dict]) -> dict:
     for b in OBJECTIVES:
         out[f"{b}_beats_best_constant_at_all"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_at_all"])
         out[f"{b}_beats_best_constant_by_margin"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_by_margin"])
+        if pairs and all(f"{b}_{RULE}" in p["claims"] for p in pairs):  # pairs evaluated with the bar's rule and an optimum
+            out[f"{b}_within_margin_of_optimum"] = rate(lambda p, b=b: p["claims"].get(f"{b}_within_margin_of_optimum", False))
+            out[f"{b}_{RULE}"] = rate(lambda p, b=b: p["claims"][f"{b}_{RULE}"])
     arrives = {"energy_over_constant_pct": "energy", "hasty_over_constant_pct": "hasty", "safe_over_constant_m": "safe", "safe_danger_time_saved_s": "safe"}
     out["margins"] = {k: _distribution([p["margins"][k] for p in pairs if p["rows"][b]["reached"]]) for k, b in arrives.items()}
     out["over_controller"] = {k: _distribution([over_controller(p)[k] for p in pairs if p["rows"][b]["reached"]]) for k, b in CONTROLLER_KEYS.items()}
@@ -148,6 +152,8 @@ def format_tasks(result: dict) -> list[str]:
         f"  all three arrive {said('all_arrive')}; the paper's eight claims hold {said('paper_claims')}",
         "  beat their best constant by the margins (at all): " + ", ".join(
             f"{b} {said(f'{b}_beats_best_constant_by_margin')} ({s[f'{b}_beats_best_constant_at_all']['held']})" for b in OBJECTIVES),
+        *(["  the bar (beats its constant by the margin, or within the margin of the pair's optimum): " + ", ".join(
+            f"{b} {said(f'{b}_{RULE}')} ({s[f'{b}_within_margin_of_optimum']['held']} near the optimum)" for b in OBJECTIVES)] if f"energy_{RULE}" in s else []),
         "  margins over the best constant, over the pairs where the behaviour arrives (mean ± 95 % CI; median; min..max; losses):",
     ]
     names = {"energy_over_constant_pct": ("energy saved", "%"), "hasty_over_constant_pct": ("hasty time saved", "%"),

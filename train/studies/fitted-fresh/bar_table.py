@@ -1,10 +1,10 @@
 """The fresh-seed bar of the fitted learner, per arm of one or more sweep folders, from each cell's
 evaluation.json: the seeds where all three behaviours arrive, where the paper's claims hold, where
-each behaviour beats its best constant by the margin (energy 2 %, time 5 %, safe 0.5 m or 0.5 s;
-against the optimum where the constant is already within the margin of it), and where all of these
-hold at once; then the margins over the best constants (where the behaviour arrives) and the gaps to
+each behaviour counts by the bar's rule (it beats its best constant by the margin, energy 2 %, time
+5 %, safe 0.5 m or 0.5 s, or it is within that margin of the reference optimum; the cell says how
+many counted by the second half alone), and where all of these hold at once; then the margins over the best constants (where the behaviour arrives) and the gaps to
 the reference optimum, and the margins over the controller alone, mean ± 95 % CI over the seeds (n
-where fewer count).
+where fewer count), and each behaviour's share of the room from its constant to the optimum closed.
 
     python train/studies/fitted-fresh/bar_table.py runs/learned-ablation runs/learned-fresh > bar.md
 """
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pmrobot.experiments.evaluation.claims import bar_exceptions, learning_claims
+from pmrobot.experiments.evaluation.claims import RULE, bar_halves, learning_claims, room_closed
 from pmrobot.experiments.evaluation.stats import ci95
 
 PAPER_CLAIMS = ("all_reach", "energy_least_energy", "hasty_fastest", "safe_least_danger", "safe_slower_than_hasty",
@@ -49,20 +49,22 @@ def claims(r: dict) -> dict:
     """The evaluation's claims, the margin tests recomputed from its metrics and optimum (so that
     evaluations made before the margin test read alike)."""
     optimum = {k: v for k, v in (r.get("optimum") or {}).items() if k != "source"} or None
-    return {**r["orderings"], **learning_claims(r["behaviours"], optimum), "bar_exceptions": bar_exceptions(r["behaviours"], optimum)}
+    claims = {**r["orderings"], **learning_claims(r["behaviours"], optimum)}
+    return {**claims, "halves": bar_halves(claims), "room_closed": room_closed(r["behaviours"], optimum)}
 
 
 def row(arm: str, results: list[dict]) -> tuple[str, str]:
     n = len(results)
     o = [claims(r) for r in results]
-    held = sum(all(x[c] for c in PAPER_CLAIMS) for x in o)
-    by = {b: sum(x[f"{b}_beats_best_constant_by_margin"] for x in o) for b in ("energy", "hasty", "safe")}
-    every = sum(all(x[c] for c in PAPER_CLAIMS) and all(x[f"{b}_beats_best_constant_by_margin"] for b in by) for x in o)
-    exceptions = sorted({b for x in o for b in x["bar_exceptions"]})
-    bar = (f"| {arm} | {n} | {sum(x['all_reach'] for x in o)}/{n} | {held}/{n} | {by['energy']}/{n} | {by['hasty']}/{n} | "
-           f"{by['safe']}/{n} | **{every}/{n}** | {', '.join(exceptions) or '-'} |")
-    b = [r["behaviours"] for r in results]
     nan = float("nan")
+    held = sum(all(x[c] for c in PAPER_CLAIMS) for x in o)
+    by = {b: sum(x[f"{b}_{RULE}"] for x in o) for b in ("energy", "hasty", "safe")}
+    near = {b: sum(x["halves"][b] == "near the optimum" for x in o) for b in by}
+    every = sum(all(x[c] for c in PAPER_CLAIMS) and all(x[f"{b}_{RULE}"] for b in by) for x in o)
+    counts = " | ".join(f"{by[b]}/{n}" + (f" ({near[b]} near the optimum)" if near[b] else "") for b in by)
+    bar = f"| {arm} | {n} | {sum(x['all_reach'] for x in o)}/{n} | {held}/{n} | {counts} | **{every}/{n}** |"
+    closed = "| " + arm + " | " + " | ".join(mean_ci([nan if x["room_closed"].get(b) is None else x["room_closed"][b] for x in o], n, 2) for b in by) + " |"
+    b = [r["behaviours"] for r in results]
 
     def arrived(key: str, behaviour: str) -> list[float]:  # a margin counts only where the behaviour arrives
         return [r["learning_margins"][key] if x[behaviour]["reached"] else nan for r, x in zip(results, b)]
@@ -86,13 +88,13 @@ def row(arm: str, results: list[dict]) -> tuple[str, str]:
                f"{c['potential_field']['danger_time_s']:.1f} s | {mean_ci(gap('energy', 'energy_pct'), n)} | {mean_ci(gap('hasty', 'time_pct'), n)} | "
                f"{mean_ci(gap('safe', 'safe_distance_m'), n, 2)} | {fmt(gaps[0].get('constant_energy', {}).get('energy_pct'))} % / "
                f"{fmt(gaps[0].get('constant_hasty', {}).get('time_pct'))} % / {fmt(gaps[0].get('constant_safe', {}).get('safe_distance_m'), 2)} m |")
-    return bar, margins, alone
+    return bar, margins, alone, closed
 
 
 def main(folders: list[str]) -> None:
     rows = [row(arm, results) for arm, results in arms([Path(f) for f in folders]).items()]
-    print("| arm | seeds | all arrive | the paper's claims | energy by margin | hasty by margin | safe by margin | all of these | judged against the optimum |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| arm | seeds | all arrive | the paper's claims | energy counts | hasty counts | safe counts | all of these |")
+    print("|---|---|---|---|---|---|---|---|")
     print("\n".join(r[0] for r in rows))
     print()
     print("| arm | energy over its constant [%] | hasty over its constant [%] | safe over its constant [m / s less in danger] | "
@@ -105,6 +107,10 @@ def main(folders: list[str]) -> None:
     print("| arm | energy over the controller alone [%] | hasty over the controller alone [s] | safe: less time in danger than the controller alone [s] |")
     print("|---|---|---|---|")
     print("\n".join(r[2] for r in rows))
+    print()
+    print("| arm | energy: share of the room closed | hasty | safe |")
+    print("|---|---|---|---|")
+    print("\n".join(r[3] for r in rows))
 
 
 if __name__ == "__main__":

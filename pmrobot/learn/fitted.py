@@ -254,15 +254,18 @@ class FittedLearner(GridActing):
                 self._returns[s] = 0.0
                 if self._maximin:
                     self._returns[s, SAFE] = np.inf
-            margin = self._returns[s, SAFE]
-            self._returns[s] += self._powers[k] * rewards[s]
-            if self._maximin:
-                self._returns[s, SAFE] = min(margin, float(rewards[s, SAFE]))
+            if self._maximin:  # the safe column keeps the hold's least margin, not a discounted sum
+                margin = min(self._returns[s, SAFE], float(rewards[s, SAFE]))
+                self._returns[s] += self._powers[k] * rewards[s]
+                self._returns[s, SAFE] = margin
+            else:
+                self._returns[s] += self._powers[k] * rewards[s]
             k += 1
             if ended[s] or k >= self.cfg.action_hold:
                 if mask[s].any():
-                    reach = np.zeros(self.objectives) if terminal[s] else self._powers[k].copy()
-                    if self._maximin and ended[s]:
+                    reach = np.zeros(self.objectives) if terminal[s] else self._powers[k]
+                    if self._maximin and ended[s] and not terminal[s]:
+                        reach = reach.copy()
                         reach[SAFE] = 0.0  # a run cut off by the time limit ends there for the safe margin
                     self.stores[s].push(states=self._start[s], actions=self._action[s], returns=self._returns[s], next_states=next_states[s], reach=reach, masks=mask[s])
                 k = 0

@@ -149,7 +149,6 @@ class Learner(GridActing):
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float32)
         self._kinds = backup_kinds(cfg.safe_backup, objectives)
         self._maximin = "maximin" in self._kinds
-        self._ended: np.ndarray | None = None
         self._pending: list[list] | None = [[] for _ in self.seeds] if cfg.n_step > 1 else None  # n-step: (s, a), r, mask
         # Sum of |TD error| and count of updates per seed and component, since `take_td_error`.
         self._td_sum = np.zeros((len(self.seeds), objectives))
@@ -188,25 +187,24 @@ class Learner(GridActing):
         if self._pending is not None:
             return self._n_step(transition, states, u_q, rewards, next_states, terminal, mask, terminal if ended is None else ended)
         self._inputs[:, :, 0] = transition
-        self._ended = None if ended is None else np.asarray(ended, dtype=bool)
         hidden, q = self._forward(next_states)
         q_next = q[:, :, self._candidates]
         if mask.any():
-            self._td_step(hidden, q, transition, rewards, self._gammas, terminal, mask)
+            self._td_step(hidden, q, transition, rewards, self._gammas, terminal, mask, ended)
             if self.replay is not None:
                 self._replayed(states, u_q, rewards, next_states, terminal, mask)
             if self.target is not None:
                 self.target.follow(self.net, self.cfg.target_tau)
         return q_next
 
-    def _td_step(self, hidden, q, transition, returns, reach, terminal, mask) -> None:
+    def _td_step(self, hidden, q, transition, returns, reach, terminal, mask, ended=None) -> None:
         """One SGD step of every seed's column-0 transition `(s, a)` (its inputs `transition`) towards
         `returns + reach * max_a Q(s', a)`, or `returns` alone where `terminal`: the max over the grid
         at s' from the forward pass (`q`), or from the target network if there is one."""
         ahead = q[:, :, self._candidates] if self.target is None else self.target.forward(torch.from_numpy(self._inputs))[1].numpy()[:, :, self._candidates]
         reach = np.where(np.asarray(terminal, dtype=bool)[:, None], 0.0, np.broadcast_to(reach, returns.shape))
-        if self._maximin and self._ended is not None:
-            reach[self._ended, SAFE] = 0.0  # a run cut off by the time limit ends there for the safe margin
+        if self._maximin and ended is not None:
+            reach[np.asarray(ended, dtype=bool), SAFE] = 0.0  # a run cut off by the time limit ends there for the safe margin
         targets = backup(returns, reach, ahead.max(axis=2), self._kinds).astype(np.float32)
         td = targets - q[:, :, 0]
         if self.track_td:

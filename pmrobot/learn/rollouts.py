@@ -200,6 +200,7 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
     rewards = np.zeros((seeds, len(OBJECTIVES)), dtype=np.float32)
     cfg = learner.cfg if learner is not None else None
     margins = np.zeros(seeds, dtype=np.float32) if cfg is not None and cfg.safe_backup == "maximin" else None
+    learned = rewards.copy() if margins is not None else rewards  # what the learner learns from: the safe column its margin
 
     def margin_of(info: dict, before: dict, terminated: bool, truncated: bool) -> float:
         """The step's safety margin (`backups.safe_margin`); a run cut off by the time limit ends with at most its timeout margin."""
@@ -228,10 +229,8 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
                 ended[i], finished[i] = info, True
         next_states = learner.state_inputs(obs) if learner is not None else None
         if margins is not None:  # the safe objective learns its margin, not its reward (learner.safe_backup)
-            learned = rewards.copy()
+            learned[:] = rewards
             learned[:, SAFE] = margins
-        else:
-            learned = rewards
         q_next = learner.step(states, u_q, learned, next_states, terminal, mask, finished) if learner is not None else None
         states = next_states
         started = []

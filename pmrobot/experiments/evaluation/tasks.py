@@ -118,7 +118,7 @@ def summarise(pairs: list[dict]) -> dict:
     for b in OBJECTIVES:
         out[f"{b}_beats_best_constant_at_all"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_at_all"])
         out[f"{b}_beats_best_constant_by_margin"] = rate(lambda p, b=b: p["claims"][f"{b}_beats_best_constant_by_margin"])
-        if pairs and all(f"{b}_{RULE}" in p["claims"] for p in pairs):  # pairs evaluated with the bar's rule and an optimum
+        if pairs and all(f"{b}_{RULE}" in p["claims"] for p in pairs):  # pairs evaluated since the bar's rule had its flag
             out[f"{b}_within_margin_of_optimum"] = rate(lambda p, b=b: p["claims"].get(f"{b}_within_margin_of_optimum", False))
             out[f"{b}_{RULE}"] = rate(lambda p, b=b: p["claims"][f"{b}_{RULE}"])
     arrives = {"energy_over_constant_pct": "energy", "hasty_over_constant_pct": "hasty", "safe_over_constant_m": "safe", "safe_danger_time_saved_s": "safe"}

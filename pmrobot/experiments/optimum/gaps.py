@@ -95,6 +95,11 @@ def summary(optimum: dict) -> dict:
     return {o: {k: optimum[o][k] for k in keep if k in optimum[o]} for o in ("energy", "hasty", "safe") if o in optimum}
 
 
+def stored_optimum(evaluation: dict) -> dict | None:
+    """The optimum's figures an evaluation.json carries (its "optimum" without the source), or None."""
+    return {k: v for k, v in (evaluation.get("optimum") or {}).items() if k != "source"} or None
+
+
 def gaps(behaviours: dict[str, dict], optimum: dict) -> dict[str, dict]:
     """Per row of an evaluation (behaviours, best constants, the controller alone): its gaps to each optimum."""
     out = {}

@@ -19,6 +19,7 @@ import numpy as np
 
 from pmrobot.experiments.evaluation.claims import RULE, bar_halves, learning_claims, room_closed
 from pmrobot.experiments.evaluation.stats import ci95
+from pmrobot.experiments.optimum.gaps import stored_optimum
 
 PAPER_CLAIMS = ("all_reach", "energy_least_energy", "hasty_fastest", "safe_least_danger", "safe_slower_than_hasty",
                 "energy_beats_controller", "hasty_beats_controller", "safe_beats_controller", "safe_beats_its_controller")
@@ -48,7 +49,7 @@ def arms(folders: list[Path]) -> dict[str, list[dict]]:
 def claims(r: dict) -> dict:
     """The evaluation's claims, the margin tests recomputed from its metrics and optimum (so that
     evaluations made before the margin test read alike)."""
-    optimum = {k: v for k, v in (r.get("optimum") or {}).items() if k != "source"} or None
+    optimum = stored_optimum(r)
     claims = {**r["orderings"], **learning_claims(r["behaviours"], optimum)}
     return {**claims, "halves": bar_halves(claims), "room_closed": room_closed(r["behaviours"], optimum)}
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from pmrobot.experiments.campaigns.report import aggregate_lines
 from pmrobot.experiments.evaluation.claims import room_closed
+from pmrobot.experiments.optimum.gaps import stored_optimum
 
 OBJECTIVES = ("energy", "hasty", "safe")
 
@@ -25,8 +26,7 @@ def by_arm(folders: list[Path]) -> dict[str, dict[str, dict[str, list]]]:
     for path in cells:
         r = json.loads(path.read_text())
         arm = path.parent.name.rsplit("-seed", 1)[0][len(r["world"]) + 1:]
-        optimum = {k: v for k, v in (r.get("optimum") or {}).items() if k != "source"} or None
-        closed = room_closed(r["behaviours"], optimum)
+        closed = room_closed(r["behaviours"], stored_optimum(r))
         for b in OBJECTIVES:
             out.setdefault(arm, {}).setdefault(b, {}).setdefault(r["world"], []).append(closed.get(b))
     return out

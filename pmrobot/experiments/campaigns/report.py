@@ -13,7 +13,7 @@ from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.campaigns.runstats import compare_runs, format_comparison, held_count, mean_curves, median_trials
 from pmrobot.experiments.evaluation.claims import PREFIX, RULE, learning_margins, room_closed
 from pmrobot.experiments.evaluation.stats import ci95
-from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_of_run
+from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_of_run, stored_optimum
 from pmrobot.files.atomic import atomic_write_text
 
 
@@ -189,8 +189,7 @@ def optimum_table(families: dict[str, list[dict]]) -> list[str]:
 def _room_closed(evaluation: dict) -> dict:
     """An evaluation's share of the room closed per behaviour, recomputed from its metrics and optimum
     (so that evaluations made before the read-out existed read alike)."""
-    optimum = {k: v for k, v in (evaluation.get("optimum") or {}).items() if k != "source"} or None
-    return room_closed(evaluation["behaviours"], optimum)
+    return room_closed(evaluation["behaviours"], stored_optimum(evaluation))
 
 
 def room_table(families: dict[str, list[dict]]) -> tuple[list[str], dict[str, dict[str, dict[str, list]]]]:
@@ -234,9 +233,16 @@ def aggregate_lines(by_recipe: dict[str, dict[str, dict[str, list]]], reps: int 
             return None, sorted(worlds)
         return np.array([kept[w] for w in sorted(kept)], dtype=float).T, sorted(set(worlds) - set(kept))  # (seeds, worlds)
 
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)  # rliable's call into arch
-        return _aggregates(rly, metrics, by_recipe, matrix, reps)
+    # rliable draws its stratified resamples from numpy's global generator (np.random.choice), besides the
+    # RandomState it is given: seeded here, and put back as it was, so that a report is the same every time.
+    state = np.random.get_state()
+    np.random.seed(0)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="random_state is deprecated", category=FutureWarning)  # rliable's call into arch
+            return _aggregates(rly, metrics, by_recipe, matrix, reps)
+    finally:
+        np.random.set_state(state)
 
 
 def _aggregates(rly, metrics, by_recipe: dict, matrix, reps: int) -> list[str]:

@@ -81,28 +81,29 @@ def far_distance(world: World) -> float:
 def observe(world: World, readout: Readout, danger: bool = False) -> np.ndarray:
     """The 14 paper inputs, in physical units (see OBSERVATION_NAMES), as float32; `danger`: then the
     distance and angle to the nearest danger region (DANGER_OBSERVATION_NAMES)."""
+    return np.asarray(observation_values(world, readout, danger), dtype=np.float32)
+
+
+def observation_values(world: World, readout: Readout, danger: bool = False) -> list[float]:
+    """`observe`'s values as a list of Python floats (the environment appends its further inputs
+    and converts once)."""
     p, heading = readout.position, readout.heading
-    far = far_distance(world)
-    target_d = math.dist(p, world.target_position)
-    out = [target_d, bearing(p, heading, world.target_position)]
-    obstacle = nearest_of_kind(world, readout, "obstacle", 1)
-    slippery = nearest_of_kind(world, readout, "slippery", 2)
-    for found, wanted in ((obstacle, 1), (slippery, 2)):
-        for i in range(wanted):
-            if i < len(found):
-                d, q = found[i]
-                out += [d, bearing(p, heading, q) if d > 0 else 0.0]
-            else:
-                out += [far, 0.0]
-    out += [p[0], p[1], readout.velocity[0], readout.velocity[1], wrap_angle(heading), readout.yaw_rate]
+    far, target, d = far_distance(world), world.target_position, readout.region_distances
+    out = [math.dist(p, target), bearing(p, heading, target)]
+    obstacle = min((d[i] for i in world.indices_of("obstacle")), key=_distance, default=None)
+    slippery = sorted((d[i] for i in world.indices_of("slippery")), key=_distance)[:2]
+    found = [obstacle, *slippery, *[None] * (2 - len(slippery))]
     if danger:
-        found = nearest_of_kind(world, readout, "danger", 1)
-        if found:
-            d, q = found[0]
-            out += [d, bearing(p, heading, q) if d > 0 else 0.0]
-        else:
+        found.append(min((d[i] for i in world.indices_of("danger")), key=_distance, default=None))
+    for k, nearest in enumerate(found):
+        if nearest is None:
             out += [far, 0.0]
-    return np.asarray(out, dtype=np.float32)
+        else:
+            dist, q = nearest
+            out += [dist, bearing(p, heading, q) if dist > 0 else 0.0]
+        if k == 2:
+            out += [p[0], p[1], readout.velocity[0], readout.velocity[1], wrap_angle(heading), readout.yaw_rate]
+    return out
 
 
 def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: float = 50.0, danger: bool = False) -> tuple[np.ndarray, np.ndarray]:

@@ -17,7 +17,7 @@ from pmrobot.env.sensors import (
     Readout,
     exposure_ahead,
     far_distance,
-    observe,
+    observation_values,
     terrain_distance,
     wheel_speeds,
     wrap_angle,
@@ -245,24 +245,24 @@ class WorldEnv(gym.Env):
             ))
 
     def _observe(self) -> np.ndarray:
-        obs = observe(self.world, self._readout, self._danger_inputs)
-        if not self.config.position_inputs:
-            obs = np.delete(obs, POSITION_INPUTS)
-        if self.config.time_input:
-            obs = np.append(obs, np.float32(1.0 - self._steps / self._max_steps))
-        if self.config.field_inputs:
-            readout = self._readout
-            bearings = []
+        readout, cfg = self._readout, self.config
+        values = observation_values(self.world, readout, self._danger_inputs)
+        if not cfg.position_inputs:
+            for i in sorted(POSITION_INPUTS, reverse=True):
+                del values[i]
+        if cfg.time_input:
+            values.append(1.0 - self._steps / self._max_steps)
+        if cfg.field_inputs:
             for name in FIELD_BEARINGS:
                 _, gx, gy = self.fields.sample(name, readout.position)
-                bearings.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
-            obs = np.append(obs, np.asarray(bearings, dtype=np.float32))
-        if self.config.nearest_input:
-            obs = np.append(obs, np.float32(self._nearest))
-        if self.config.range_beams:
-            solids, dangers = self.sim.ray_distances(self._beam_angles + self._readout.heading, self.config.range_m)
-            obs = np.append(obs, np.asarray(solids + dangers, dtype=np.float32))
-        return obs
+                values.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
+        if cfg.nearest_input:
+            values.append(self._nearest)
+        if cfg.range_beams:
+            solids, dangers = self.sim.ray_distances(self._beam_angles + readout.heading, cfg.range_m)
+            values += solids
+            values += dangers
+        return np.array(values, dtype=np.float32)
 
     def _task(self, options: dict) -> tuple[tuple[float, float] | None, float | None, tuple[float, float]]:
         """(start position or None, start heading [rad] or None, target) that reset's options ask for,

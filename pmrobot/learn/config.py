@@ -27,9 +27,9 @@ from pmrobot.env.fields import TERRAIN_AT
 from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
-from pmrobot.learn.learner_config import FIT_LOSSES, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
+from pmrobot.learn.learner_config import FIT_LOSSES, FIT_TARGETS, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
 
-CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "safe_backup"): SAFE_BACKUPS}
+CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "safe_backup"): SAFE_BACKUPS}
 
 
 

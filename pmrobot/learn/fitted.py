@@ -9,8 +9,9 @@ cross-criticism off, a component is fitted only on its own behaviour's transitio
 
 The net is one tanh network over [state, action] with one output per objective (`FittedQNet`).
 Between refits its weights do not change, so acting runs on numpy copies of them: one small matrix
-product per choice. A refit is `fit_iterations` rounds of: the targets of the whole store from the
-net as it is (one batched product over the grid), then `fit_batches` Adam minibatches on them.
+product per choice. A refit is `fit_iterations` rounds of: the targets from the net as it is (one
+batched product over the grid) of the whole store, or (`fit_targets: drawn`) of the transitions the
+round's minibatches draw, then `fit_batches` Adam minibatches on them.
 
 The chosen torque pair is held for `action_hold` control steps; a stored transition spans the hold,
 its rewards summed with their discounts (a semi-Markov step), so that the bootstrap reaches further.
@@ -285,42 +286,77 @@ class FittedLearner(GridActing):
         if trial > 0 and trial % cfg.fit_every == 0 and len(self.stores[seed]):
             self.refit(seed, cfg.fit_lr * (1.0 - (1.0 - cfg.fit_lr_final_factor) * frac))
 
-    def _best_next(self, seed: int, next_states: torch.Tensor) -> torch.Tensor:
-        """max over the grid of Q(s', a) per objective (transitions, objectives), from the net as it is."""
-        layers, states = self.net.layers(seed), self.net.state_inputs
+    def _best_next(self, seed: int, next_states: torch.Tensor, logistic: bool = False) -> torch.Tensor:
+        """max over the grid of Q(s', a) per objective (transitions, objectives), from the net as it is.
+
+        `logistic`: by tanh(z) = 2 sigmoid(2z) - 1, the 2s and the -1 folded into the weights: the
+        same values to float32's rounding at about half the cost (torch's sigmoid is about three
+        times as fast as its tanh on one core, and the tanhs are most of the cost)."""
+        layers, states = [(w.detach(), b.detach()) for w, b in self.net.layers(seed)], self.net.state_inputs
+        if logistic:  # (w, b) per layer such that u_next = sigmoid(w u + b), the output w u + b
+            folded = []
+            for i, (w, b) in enumerate(layers):
+                if i > 0:  # the input is h = 2u - 1
+                    w, b = 2 * w, b - w.sum(dim=2)
+                if i < len(layers) - 1:  # the pre-activation doubled
+                    w, b = 2 * w, 2 * b
+                folded.append((w, b))
+            layers = folded
+        squash = torch.Tensor.sigmoid_ if logistic else torch.Tensor.tanh_
         w0, b0 = layers[0]
         grid_part = (torch.from_numpy(self._grid_actions) @ w0[:, :, states:].transpose(1, 2) + b0.unsqueeze(1)).unsqueeze(1)  # (G, 1, C, H)
         out = []
         for i in range(0, len(next_states), TARGET_CHUNK):
             chunk = next_states[i : i + TARGET_CHUNK]
             n, c = len(chunk), grid_part.shape[2]
-            h = torch.tanh(torch.matmul(chunk, w0[:, :, :states].transpose(1, 2)).unsqueeze(2) + grid_part)  # (G, n, C, H)
+            h = squash(torch.matmul(chunk, w0[:, :, :states].transpose(1, 2)).unsqueeze(2) + grid_part)  # (G, n, C, H)
             h = h.reshape(h.shape[0], n * c, -1)  # one matrix product per group and layer
-            for w, b in layers[1:]:
+            for j, (w, b) in enumerate(layers[1:], start=2):
                 h = torch.baddbmm(b.unsqueeze(1), h, w.transpose(1, 2))
-                if w is not layers[-1][0]:
-                    h = torch.tanh(h)
+                if j < len(layers):
+                    squash(h)
             q = h.view(h.shape[0], n, c, -1).permute(1, 2, 0, 3).reshape(n, c, -1) * self.net.out_std[seed] + self.net.out_mean[seed]  # (n, C, objectives)
             out.append(q.amax(dim=1))
         return torch.cat(out)
 
+    def targets(self, seed: int, rows: torch.Tensor | None = None) -> torch.Tensor:
+        """The backed-up targets (transitions, objectives) of seed `seed`'s stored transitions `rows`
+        (None: the whole store, by tanh as the net; rows: by the logistic form), from the net as it is."""
+        store = self.stores[seed]
+        returns, reach = torch.from_numpy(store.filled("returns")), torch.from_numpy(store.filled("reach"))
+        next_states = torch.from_numpy(store.filled("next_states"))
+        if rows is None:
+            return backup(returns, reach, self._best_next(seed, next_states), self._kinds)
+        return backup(returns[rows], reach[rows], self._best_next(seed, next_states[rows], logistic=True), self._kinds)
+
     def refit(self, seed: int, lr: float) -> None:
-        """fit_iterations rounds of fitted Q-iteration on seed `seed`'s whole store."""
+        """fit_iterations rounds of fitted Q-iteration on seed `seed`'s store: each draws its
+        minibatches, computes their targets from the net as it stands at the round's start (of the
+        whole store, or with `fit_targets: drawn` of the transitions drawn only), standardises the
+        outputs on those targets and takes the optimiser's steps."""
         began = time.perf_counter()
         cfg, store, net = self.cfg, self.stores[seed], self.net.nets[seed]
         inputs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1))
-        returns, reach = torch.from_numpy(store.filled("returns")), torch.from_numpy(store.filled("reach"))
-        masks, next_states = torch.from_numpy(store.filled("masks")), torch.from_numpy(store.filled("next_states"))
-        n, rng = len(store), self.fit_rngs[seed]
-        counts = masks.sum(0)
+        masks = torch.from_numpy(store.filled("masks"))
+        n, rng, drawn = len(store), self.fit_rngs[seed], cfg.fit_targets == "drawn"
+        counts = masks.sum(0)  # over the whole store: a component with nothing to learn is one with no stored transition
         for _ in range(cfg.fit_iterations):
+            draws = [rng.integers(0, n, size=cfg.fit_batch_size) for _ in range(cfg.fit_batches)]  # the stream as drawn batch by batch
+            if drawn:
+                rows, positions = np.unique(np.concatenate(draws), return_inverse=True)
+                rows = torch.from_numpy(rows)
+                batches = torch.from_numpy(positions.reshape(cfg.fit_batches, cfg.fit_batch_size))
+                x, m_all = inputs[rows], masks[rows]
+            else:
+                rows, batches, x, m_all = None, [torch.from_numpy(d) for d in draws], inputs, masks
             with torch.no_grad():
-                targets = backup(returns, reach, self._best_next(seed, next_states), self._kinds)
+                targets = self.targets(seed, rows)
                 if cfg.fit_normalise_targets:
-                    mean = (targets * masks).sum(0) / counts.clamp(min=1)
-                    var = (((targets - mean) ** 2) * masks).sum(0) / counts.clamp(min=1)
+                    seen = m_all.sum(0)
+                    mean = (targets * m_all).sum(0) / seen.clamp(min=1)
+                    var = (((targets - mean) ** 2) * m_all).sum(0) / seen.clamp(min=1)
                     std = var.sqrt().clamp(min=1e-3)
-                    keep = counts == 0  # a component with nothing to learn keeps its units
+                    keep = seen == 0  # a component with nothing to learn here keeps its units
                     mean = torch.where(keep, self.net.out_mean[seed], mean)
                     std = torch.where(keep, self.net.out_std[seed], std)
                     self.net.restandardise(seed, mean, std)
@@ -328,9 +364,9 @@ class FittedLearner(GridActing):
             optimiser = torch.optim.Adam(net.parameters(), lr=lr)
             td = torch.zeros(self.objectives)
             for b in range(cfg.fit_batches):
-                idx = torch.from_numpy(rng.integers(0, n, size=cfg.fit_batch_size))
-                m = masks[idx]
-                error = net(inputs[idx]) - scaled[idx]
+                idx = batches[b]
+                m = m_all[idx]
+                error = net(x[idx]) - scaled[idx]
                 if cfg.fit_loss == "huber":
                     per = torch.nn.functional.huber_loss(error, torch.zeros_like(error), reduction="none", delta=1.0)
                 else:

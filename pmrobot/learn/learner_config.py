@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 LEARNER_KINDS = ("online", "fitted")
 FIT_LOSSES = ("mse", "huber")
+FIT_TARGETS = ("store", "drawn")
+"""which transitions a refit iteration computes targets for (`FittedLearner.refit`)"""
 SAFE_BACKUPS = ("sum", "maximin")
 """the safe objective's Bellman backups (`pmrobot.learn.backups`)"""
 
@@ -73,6 +75,12 @@ class LearnerConfig:
     """fitted: the Adam step size"""
     fit_lr_final_factor: float = 1.0
     """fitted: the step size falls linearly over the trials to this fraction of fit_lr (1: constant)"""
+    fit_targets: str = "store"
+    """fitted: `store`, every iteration computes the targets of the whole store and standardises on
+    them (its cost grows with the store); or `drawn`, only of the transitions its minibatches draw
+    (at most fit_batches x fit_batch_size, whatever the store holds), standardised on those: the
+    same target for the same frozen net, at a cost that stops growing once the store is larger
+    than the draws"""
     fit_loss: str = "mse"
     """fitted: `mse`, or `huber` (quadratic within one normalised unit of the target, linear beyond)"""
     fit_hidden: int = 64

@@ -69,7 +69,28 @@ def test_acting_and_the_targets_grid_max_equal_the_net_on_every_candidate(shared
     np.testing.assert_allclose(acting, brute.numpy(), rtol=1e-5, atol=1e-5)
     with torch.no_grad():
         best = fl._best_next(0, torch.from_numpy(states))
+        logistic = fl._best_next(0, torch.from_numpy(states), logistic=True)
     torch.testing.assert_close(best, brute.amax(-1), rtol=1e-5, atol=1e-5)
+    torch.testing.assert_close(logistic, brute.amax(-1), rtol=1e-5, atol=1e-5)
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_a_transitions_target_is_the_same_whether_the_whole_store_or_the_drawn_rows_are_computed(shared):
+    """fit_targets: drawn computes the targets of the rows drawn only (by the logistic form of the
+    same net); each row's target is the one the whole store's computation gives it, for the same net."""
+    fl = learner(dataclasses.replace(FITTED, fit_shared=shared, fit_layers=2))
+    for w, _ in fl.net.layers(0):
+        torch.nn.init.normal_(w, std=0.7, generator=torch.Generator().manual_seed(3))
+    fl.net.restandardise(0, torch.tensor([1.0, -2.0, 30.0]), torch.tensor([2.0, 0.5, 40.0]))
+    rng = np.random.default_rng(2)
+    for i in range(300):
+        fl.stores[0].push(states=rng.normal(size=STATES), actions=rng.uniform(-1, 1, 2), returns=rng.normal(size=3), next_states=rng.normal(size=STATES),
+                          reach=np.zeros(3) if i % 7 == 0 else np.full(3, 0.73), masks=np.ones(3))
+    rows = torch.from_numpy(np.unique(rng.integers(0, 300, size=120)))
+    with torch.no_grad():
+        whole, drawn = fl.targets(0), fl.targets(0, rows)
+    torch.testing.assert_close(drawn, whole[rows], rtol=1e-5, atol=1e-4)
+    assert not torch.allclose(whole[rows], whole[rows].mean(0)), "the targets differ from row to row"
 
 
 def test_a_hold_is_one_transition_of_its_discounted_rewards_and_an_episode_end_cuts_it_short():
@@ -97,11 +118,11 @@ def test_a_hold_is_one_transition_of_its_discounted_rewards_and_an_episode_end_c
     assert len(store) == 2 and not fl.holding(0), "greedy episodes hold too, and store nothing"
 
 
-@pytest.mark.parametrize("loss", ["mse", "huber"])
-def test_a_refit_fits_the_targets_it_is_given(loss):
+@pytest.mark.parametrize("loss,targets", [("mse", "store"), ("huber", "store"), ("mse", "drawn")])
+def test_a_refit_fits_the_targets_it_is_given(loss, targets):
     """Terminal transitions: the targets are the rewards themselves, one per objective and of very
     different scales; after a refit every component is near its own (a refit that does not fit fails)."""
-    cfg = dataclasses.replace(FITTED, fit_iterations=1, fit_batches=600, fit_batch_size=64, fit_hidden=32, fit_lr=0.01, fit_loss=loss)
+    cfg = dataclasses.replace(FITTED, fit_iterations=1, fit_batches=600, fit_batch_size=64, fit_hidden=32, fit_lr=0.01, fit_loss=loss, fit_targets=targets)
     fl = learner(cfg)
     rng = np.random.default_rng(0)
     xs = rng.uniform(-1, 1, size=(400, STATES)).astype(np.float32)
@@ -126,11 +147,13 @@ def test_a_component_masked_out_is_not_fitted():
     assert torch.equal(last.detach()[0, 1], before[0, 1]) and not torch.equal(last.detach()[0, 0], before[0, 0])
 
 
-def test_fitted_runs_are_deterministic_resume_exactly_and_open_for_evaluation(tmp_path):
-    whole = train(PAPER, TINY, tmp_path / "whole")
-    again = train(PAPER, TINY, tmp_path / "again")
+@pytest.mark.parametrize("targets", ["store", "drawn"])
+def test_fitted_runs_are_deterministic_resume_exactly_and_open_for_evaluation(tmp_path, targets):
+    tiny = dataclasses.replace(TINY, learner=dataclasses.replace(FITTED, fit_targets=targets))
+    whole = train(PAPER, tiny, tmp_path / "whole")
+    again = train(PAPER, tiny, tmp_path / "again")
     assert (whole / "metrics.csv").read_text() == (again / "metrics.csv").read_text()
-    part = train(PAPER, TINY, tmp_path / "part", stop_after=3)  # a refit falls due as the resumed run starts
+    part = train(PAPER, tiny, tmp_path / "part", stop_after=3)  # a refit falls due as the resumed run starts
     state = torch.load(part / "checkpoint.pt", weights_only=True)["learner"]
     assert state["store"]["count"] > 0 and len(state["store"]["states"]) == state["store"]["count"]
     train(None, None, part, resume=True)
@@ -178,6 +201,8 @@ def test_config_keys_of_the_fitted_learner_are_checked():
     for said in ("'fited' is not one of online, fitted; did you mean 'fitted'?", "'l1' is not one of mse, huber", "learner.action_hold", "learner.store_capacity", "fit_iterations x fit_batches"):
         assert said in text, said
     assert parse_config("learner:\n  kind: fitted\n  fit_loss: huber\n").learner.fit_loss == "huber"
+    with pytest.raises(ConfigError, match="'al' is not one of store, drawn"):
+        parse_config("learner:\n  kind: fitted\n  fit_targets: al\n")
 
 
 def test_stores_that_could_outgrow_memory_are_refused_before_anything_is_allocated(tmp_path):

@@ -12,10 +12,10 @@ def print_bar(done: int, total: int, text: str, tty: bool) -> None:
     print(("\r" + line) if tty else line, end="" if tty and done < total else "\n", file=sys.stderr, flush=True)
 
 
-def trial_progress():
+def trial_progress(robots: int = 1):
     """A one-line progress bar on stderr (a line every 50 trials when stderr is not a terminal):
     trials done, the behaviour running (* a random-action trial), each behaviour's own return over
-    its last 20 trials, trials per second and time left."""
+    its last 20 trials, trials per second (of all `robots` together) and time left."""
     from pmrobot.env.rewards import OBJECTIVES
 
     tty = sys.stderr.isatty()
@@ -30,7 +30,7 @@ def trial_progress():
         eta = (total - count) / rate if rate > 0 else 0.0
         running = " ".join(f"{name[0].upper()}{'*' if 'random' in name else ''} {sum(v) / len(v):+.0f}" for name, v in sorted(returns.items()))
         name = episode.behaviour + ("*" if episode.random else "")
-        print_bar(count, total, f"{count}/{total} {name:<7} | return {running} | {rate:.0f}/s, {eta:.0f} s left", tty)
+        print_bar(count, total, f"{count}/{total} {name:<7} | return {running} | {rate:.0f}/s{f' on {robots} robots' if robots > 1 else ''}, {eta:.0f} s left", tty)
 
     return show
 

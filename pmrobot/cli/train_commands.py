@@ -66,11 +66,11 @@ def run_train(args) -> int:
     cfg = cfgs[0]
     seeds_text = ", ".join(str(c.seed) for c in cfgs)
     where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
-    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'}{', a task per trial' if cfg.env.tasks else ''} -> {where}", file=sys.stderr)
+    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'}{', a task per trial' if cfg.env.tasks else ''}{f', {args.envs} robots side by side' if args.envs > 1 else ''} -> {where}", file=sys.stderr)
     try:
         train_seeds(
-            world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else trial_progress(),
-            tensorboard=args.tensorboard,
+            world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else trial_progress(args.envs),
+            tensorboard=args.tensorboard, robots=args.envs,
         )
     except LiveLogError as exc:
         raise UsageError(f"pmrobot train: {exc}") from None
@@ -111,6 +111,11 @@ def register_train(sub) -> None:
     p.add_argument("--no-cross-criticism", action="store_true", help="ablation: component k learns only in behaviour k's trials")
     p.add_argument("--tasks", action="store_true", help="draw a training task (start, target) every trial from the world's tasks "
                    "section (env.tasks: true); evaluate then runs the held-out tasks")
+    p.add_argument(
+        "--envs", type=options.int_in(1, 64), default=1, metavar="K",
+        help="robots side by side: K worker processes collect the trials between two refits, each with its own robot (the fitted "
+        "learner with learner.trial_streams: true; the same run whatever K; default 1, in this process)",
+    )
     options.add_quiet(p)
     p.add_argument(
         "--tensorboard", metavar="DIR",

@@ -206,6 +206,9 @@ class WorldEnv(gym.Env):
         # controller.behaviour_fields the controller steers down its objective's field)
         self._renderer = self._window = None
         self._track: dict | None = None  # what render shows: trail, energy so far, wheels' terrain
+        self.fresh_physics = False
+        """each reset starts from a new pymunk space (`Simulation.rebuild`): an episode then depends on
+        nothing that ran before it in this environment (training's learner.trial_streams)"""
 
     # -- read-outs ------------------------------------------------------------------------------
 
@@ -329,6 +332,8 @@ class WorldEnv(gym.Env):
         super().reset(seed=seed)
         start, heading, target = self._task(options or {})
         self._run_task(start, heading, target)
+        if self.fresh_physics:
+            self.sim.rebuild()
         self.sim.reset(position=start, heading=heading)
         self._steps = 0
         self._readout = self._read()

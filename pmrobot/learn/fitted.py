@@ -34,6 +34,9 @@ STORE_FIELDS = ("states", "actions", "returns", "next_states", "reach", "masks")
 rewards per objective, the state inputs at its end, gamma^steps per objective (0: terminal), and
 which components learn from it"""
 
+TRIAL_STREAM = 7_002
+"""learner.trial_streams: trial t of seed s explores with generator (s, TRIAL_STREAM, t)"""
+
 TARGET_CHUNK = 4096
 """transitions whose grid targets are computed in one product (4096 x 25 candidates x 64 units: 26 MB)"""
 
@@ -283,6 +286,8 @@ class FittedLearner(GridActing):
         frac = trial / max(trials - 1, 1)
         self._epsilon[seed] = cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * frac
         self._segment_left[seed] = 0  # a random trial's segment starts anew (nothing of it outlives a trial)
+        if cfg.trial_streams:
+            self.rngs[seed] = np.random.default_rng([self.seeds[seed], TRIAL_STREAM, trial])
         if trial > 0 and trial % cfg.fit_every == 0 and len(self.stores[seed]):
             self.refit(seed, cfg.fit_lr * (1.0 - (1.0 - cfg.fit_lr_final_factor) * frac))
 

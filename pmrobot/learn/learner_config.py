@@ -121,6 +121,12 @@ class LearnerConfig:
     safe_timeout_margin: float = -1.0
     """maximin: a run cut off by the time limit ends there with this margin (its last transition is
     terminal for the safe objective), so that a route that never arrives is never the safest"""
+    trial_streams: bool = False
+    """fitted: each trial draws its exploration from a random stream of its own, generator (seed,
+    TRIAL_STREAM, trial), instead of one stream through the run, and every episode starts from a
+    new physics space: a trial then depends only on the net and its index, so that the trials
+    between two refits can run side by side on several robots (`pmrobot train --envs K`) with the
+    same results however many there are"""
     constant_trials: bool = False
     """before the first trial of a new run, drive every constant grid torque pair once on each
     behaviour's controller (the policies that need no learning, as `pmrobot evaluate` drives them)

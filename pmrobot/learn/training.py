@@ -291,6 +291,76 @@ def _program(run: _SeedRun, env: WorldEnv, learner: GridActing, index: int, inte
     save_model(run.run_dir / "model.pt", learner.net.parameters(index))
 
 
+def _next_multiple(trial: int, every: int) -> int:
+    return (trial // every + 1) * every
+
+
+def _side_by_side(run: _SeedRun, env: WorldEnv, learner: GridActing, robots: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress) -> None:
+    """`_program`'s run with `robots` robots collecting (`pmrobot.learn.collectors`; the fitted learner
+    with learner.trial_streams): the trials up to the next refit, evaluation or checkpoint run side by
+    side on the acting net, and their transitions enter the store in trial order, so the run writes
+    what one robot's would. Ctrl-C stops at the end of the running block of trials."""
+    from pmrobot.learn.collectors import Job, RobotsSideBySide
+
+    cfg, store = run.cfg, learner.stores[0]
+    own = own_task(env.base_world) if env.task_set is not None else None
+    greedy = [Job(EpisodeSpec(b, "greedy", options=own)) for b in range(len(OBJECTIVES))]
+
+    def evaluated(count: int, episode: Episode) -> None:
+        run.evals.append(episode.row(count, with_random=False))
+        if run.log is not None:
+            run.log.evaluation(count, episode)
+
+    def stored(transitions: dict) -> None:
+        for i in range(len(transitions["states"])):
+            store.push(**{k: v[i] for k, v in transitions.items()})
+
+    with RobotsSideBySide(env, cfg, cfg.seed, robots) as crew:
+        crew.load_net(learner.net.parameters(0))
+        first = greedy if not run.resume and cfg.eval_every else []
+        constants = [Job(spec) for spec in constant_trials(cfg, learner.grid)] if not run.resume and cfg.learner.constant_trials else []
+        results = crew.run(first + constants)
+        for episode, _ in results[: len(first)]:
+            evaluated(0, episode)
+        for _, transitions in results[len(first) :]:
+            stored(transitions)
+        trial, done_here, saved_at = run.start, 0, time.monotonic()
+        while trial < cfg.trials:
+            stopping = stop_after is not None and done_here >= stop_after
+            if interrupt.asked or stopping:
+                _save_checkpoint(run.run_dir, trial, learner, 0, run.trials, run.evals)
+                run.interrupted = not stopping
+                return
+            learner.set_schedule(trial, cfg.trials)  # the refit that falls due here, as in one robot's run
+            crew.load_net(learner.net.parameters(0))
+            end = min(cfg.trials, _next_multiple(trial, cfg.learner.fit_every), _next_multiple(trial, cfg.checkpoint_every),
+                      _next_multiple(trial, cfg.eval_every) if cfg.eval_every else cfg.trials)
+            if stop_after is not None:
+                end = min(end, trial + stop_after - done_here)
+            jobs = []
+            for t in range(trial, end):
+                behaviour, random = schedule(t)
+                task = training_task(env.task_set, cfg.seed, t) if env.task_set is not None else None
+                jobs.append(Job(EpisodeSpec(behaviour, "learn", random, options=task), t))
+            evaluating = bool(cfg.eval_every) and (end % cfg.eval_every == 0 or end == cfg.trials)
+            results = crew.run(jobs + (greedy if evaluating else []))
+            for t, (episode, transitions) in zip(range(trial, end), results):
+                stored(transitions)
+                run.trials.append(episode.row(t + 1))
+                if run.log is not None:
+                    run.log.trial(t + 1, episode, learner.take_td_error(0))
+                if progress is not None:
+                    progress(episode)
+            for episode, _ in results[len(jobs) :]:
+                evaluated(end, episode)
+            done_here += end - trial
+            trial = end
+            if end % cfg.checkpoint_every == 0 or end == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s:
+                _save_checkpoint(run.run_dir, end, learner, 0, run.trials, run.evals)
+                saved_at = time.monotonic()
+    save_model(run.run_dir / "model.pt", learner.net.parameters(0))
+
+
 def train_seeds(
     world_path: str | Path | None,
     cfgs: list[TrainConfig | None],
@@ -299,9 +369,11 @@ def train_seeds(
     progress: ProgressFn | None = None,
     stop_after: int | None = None,
     tensorboard: str | Path | None = None,
+    robots: int = 1,
 ) -> list[Path]:
     """Train several seeds side by side in one process, each into its own run folder (as `train`
     would alone: the same files, the same figures). The configs may differ only in their seed.
+    `robots` > 1: one seed's trials collected by that many robots in worker processes (`_side_by_side`).
 
     Ctrl-C stops every seed at the end of its running trial, checkpointed. `tensorboard`: also
     write live curves under that folder, one subfolder per run folder's name (`pmrobot.learn.livelog`).
@@ -315,7 +387,7 @@ def train_seeds(
             if not Path(run_dir).exists():  # a folder this call makes: removed again (after the lock) if nothing was written
                 claims.callback(_remove_if_empty, Path(run_dir))
             claims.enter_context(RunLock(run_dir))
-        return _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims)
+        return _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims, robots)
 
 
 def _remove_if_empty(run_dir: Path) -> None:
@@ -325,9 +397,26 @@ def _remove_if_empty(run_dir: Path) -> None:
         pass
 
 
-def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims) -> list[Path]:
+def check_robots(cfg: TrainConfig, robots: int, seeds: int = 1) -> None:
+    """TrainingRefused unless `robots` robots can collect for this run (`_side_by_side`)."""
+    if robots == 1:
+        return
+    from pmrobot.learn.collectors import MAX_ROBOTS
+
+    if not 1 <= robots <= MAX_ROBOTS:
+        raise TrainingRefused(f"--envs {robots}: robots side by side must number 1 to {MAX_ROBOTS}")
+    if cfg.learner.kind != "fitted" or not cfg.learner.trial_streams:
+        raise TrainingRefused(f"--envs {robots}: robots side by side need learner.kind fitted and learner.trial_streams: true (each trial "
+                              "its own random stream, so that the trials between two refits can run anywhere); this config has "
+                              f"learner.kind {cfg.learner.kind} and trial_streams {str(cfg.learner.trial_streams).lower()}")
+    if seeds > 1:
+        raise TrainingRefused(f"--envs {robots} trains one seed at a time; give one --seed, or train the seeds one after another")
+
+
+def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, tensorboard, claims, robots=1) -> list[Path]:
     opened = [_open_run(world_path, cfg, run_dir, resume) for cfg, run_dir in zip(cfgs, run_dirs)]
     runs = [run for run, _ in opened]
+    check_robots(runs[0].cfg, robots, len(runs))
     world = opened[0][1]
     first = runs[0].cfg
     for run, run_world in opened[1:]:
@@ -339,6 +428,8 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
     physics = json.dumps(check_dynamics(world, first), indent=2) + "\n"
     torch.set_num_threads(1)
     envs = [WorldEnv(world, run.cfg.env) for run in runs]
+    for env in envs:
+        env.fresh_physics = first.learner.trial_streams
     learner = make_learner(first, envs[0], tuple(run.cfg.seed for run in runs))
     for index, run in enumerate(runs):
         if run.resume:
@@ -372,6 +463,12 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
         finished += 1
         progress(finished, total, episode, finished / max(time.perf_counter() - began, 1e-9))
 
+    if robots > 1:
+        with _StopAtTrialEnd() as interrupt:
+            _side_by_side(runs[0], envs[0], learner, robots, interrupt, stop_after, tick if progress else None)
+        if runs[0].interrupted or interrupt.asked:
+            raise Interrupted(interrupt.signum)
+        return [runs[0].run_dir]
     with _StopAtTrialEnd() as interrupt:
         programs = [_program(run, envs[i], learner, i, interrupt, stop_after, tick if progress else None) for i, run in enumerate(runs)]
         with _TrialWatch(runs, envs[0].time_limit_s / first.env.dt):
@@ -396,10 +493,11 @@ def train(
     progress: ProgressFn | None = None,
     stop_after: int | None = None,
     tensorboard: str | Path | None = None,
+    robots: int = 1,
 ) -> Path:
     """Train into `run_dir` (new; `cfg` None: the defaults) or continue the run there (`resume`;
     `cfg` None: the run's own config). Returns the run folder.
 
     `stop_after` ends the session after that many trials, as Ctrl-C would (for tests).
     """
-    return train_seeds(world_path, [cfg], [run_dir], resume, progress, stop_after, tensorboard)[0]
+    return train_seeds(world_path, [cfg], [run_dir], resume, progress, stop_after, tensorboard, robots)[0]

@@ -268,6 +268,12 @@ class Simulation:
         self.last_terrain: tuple[Region | None, Region | None] = self.wheel_terrain()
         """the regions under the (right, left) wheel that the last step used"""
 
+    def rebuild(self) -> None:
+        """A new pymunk space of the same world, the robot at its start pose: nothing of earlier
+        episodes (the contact cache, the spatial index's history) carries into the next."""
+        self._build_space()
+        self.reset()
+
     def step(self, u_r: float, u_l: float) -> tuple[float, float]:
         """Hold wheel torques (u_r, u_l) for one control step; returns the wheel scales used."""
         self.last_terrain = self.wheel_terrain()

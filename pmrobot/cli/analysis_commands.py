@@ -206,16 +206,24 @@ def register_report(sub) -> None:
 def run_bench(args) -> int:
     from pmrobot.experiments.bench import bench, format_bench
 
+    from pmrobot.files.atomic import atomic_write_text
+
+    if args.out:
+        check_writable(args.out, args.force)  # before minutes of measuring
     world = load_world(args.world)
     cfg = options.train_config(args)
     if args.learners:
         from pmrobot.experiments.bench import compare_learners, format_learners
 
-        result = compare_learners(world, cfg, args.learners, rounds=args.repeats)
-        print(json.dumps(result, indent=2) if args.json else format_learners(result))
-        return 0
-    result = bench(world, cfg, repeats=args.repeats, seeds=args.seeds)
-    print(json.dumps(result, indent=2) if args.json else format_bench(result))
+        result = compare_learners(world, cfg, args.learners, rounds=args.repeats, robots=args.robots)
+        text = format_learners(result)
+    else:
+        result = bench(world, cfg, repeats=args.repeats, seeds=args.seeds)
+        text = format_bench(result)
+    print(json.dumps(result, indent=2) if args.json else text)
+    if args.out:
+        atomic_write_text(args.out, json.dumps(result, indent=2) + "\n")
+        print(f"wrote {args.out}", file=sys.stderr)
     return 0
 
 
@@ -233,9 +241,14 @@ def register_bench(sub) -> None:
     p.add_argument("--seeds", type=options.int_in(1, 256), default=8, help="seeds trained side by side for the many-seeds rate (default 8)")
     p.add_argument(
         "--learners", type=options.int_in(1, 100_000), default=0, metavar="TRIALS",
-        help="instead: that many trials of training with the online and the fitted learner on the config, in alternation "
-        "(--repeats rounds), each split into environment, acting and refits, and their ratio of wall time",
+        help="instead: that many trials of training with the online and the fitted learner (fit_targets store and drawn) on the "
+        "config, in alternation (--repeats rounds), each split into environment, acting and refits, and their ratio of wall time; "
+        "then a refit's seconds at 10,000 and 100,000 transitions and the store's capacity, the wall time of 1,000, 4,000 and 10,000 "
+        "trials projected from the measured run, and robots side by side (--robots)",
     )
+    p.add_argument("--robots", type=options.counts, metavar="1,2,4", help="--learners: the robot counts side by side (default 1, 2, 4 and the machine's cores)")
+    p.add_argument("--out", metavar="FILE.json", help="also write the result as JSON to FILE (refused if it exists, unless --force)")
+    p.add_argument("--force", action="store_true", help="overwrite --out")
     options.add_json(p, "print one JSON object")
     p.set_defaults(run=run_bench)
 

@@ -68,6 +68,17 @@ def seeds(text: str) -> tuple[int, ...]:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
+def counts(text: str) -> tuple[int, ...]:
+    """Robot counts such as 1,2,4: each 1 to 64."""
+    try:
+        values = tuple(sorted({int(x) for x in text.split(",")}))
+    except ValueError:
+        values = ()
+    if not values or not all(1 <= v <= 64 for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected counts of robots from 1 to 64, such as 1,2,4")
+    return values
+
+
 def weights(text: str) -> tuple[float, float, float]:
     from pmrobot.learn.selection import Weights
 

@@ -14,14 +14,19 @@ l1 and lN the learner step of one and of N seeds.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import os
 import statistics
 import time
 
+import gymnasium as gym
 import numpy as np
 import torch
 
 from pmrobot.env.world_env import WorldEnv
+from pmrobot.env.wrappers import ScalarReward
 from pmrobot.learn.build import make_learner
+from pmrobot.learn.collectors import Job, RobotsSideBySide, run_jobs
 from pmrobot.learn.config import TrainConfig
 from pmrobot.learn.rollouts import EpisodeSpec, evaluate_greedy, run_programs
 from pmrobot.learn.training import schedule
@@ -111,6 +116,45 @@ def _env_steps(env: WorldEnv, steps: int) -> tuple[int, float]:
     return steps, time.perf_counter() - start
 
 
+STEP_PARTS = {
+    "physics": ("sim", "step"),
+    "read-outs": ("env", "_read"),
+    "observation": ("env", "_observe"),
+    "controller": ("env", "controller_torques"),
+}
+"""the parts of an environment step `env_step_split` times: the simulation's step (the pymunk step
+with the wheel model, the wheels' terrain, the contact check), the read-outs (pose and region
+distances), the observation (sensors, field bearings, range beams) and the controller's torques"""
+
+
+def env_step_split(env: WorldEnv, steps: int) -> dict[str, float]:
+    """Microseconds per environment step under the controller alone, in all and per STEP_PARTS part
+    (the rest: rewards, info and the step's own bookkeeping); each part timed by a wrapper, whose
+    own cost (a few tenths of a microsecond) is counted in the part."""
+    spent = dict.fromkeys(STEP_PARTS, 0.0)
+    originals = {}
+    for part, (owner, name) in STEP_PARTS.items():
+        target = env.sim if owner == "sim" else env
+        original = getattr(target, name)
+        originals[part] = (target, name)
+
+        def timed(*args, _original=original, _part=part):
+            began = time.perf_counter()
+            out = _original(*args)
+            spent[_part] += time.perf_counter() - began
+            return out
+
+        setattr(target, name, timed)
+    try:
+        count, seconds = _env_steps(env, steps)
+    finally:
+        for target, name in originals.values():
+            delattr(target, name)  # the class's method again
+    total = seconds / count * 1e6
+    split = {part: s / count * 1e6 for part, s in spent.items()}
+    return {"total": total, **split, "the rest": total - sum(split.values())}
+
+
 def _evaluation(env: WorldEnv, learner) -> tuple[int, float]:
     """(1, seconds) of one greedy evaluation: every behaviour and the controller alone."""
     start = time.perf_counter()
@@ -167,30 +211,193 @@ def learner_split(world: World, cfg: TrainConfig, trials: int) -> dict:
     run_programs([env], learner, [program()])
     total = time.perf_counter() - start
     refits = getattr(learner, "fit_seconds", 0.0)
-    return {"kind": cfg.learner.kind, "trials": trials, "total_s": total, "environment_s": env_s, "refits_s": refits, "acting_s": total - env_s - refits}
+    stored = len(learner.stores[0]) if hasattr(learner, "stores") else 0
+    return {"kind": cfg.learner.kind, "trials": trials, "total_s": total, "environment_s": env_s, "refits_s": refits, "acting_s": total - env_s - refits,
+            "transitions_per_trial": stored / trials}
 
 
-def compare_learners(world: World, cfg: TrainConfig, trials: int, rounds: int = 1) -> dict:
-    """The online and the fitted learner on `cfg` (its learner section otherwise as it is), `trials`
-    trials each, in alternation over `rounds`; the ratio of their wall times is the median of the rounds'."""
-    import dataclasses
+LEARNER_ARMS = ("online", "fitted-store", "fitted-drawn")
+"""the learners `compare_learners` times: the online one, and the fitted one with each `fit_targets`"""
 
+REFIT_STORE_SIZES = (10_000, 100_000)
+"""the store sizes a refit is timed at, besides the config's store_capacity"""
+
+PROJECTED_TRIALS = (1_000, 4_000, 10_000)
+
+
+def _arm(cfg: TrainConfig, arm: str) -> TrainConfig:
+    kind, _, targets = arm.partition("-")
+    learner = dataclasses.replace(cfg.learner, kind=kind, **({"fit_targets": targets} if targets else {}))
+    return dataclasses.replace(cfg, learner=learner)
+
+
+def _fill_store(learner, size: int, rng: np.random.Generator) -> None:
+    """Seed 0's store holds `size` random transitions of the learner's shapes (inputs of unit spread,
+    returns of a few units, a bootstrap in 99 of 100, every component learning)."""
+    from pmrobot.learn.fitted import TransitionStore
+
+    store = learner.stores[0]
+    fresh = TransitionStore(store.capacity, store.widths["states"], learner.objectives)
+    for name, width in fresh.widths.items():
+        fresh.arrays[name] = rng.standard_normal((size, width)).astype(np.float32)
+    fresh.arrays["masks"][:] = 1.0
+    fresh.arrays["reach"][:] = np.where(rng.random((size, 1)) < 0.01, 0.0, 0.73).astype(np.float32)
+    fresh.count = size
+    learner.stores[0] = fresh
+
+
+def refit_seconds(world: World, cfg: TrainConfig, rounds: int = 1) -> dict:
+    """Seconds of one refit of each `fit_targets`, at REFIT_STORE_SIZES and the config's store
+    capacity, on stores of random transitions of the config's shapes (medians of `rounds`, after an
+    untimed first refit: torch's first calls on new shapes cost seconds)."""
+    env, rng = WorldEnv(world, cfg.env), np.random.default_rng(0)
+    sizes = sorted({*(s for s in REFIT_STORE_SIZES if s < cfg.learner.store_capacity), cfg.learner.store_capacity})
+    out = {}
+    for targets in ("store", "drawn"):
+        learner = make_learner(_arm(cfg, f"fitted-{targets}"), env)
+        _fill_store(learner, sizes[0], rng)
+        learner.refit(0, cfg.learner.fit_lr)
+        out[targets] = {}
+        for size in sizes:
+            _fill_store(learner, size, rng)
+            times = []
+            for _ in range(rounds):
+                began = time.perf_counter()
+                learner.refit(0, cfg.learner.fit_lr)
+                times.append(time.perf_counter() - began)
+            out[targets][str(size)] = statistics.median(times)
+    return out
+
+
+def projected_run_s(split: dict, refits: dict[str, float], fit_every: int, capacity: int, trials: int) -> float:
+    """A fitted run's wall time projected from a measured one (`split`, `learner_split`): its seconds
+    per trial apart from refits, times `trials`, plus a refit every fit_every trials at the store size
+    it will have then (the measured transitions per trial, up to the capacity), its seconds read off
+    `refits` (store size -> seconds, linear between the sizes measured, the smallest's below them)."""
+    sizes = sorted(int(s) for s in refits)
+    seconds = [refits[str(s)] for s in sizes]
+    per_trial = (split["total_s"] - split["refits_s"]) / split["trials"]
+    total = per_trial * trials
+    for at in range(fit_every, trials, fit_every):
+        total += float(np.interp(min(capacity, at * split["transitions_per_trial"]), sizes, seconds))
+    return total
+
+
+def robots_side_by_side(world: World, cfg: TrainConfig, counts: tuple[int, ...], trials: int = 60) -> dict:
+    """Transitions collected per second by 1 robot (in this process) and by k robots side by side
+    (`pmrobot.learn.collectors`, worker processes), the same `trials` learning trials of the paper's
+    schedule on the first net (the fitted learner with trial_streams), the workers' start-up
+    not counted; and whether every count collected the same transitions. Beside them, Gymnasium's
+    AsyncVectorEnv of k robots stepping under the controller alone: robot steps per second with a
+    round trip between processes every control step, against one robot's steps in this process."""
+    c = dataclasses.replace(_arm(cfg, "fitted-drawn"), learner=dataclasses.replace(_arm(cfg, "fitted-drawn").learner, trial_streams=True))
+    env = WorldEnv(world, c.env)
+    env.fresh_physics = True
+    learner = make_learner(c, env)
+    jobs = [Job(EpisodeSpec(behaviour, "learn", random), t) for t, (behaviour, random) in ((t, schedule(t)) for t in range(trials))]
+
+    def collected(results) -> tuple[int, bytes]:
+        digest = hashlib.sha256()
+        for _, transitions in results:
+            for name in sorted(transitions):
+                digest.update(transitions[name].tobytes())
+        return sum(len(t["states"]) for _, t in results), digest.digest()
+
+    began = time.perf_counter()
+    count, reference = collected(run_jobs(env, learner, jobs, c.trials))
+    one = count / (time.perf_counter() - began)
+    rates, same = {"1": one}, True
+    for k in counts:
+        if k == 1:
+            continue
+        with RobotsSideBySide(env, c, c.seed, k) as crew:
+            crew.load_net(learner.net.parameters(0))
+            crew.run(jobs[:k])  # each worker's first episode: its first calls on new shapes
+            began = time.perf_counter()
+            count_k, digest = collected(crew.run(jobs))
+            rates[str(k)] = count_k / (time.perf_counter() - began)
+            same = same and digest == reference and count_k == count
+    steps = 2000
+    _, seconds = _env_steps(WorldEnv(world, cfg.env), steps)
+    per_step = {"1": steps / seconds}
+    for k in counts:
+        if k == 1:
+            continue
+        vector = gym.vector.AsyncVectorEnv([lambda: ScalarReward(WorldEnv(world, cfg.env)) for _ in range(k)])
+        try:
+            vector.reset(seed=0)
+            zeros = np.zeros((k, 2), dtype=np.float32)
+            for _ in range(50):
+                vector.step(zeros)
+            began = time.perf_counter()
+            for _ in range(steps // k):
+                vector.step(zeros)
+            per_step[str(k)] = (steps // k) * k / (time.perf_counter() - began)
+        finally:
+            vector.close()
+    return {"trials": trials, "transitions_per_s": rates, "over_one_robot": {k: r / one for k, r in rates.items()}, "same_transitions": same,
+            "async_vector_env_steps_per_s": per_step, "async_vector_env_over_one_robot": {k: r / per_step["1"] for k, r in per_step.items()}}
+
+
+def compare_learners(world: World, cfg: TrainConfig, trials: int, rounds: int = 1, robots: tuple[int, ...] | None = None) -> dict:
+    """The online and the fitted learner on `cfg` (its learner section otherwise as it is), the fitted
+    one with each `fit_targets`, `trials` trials each, in alternation over `rounds`; the ratios of
+    their wall times are the medians of the rounds'. Then a refit's seconds at three store sizes, the
+    wall time of PROJECTED_TRIALS trials projected from the measured run (the measured one beside its
+    own projection), and robots side by side at `robots` counts (default 1, 2, 4 and the machine's cores)."""
     torch.set_num_threads(1)
-    kinds = {k: dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, kind=k)) for k in ("online", "fitted")}
-    runs = [{k: learner_split(world, c, trials) for k, c in kinds.items()} for _ in range(rounds)]
-    median = {k: {f: statistics.median(r[k][f] for r in runs) for f in ("total_s", "environment_s", "refits_s", "acting_s")} for k in kinds}
-    return {"trials": trials, "rounds": rounds, **median, "fitted_over_online": statistics.median(r["fitted"]["total_s"] / r["online"]["total_s"] for r in runs)}
+    runs = [{arm: learner_split(world, _arm(cfg, arm), trials) for arm in LEARNER_ARMS} for _ in range(rounds)]
+    fields = ("total_s", "environment_s", "refits_s", "acting_s", "transitions_per_trial")
+    median = {arm: {"trials": trials, **{f: statistics.median(r[arm][f] for r in runs) for f in fields}} for arm in LEARNER_ARMS}
+    refits = refit_seconds(world, cfg, rounds)
+    learner = cfg.learner
+    capacity = str(learner.store_capacity)
+    smallest = str(min(int(s) for s in refits["drawn"]))
+    projected = {
+        arm: {str(n): projected_run_s(median[arm], refits[arm.split("-")[1]], learner.fit_every, learner.store_capacity, n) for n in (trials, *PROJECTED_TRIALS)}
+        for arm in LEARNER_ARMS[1:]
+    }
+    cores = os.cpu_count() or 1
+    counts = robots or tuple(sorted({1, 2, 4, cores}))
+    return {
+        "world": world.name, "recipe": cfg.recipe, "trials": trials, "rounds": rounds, "cores": cores, **median,
+        "fitted_over_online": {arm: statistics.median(r[arm]["total_s"] / r["online"]["total_s"] for r in runs) for arm in LEARNER_ARMS[1:]},
+        "refit_s": refits,
+        "refit_s_per_trial": {t: {s: v / learner.fit_every for s, v in sizes.items()} for t, sizes in refits.items()},
+        "refit_at_capacity_over_smallest": {t: sizes[capacity] / sizes[smallest] for t, sizes in refits.items()},
+        "projected_s": projected,
+        "projected_over_1000": {arm: {n: p[n] / p["1000"] for n in ("4000", "10000")} for arm, p in projected.items()},
+        "robots": robots_side_by_side(world, cfg, counts),
+    }
 
 
 def format_learners(result: dict) -> str:
-    lines = [f"{result['trials']} trials of training with the greedy evaluations, one core (medians of {result['rounds']} alternating round(s))"]
-    for k in ("online", "fitted"):
-        r = result[k]
+    lines = [f"world {result['world']}, recipe {result['recipe']}: {result['trials']} trials of training with the greedy evaluations, "
+             f"one core (medians of {result['rounds']} alternating round(s))"]
+    for arm in LEARNER_ARMS:
+        r = result[arm]
+        over = f"   ({result['fitted_over_online'][arm]:.2f}x the online learner)" if arm in result["fitted_over_online"] else ""
         lines.append(
-            f"  {k:<7} learner  {r['total_s']:>8.1f} s: environment {r['environment_s']:.1f} s, acting and learning steps "
-            f"{r['acting_s']:.1f} s, refits {r['refits_s']:.1f} s"
+            f"  {arm:<13} {r['total_s']:>8.1f} s: environment {r['environment_s']:.1f} s, acting and learning steps "
+            f"{r['acting_s']:.1f} s, refits {r['refits_s']:.1f} s{over}"
         )
-    lines.append(f"  fitted over online   {result['fitted_over_online']:>6.2f}x wall time")
+    lines.append("  one refit, on a store of random transitions of the config's shapes [s per trial: the refit over fit_every]")
+    for targets, sizes in result["refit_s_per_trial"].items():
+        cells = ", ".join(f"{int(s):,} transitions {v:.3f}" for s, v in sizes.items())
+        lines.append(f"    fit_targets {targets:<5}  {cells}   (at the capacity {result['refit_at_capacity_over_smallest'][targets]:.2f}x the smallest)")
+    lines.append("  projected wall time (the measured run's seconds per trial apart from refits, and a refit every fit_every trials at its store's size)")
+    for arm, p in result["projected_s"].items():
+        measured = result[arm]["total_s"]
+        cells = ", ".join(f"{int(n):,} trials {s:.0f} s" for n, s in p.items() if int(n) != result["trials"] or n in ("1000", "4000", "10000"))
+        ratios = result["projected_over_1000"][arm]
+        lines.append(f"    {arm:<13} {cells}; 4,000 over 1,000 {ratios['4000']:.2f}x, 10,000 over 1,000 {ratios['10000']:.2f}x "
+                     f"(the {result['trials']:,} measured: {measured:.0f} s, projected {p[str(result['trials'])]:.0f} s)")
+    robots = result["robots"]
+    cells = ", ".join(f"{k}: {v:,.0f}/s ({robots['over_one_robot'][k]:.2f}x)" for k, v in robots["transitions_per_s"].items())
+    lines.append(f"  robots side by side, transitions collected ({result['cores']} cores here; the same transitions at every count: "
+                 f"{'yes' if robots['same_transitions'] else 'NO'})  {cells}")
+    cells = ", ".join(f"{k}: {v:,.0f}/s ({robots['async_vector_env_over_one_robot'][k]:.2f}x)" for k, v in robots["async_vector_env_steps_per_s"].items())
+    lines.append(f"  Gymnasium AsyncVectorEnv, robot steps under the controller alone, a round trip every step  {cells}")
     return "\n".join(lines)
 
 
@@ -246,6 +453,7 @@ def bench(world: World, cfg: TrainConfig, repeats: int = 5, steps: int = 2000, t
         "robot_floor_us": floor,
         "range_beams": beams,
         "range_sensor_us_per_step": range_us,
+        "env_step_split_us": {"plain": env_step_split(plain, steps), f"{beams} beams": env_step_split(ranged, steps)},
         "rgb_array_frames_per_s": render_rate,
         "rgb_array_full_redraw_frames_per_s": redraw_rate,
         "ratios": {
@@ -272,6 +480,8 @@ def format_bench(result: dict) -> str:
             f"  environment step         {result['env_steps_per_s']:>12,.0f} /s   "
             f"({r['env_cost_over_bare_pymunk']:.1f}x the {result['substeps']} bare pymunk steps of a substepped control step, "
             f"{r['env_cost_over_one_bare_step']:.0f}x one)",
+            *(f"    {name}: " + ", ".join(f"{part} {us:.1f}" for part, us in split.items()) + " us"
+              for name, split in result["env_step_split_us"].items()),
             f"  range sensor             {result['range_sensor_us_per_step']:>12.0f} us a step for {result['range_beams']} beams "
             f"(an environment step with it costs {range_ratio:.2f}x one without, in alternation)",
             f"  training step            {result['train_steps_per_s']:>12,.0f} /s   ({r['train_cost_over_env']:.1f}x an environment step)",

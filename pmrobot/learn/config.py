@@ -175,6 +175,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.safe_timeout_margin", -1000 <= cfg.learner.safe_timeout_margin <= 0, "must be in [-1000, 0]: a run that never arrives is no safer than touching danger"),
         ("learner.safe_backup", cfg.learner.safe_backup == "sum" or cfg.learner.kind == "fitted" or (cfg.learner.n_step == 1 and cfg.learner.replay == 0),
          "maximin with the online learner needs learner.n_step 1 and learner.replay 0 (its one-step target)"),
+        ("learner.fit_target_pool", 256 <= cfg.learner.fit_target_pool <= MAX_STORE_CAPACITY, f"must be in [256, {MAX_STORE_CAPACITY:,}] transitions"),
         ("learner.trial_streams", not cfg.learner.trial_streams or cfg.learner.kind == "fitted", "needs learner.kind fitted (the online learner's net changes every step, so its trials cannot run side by side)"),
         ("learner.store_capacity", 1 <= cfg.learner.store_capacity <= MAX_STORE_CAPACITY, f"must be in [1, {MAX_STORE_CAPACITY:,}] transitions per seed (about 200 bytes each)"),
     ]

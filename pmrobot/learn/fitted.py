@@ -11,7 +11,8 @@ The net is one tanh network over [state, action] with one output per objective (
 Between refits its weights do not change, so acting runs on numpy copies of them: one small matrix
 product per choice. A refit is `fit_iterations` rounds of: the targets from the net as it is (one
 batched product over the grid) of the whole store, or (`fit_targets: drawn`) of the transitions the
-round's minibatches draw, then `fit_batches` Adam minibatches on them.
+round's minibatches draw, or (`pool`) of a pool of `fit_target_pool` transitions drawn from the
+store that the round's minibatches draw from, then `fit_batches` Adam minibatches on them.
 
 The chosen torque pair is held for `action_hold` control steps; a stored transition spans the hold,
 its rewards summed with their discounts (a semi-Markov step), so that the bootstrap reaches further.
@@ -337,17 +338,21 @@ class FittedLearner(GridActing):
     def refit(self, seed: int, lr: float) -> None:
         """fit_iterations rounds of fitted Q-iteration on seed `seed`'s store: each draws its
         minibatches, computes their targets from the net as it stands at the round's start (of the
-        whole store, or with `fit_targets: drawn` of the transitions drawn only), standardises the
+        whole store, or with `fit_targets` drawn or pool of the transitions drawn only), standardises the
         outputs on those targets and takes the optimiser's steps."""
         began = time.perf_counter()
         cfg, store, net = self.cfg, self.stores[seed], self.net.nets[seed]
         inputs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1))
         masks = torch.from_numpy(store.filled("masks"))
-        n, rng, drawn = len(store), self.fit_rngs[seed], cfg.fit_targets == "drawn"
+        n, rng, mode = len(store), self.fit_rngs[seed], cfg.fit_targets
         counts = masks.sum(0)  # over the whole store: a component with nothing to learn is one with no stored transition
         for _ in range(cfg.fit_iterations):
-            draws = [rng.integers(0, n, size=cfg.fit_batch_size) for _ in range(cfg.fit_batches)]  # the stream as drawn batch by batch
-            if drawn:
+            if mode == "pool" and n > cfg.fit_target_pool:  # the minibatches draw from a pool drawn afresh
+                pool = np.sort(rng.choice(n, size=cfg.fit_target_pool, replace=False))
+                draws = [pool[rng.integers(0, len(pool), size=cfg.fit_batch_size)] for _ in range(cfg.fit_batches)]
+            else:
+                draws = [rng.integers(0, n, size=cfg.fit_batch_size) for _ in range(cfg.fit_batches)]  # the stream as drawn batch by batch
+            if mode != "store":
                 rows, positions = np.unique(np.concatenate(draws), return_inverse=True)
                 rows = torch.from_numpy(rows)
                 batches = torch.from_numpy(positions.reshape(cfg.fit_batches, cfg.fit_batch_size))

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 LEARNER_KINDS = ("online", "fitted")
 FIT_LOSSES = ("mse", "huber")
-FIT_TARGETS = ("store", "drawn")
+FIT_TARGETS = ("store", "drawn", "pool")
 """which transitions a refit iteration computes targets for (`FittedLearner.refit`)"""
 SAFE_BACKUPS = ("sum", "maximin")
 """the safe objective's Bellman backups (`pmrobot.learn.backups`)"""
@@ -80,7 +80,11 @@ class LearnerConfig:
     them (its cost grows with the store); or `drawn`, only of the transitions its minibatches draw
     (at most fit_batches x fit_batch_size, whatever the store holds), standardised on those: the
     same target for the same frozen net, at a cost that stops growing once the store is larger
-    than the draws"""
+    than the draws; or `pool`, each iteration draws `fit_target_pool` distinct transitions from the
+    store (all of them while it holds fewer), computes their targets, and its minibatches draw from
+    them: a cost bounded by the pool, each iteration fitted on fewer distinct transitions"""
+    fit_target_pool: int = 16_384
+    """fitted, fit_targets pool: the transitions whose targets an iteration computes"""
     fit_loss: str = "mse"
     """fitted: `mse`, or `huber` (quadratic within one normalised unit of the target, linear beyond)"""
     fit_hidden: int = 64

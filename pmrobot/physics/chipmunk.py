@@ -28,6 +28,8 @@ FUNCTIONS = (
     "cpBodyGetAngularVelocity",
     "cpBodySetAngularVelocity",
     "cpBodyUpdatePosition",
+    "cpSpaceSegmentQueryFirst",
+    "cpSpaceStep",
 )
 HANDLES = ((pymunk.Body, "_body"), (pymunk.Shape, "_shape"), (pymunk.Space, "_space"))
 

@@ -111,6 +111,7 @@ class Simulation:
         self._substep = self._step_constants(dt / substeps, 3)
         self._whole_step = self._step_constants(dt, 5)  # one pymunk step per control step
         self._query = ShapeQuery()
+        self._segment = ffi.new("cpSegmentQueryInfo *")  # Space.segment_query_first's result, without its wrapper
         self._build_space()
         self.reset()
 
@@ -180,6 +181,7 @@ class Simulation:
         space.add(body, shape)
         self.body, self.shape = body, shape
         self._b = body_handle(body)  # pymunk's C handle of the body (the wheel callbacks and read-outs use it)
+        self._s = space_handle(space)  # ... and of the space (its step and queries)
         space.on_collision(ROBOT_TYPE, SOLID_TYPE, begin=self._on_contact)
 
     @staticmethod
@@ -284,13 +286,16 @@ class Simulation:
         turn = self._half_track * (self._drive_right - self._drive_left)
         self._v_ss = drive / (2 * self._damping)
         self._w_ss = turn / (2 * self._damping * self._half_track**2)
+        # pymunk's Space.step is this C call and bookkeeping for shapes added or removed within a step
+        # (none are) and for post-step callbacks (none are registered).
         if self.adaptive and not self._contact_possible():
             self._constants = self._whole_step
-            self.space.step(self.dt)
+            lib.cpSpaceStep(self._s, self.dt)
         else:
             self._constants = self._substep
+            h, space = self._substep[0], self._s
             for _ in range(self.substeps):
-                self.space.step(self._substep[0])
+                lib.cpSpaceStep(space, h)
         self.time += self.dt
         return s_r, s_l
 
@@ -306,7 +311,7 @@ class Simulation:
         reach = self.dt * max(math.hypot(velocity.x, velocity.y), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
         position = lib.cpBodyGetPosition(b)
         # Space.point_query_nearest without its wrapper: the C call, NULL when nothing is in reach.
-        return lib.cpSpacePointQueryNearest(space_handle(self.space), position, reach, self._solid_query, self._query.info) != NULL
+        return lib.cpSpacePointQueryNearest(self._s, position, reach, self._solid_query, self._query.info) != NULL
 
     # Read-outs call pymunk's C getters directly (the values of body.position etc., without the
     # Python wrappers' Vec2d objects).
@@ -364,13 +369,14 @@ class Simulation:
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        del state["_b"], state["_query"]  # C handles: rebuilt on unpickling
+        del state["_b"], state["_s"], state["_query"], state["_segment"]  # C handles: rebuilt on unpickling
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        self._b = body_handle(self.body)
+        self._b, self._s = body_handle(self.body), space_handle(self.space)
         self._query = ShapeQuery()
+        self._segment = ffi.new("cpSegmentQueryInfo *")
 
     def region_distances(self, point: tuple[float, float]) -> list[tuple[float, tuple[float, float]]]:
         """For each world region, in world order: (distance from `point` to it, nearest point).
@@ -387,14 +393,14 @@ class Simulation:
         """Range-sensor beams from the robot's centre at world angles `angles` [rad], `reach` long, by
         pymunk segment queries: (distance to the first obstacle or wall, distance to the first danger
         region) per beam [m]; `reach` where a beam meets nothing, 0 for danger when the centre is in it."""
-        space, (x, y) = self.space, self.position
+        # Space.segment_query_first without its wrapper: the same C call, NULL where nothing is hit.
+        space, info, query, (x, y) = self._s, self._segment, lib.cpSpaceSegmentQueryFirst, self.position
+        start, solid, danger = (x, y), self._solid_query, self._danger_query
         solids, dangers = [], []
         for angle in angles:
             end = (x + reach * math.cos(angle), y + reach * math.sin(angle))
-            hit = space.segment_query_first((x, y), end, 0.0, self._solid_query)
-            solids.append(reach if hit is None else hit.alpha * reach)
-            hit = space.segment_query_first((x, y), end, 0.0, self._danger_query)
-            dangers.append(reach if hit is None else hit.alpha * reach)
+            solids.append(reach if query(space, start, end, 0.0, solid, info) == NULL else info.alpha * reach)
+            dangers.append(reach if query(space, start, end, 0.0, danger, info) == NULL else info.alpha * reach)
         return solids, dangers
 
     def wheel_terrain(self) -> tuple[Region | None, Region | None]:

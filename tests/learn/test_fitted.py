@@ -118,11 +118,11 @@ def test_a_hold_is_one_transition_of_its_discounted_rewards_and_an_episode_end_c
     assert len(store) == 2 and not fl.holding(0), "greedy episodes hold too, and store nothing"
 
 
-@pytest.mark.parametrize("loss,targets", [("mse", "store"), ("huber", "store"), ("mse", "drawn")])
+@pytest.mark.parametrize("loss,targets", [("mse", "store"), ("huber", "store"), ("mse", "drawn"), ("mse", "pool")])
 def test_a_refit_fits_the_targets_it_is_given(loss, targets):
     """Terminal transitions: the targets are the rewards themselves, one per objective and of very
     different scales; after a refit every component is near its own (a refit that does not fit fails)."""
-    cfg = dataclasses.replace(FITTED, fit_iterations=1, fit_batches=600, fit_batch_size=64, fit_hidden=32, fit_lr=0.01, fit_loss=loss, fit_targets=targets)
+    cfg = dataclasses.replace(FITTED, fit_iterations=1, fit_batches=600, fit_batch_size=64, fit_hidden=32, fit_lr=0.01, fit_loss=loss, fit_targets=targets, fit_target_pool=256)
     fl = learner(cfg)
     rng = np.random.default_rng(0)
     xs = rng.uniform(-1, 1, size=(400, STATES)).astype(np.float32)
@@ -147,9 +147,9 @@ def test_a_component_masked_out_is_not_fitted():
     assert torch.equal(last.detach()[0, 1], before[0, 1]) and not torch.equal(last.detach()[0, 0], before[0, 0])
 
 
-@pytest.mark.parametrize("targets", ["store", "drawn"])
+@pytest.mark.parametrize("targets", ["store", "drawn", "pool"])
 def test_fitted_runs_are_deterministic_resume_exactly_and_open_for_evaluation(tmp_path, targets):
-    tiny = dataclasses.replace(TINY, learner=dataclasses.replace(FITTED, fit_targets=targets))
+    tiny = dataclasses.replace(TINY, learner=dataclasses.replace(FITTED, fit_targets=targets, fit_target_pool=256))
     whole = train(PAPER, tiny, tmp_path / "whole")
     again = train(PAPER, tiny, tmp_path / "again")
     assert (whole / "metrics.csv").read_text() == (again / "metrics.csv").read_text()
@@ -201,7 +201,7 @@ def test_config_keys_of_the_fitted_learner_are_checked():
     for said in ("'fited' is not one of online, fitted; did you mean 'fitted'?", "'l1' is not one of mse, huber", "learner.action_hold", "learner.store_capacity", "fit_iterations x fit_batches"):
         assert said in text, said
     assert parse_config("learner:\n  kind: fitted\n  fit_loss: huber\n").learner.fit_loss == "huber"
-    with pytest.raises(ConfigError, match="'al' is not one of store, drawn"):
+    with pytest.raises(ConfigError, match="'al' is not one of store, drawn, pool"):
         parse_config("learner:\n  kind: fitted\n  fit_targets: al\n")
 
 

@@ -205,7 +205,6 @@ def register_report(sub) -> None:
 
 def run_bench(args) -> int:
     from pmrobot.experiments.bench import bench, format_bench
-
     from pmrobot.files.atomic import atomic_write_text
 
     if args.out:

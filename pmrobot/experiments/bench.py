@@ -247,13 +247,13 @@ def _fill_store(learner, size: int, rng: np.random.Generator) -> None:
 
 
 def refit_seconds(world: World, cfg: TrainConfig, rounds: int = 1) -> dict:
-    """Seconds of one refit of each `fit_targets`, at REFIT_STORE_SIZES and the config's store
+    """Seconds of one refit of each `fit_targets` (pool: the config's fit_target_pool), at REFIT_STORE_SIZES and the config's store
     capacity, on stores of random transitions of the config's shapes (medians of `rounds`, after an
     untimed first refit: torch's first calls on new shapes cost seconds)."""
     env, rng = WorldEnv(world, cfg.env), np.random.default_rng(0)
     sizes = sorted({*(s for s in REFIT_STORE_SIZES if s < cfg.learner.store_capacity), cfg.learner.store_capacity})
     out = {}
-    for targets in ("store", "drawn"):
+    for targets in ("store", "drawn", "pool"):
         learner = make_learner(_arm(cfg, f"fitted-{targets}"), env)
         _fill_store(learner, sizes[0], rng)
         learner.refit(0, cfg.learner.fit_lr)
@@ -353,9 +353,11 @@ def compare_learners(world: World, cfg: TrainConfig, trials: int, rounds: int = 
     learner = cfg.learner
     capacity = str(learner.store_capacity)
     smallest = str(min(int(s) for s in refits["drawn"]))
+    # fit_targets pool: its refits on the drawn run's steps (the two differ only in their refits)
+    measured = {**{arm: median[arm] for arm in LEARNER_ARMS[1:]}, "fitted-pool": median["fitted-drawn"]}
     projected = {
-        arm: {str(n): projected_run_s(median[arm], refits[arm.split("-")[1]], learner.fit_every, learner.store_capacity, n) for n in (trials, *PROJECTED_TRIALS)}
-        for arm in LEARNER_ARMS[1:]
+        arm: {str(n): projected_run_s(split, refits[arm.split("-")[1]], learner.fit_every, learner.store_capacity, n) for n in (trials, *PROJECTED_TRIALS)}
+        for arm, split in measured.items()
     }
     cores = os.cpu_count() or 1
     counts = robots or tuple(sorted({1, 2, 4, cores}))
@@ -387,11 +389,11 @@ def format_learners(result: dict) -> str:
         lines.append(f"    fit_targets {targets:<5}  {cells}   (at the capacity {result['refit_at_capacity_over_smallest'][targets]:.2f}x the smallest)")
     lines.append("  projected wall time (the measured run's seconds per trial apart from refits, and a refit every fit_every trials at its store's size)")
     for arm, p in result["projected_s"].items():
-        measured = result[arm]["total_s"]
         cells = ", ".join(f"{int(n):,} trials {s:.0f} s" for n, s in p.items() if int(n) != result["trials"] or n in ("1000", "4000", "10000"))
         ratios = result["projected_over_1000"][arm]
-        lines.append(f"    {arm:<13} {cells}; 4,000 over 1,000 {ratios['4000']:.2f}x, 10,000 over 1,000 {ratios['10000']:.2f}x "
-                     f"(the {result['trials']:,} measured: {measured:.0f} s, projected {p[str(result['trials'])]:.0f} s)")
+        check = (f"the {result['trials']:,} measured: {result[arm]['total_s']:.0f} s, projected {p[str(result['trials'])]:.0f} s" if arm in result
+                 else "on fitted-drawn's steps")
+        lines.append(f"    {arm:<13} {cells}; 4,000 over 1,000 {ratios['4000']:.2f}x, 10,000 over 1,000 {ratios['10000']:.2f}x ({check})")
     robots = result["robots"]
     cells = ", ".join(f"{k}: {v:,.0f}/s ({robots['over_one_robot'][k]:.2f}x)" for k, v in robots["transitions_per_s"].items())
     lines.append(f"  robots side by side, transitions collected ({result['cores']} cores here; the same transitions at every count: "

@@ -16,7 +16,9 @@ than one robot alone on a 2-core machine. Episodes cross the process boundary on
 
 from __future__ import annotations
 
+import collections
 import multiprocessing
+import multiprocessing.connection
 import traceback
 from dataclasses import dataclass
 
@@ -28,6 +30,9 @@ from pmrobot.learn.rollouts import Episode, EpisodeSpec, run_programs
 
 MAX_ROBOTS = 64
 """the most robots (worker processes) one run may collect with"""
+
+AHEAD = 2
+"""jobs queued at each robot at a time (one running, one waiting: no robot idles for a round trip)"""
 
 
 @dataclass(frozen=True)
@@ -49,14 +54,15 @@ def run_jobs(env: WorldEnv, learner, jobs: list[Job], trials: int) -> list[tuple
         if job.trial is not None:
             learner.set_schedule(job.trial, trials)  # the worker's store is empty: no refit here, only the trial's schedule
         done: list[Episode] = []
-
-        def program(spec=job.spec):
-            done.append((yield spec))
-
-        run_programs([env], learner, [program()])
+        run_programs([env], learner, [_one(job.spec, done)])
         out.append((done[0], {k: store.filled(k).copy() for k in STORE_FIELDS}))
         store.count = 0
     return out
+
+
+def _one(spec: EpisodeSpec, done: list):
+    """An episode program of one episode, which it appends to `done`."""
+    done.append((yield spec))
 
 
 def _worker(connection, env: WorldEnv, cfg: TrainConfig, seed: int) -> None:
@@ -124,15 +130,27 @@ class RobotsSideBySide:
             self._receive(connection, "ok")
 
     def run(self, jobs: list[Job]) -> list[tuple[Episode, dict[str, np.ndarray]]]:
-        """The jobs' results in job order; job i runs on robot i mod robots."""
-        shares = [jobs[r :: self.robots] for r in range(self.robots)]
-        busy = [(r, connection) for r, connection in enumerate(self._connections) if shares[r]]
-        for r, connection in busy:
-            connection.send(("jobs", shares[r]))
+        """The jobs' results in job order. Each robot has up to AHEAD jobs queued and gets the next
+        as one comes back, so that robots with short episodes are not left waiting on one with long
+        ones; which robot ran a job does not change its result."""
+        pending = collections.deque(enumerate(jobs))
+        queued: dict = {connection: collections.deque() for connection in self._connections}
         results: list = [None] * len(jobs)
-        for r, connection in busy:
-            for k, result in enumerate(self._receive(connection, "done")):
-                results[r + k * self.robots] = result
+
+        def give(connection) -> None:
+            index, job = pending.popleft()
+            connection.send(("jobs", [job]))
+            queued[connection].append(index)
+
+        for _ in range(AHEAD):
+            for connection in self._connections:
+                if pending:
+                    give(connection)
+        while any(queued.values()):
+            for connection in multiprocessing.connection.wait([c for c, q in queued.items() if q]):
+                results[queued[connection].popleft()] = self._receive(connection, "done")[0]
+                if pending:
+                    give(connection)
         return results
 
     def close(self) -> None:

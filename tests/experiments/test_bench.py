@@ -42,3 +42,51 @@ def test_numpy_env_probe_runs(capsys):
     probe.main(robots=3, steps=20, repeats=1)
     out = capsys.readouterr().out
     assert "us per robot" in out and "numpy arctan2 != math.atan2" in out
+
+
+def test_bench_learners_reports_refits_projections_and_robots_side_by_side():
+    """`--learners` on a tiny config: every arm timed, a refit at each store size, projections that
+    add up, and robots side by side that collect the same transitions as one robot."""
+    import dataclasses
+
+    from pmrobot.experiments.bench import compare_learners, format_learners, projected_run_s
+    from pmrobot.learn.config import TrainConfig
+    from pmrobot.learn.learner_config import LearnerConfig
+    from pmrobot.world.worldfile import load_world
+
+    learner = LearnerConfig(kind="fitted", fit_every=3, fit_batches=10, fit_batch_size=32, fit_hidden=8, store_capacity=12_000, fit_target_pool=2048)
+    cfg = TrainConfig(trials=6, eval_every=3, learner=learner)
+    out = compare_learners(load_world(ROOT / "worlds" / "paper.yaml"), cfg, trials=6, robots=(1, 2))
+    for arm in ("online", "fitted-store", "fitted-drawn"):
+        assert out[arm]["total_s"] > 0 and out[arm]["environment_s"] > 0
+    assert out["online"]["refits_s"] == 0 and out["fitted-drawn"]["refits_s"] > 0
+    assert set(out["refit_s"]) == {"store", "drawn", "pool"} and set(out["refit_s"]["drawn"]) == {"10000", "12000"}
+    split = out["fitted-drawn"]
+    assert out["projected_s"]["fitted-drawn"]["4000"] == pytest.approx(projected_run_s(split, out["refit_s"]["drawn"], 3, 12_000, 4000))
+    assert out["projected_s"]["fitted-drawn"]["4000"] > out["projected_s"]["fitted-drawn"]["1000"] > 0
+    robots = out["robots"]
+    assert robots["same_transitions"] and set(robots["transitions_per_s"]) == {"1", "2"} and robots["over_one_robot"]["1"] == 1.0
+    assert robots["async_vector_env_steps_per_s"]["2"] > 0
+    text = format_learners(out)
+    assert "robots side by side" in text and "fit_targets drawn" in text and "AsyncVectorEnv" in text
+    assert dataclasses.asdict(cfg)  # the config is left as it was given
+
+
+def test_bench_refuses_to_overwrite_its_out_file_before_measuring(tmp_path):
+    existing = tmp_path / "bench.json"
+    existing.write_text("mine\n")
+    proc = run("bench", "--out", str(existing))
+    assert proc.returncode == 1 and "already exists; pass --force" in proc.stderr and "Traceback" not in proc.stderr
+    assert existing.read_text() == "mine\n"
+
+
+def test_numpy_rays_probe_matches_chipmunk(capsys):
+    """The probe of beams cast at once in numpy: on every shipped world its distances are Chipmunk's."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("numpy_rays_probe", ROOT / "benchmarks" / "numpy_rays_probe.py")
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    probe.main(poses=20)
+    out = capsys.readouterr().out
+    assert ": 0 differ from Chipmunk's segment queries" in out and "numpy over the C queries" in out

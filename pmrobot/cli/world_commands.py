@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 from pmrobot.cli import options
+from pmrobot.cli.options import UsageError
 from pmrobot.files.atomic import check_writable
 from pmrobot.learn.config import MAX_DT, MAX_SUBSTEPS, MIN_DT
 from pmrobot.world.worldfile import WorldError, load_world
@@ -84,6 +86,59 @@ def register_check_world(sub) -> None:
     )
     p.add_argument("worlds", nargs="+", metavar="WORLD", help="world files or shipped worlds' names (see pmrobot worlds)")
     p.set_defaults(run=run_check_world)
+
+
+def run_generate_worlds(args) -> int:
+    from pmrobot.cli.progress import print_bar
+    from pmrobot.env.generated import GenerationFailed, generate_worlds
+    from pmrobot.files.atomic import atomic_write_text
+    from pmrobot.world.generator import GeneratorError, GeneratorSettings, load_generator_settings
+
+    try:
+        settings = load_generator_settings(args.settings) if args.settings else GeneratorSettings()
+    except GeneratorError as exc:
+        for problem in exc.problems:
+            print(problem, file=sys.stderr)
+        return 1
+    out = Path(args.out)
+    names = [out / f"gen-{args.seed}-{i:04d}.yaml" for i in range(args.count)]
+    if not args.force:
+        taken = [p for p in names if p.exists()]
+        if taken:
+            raise UsageError(f"pmrobot generate-worlds: {len(taken)} of the files exist already (the first: {taken[0]}); "
+                             "pass --force to overwrite them, or choose another -o or --seed")
+    tty = sys.stderr.isatty()
+    show = None if args.quiet else (lambda done, total: (tty or done == total) and print_bar(done, total, f"world {done}/{total}", tty))
+    try:
+        worlds = generate_worlds(settings, args.count, args.seed, show)
+    except GenerationFailed as exc:
+        for problem in exc.problems:
+            print(problem, file=sys.stderr)
+        return 1
+    for path, world in zip(names, worlds):
+        atomic_write_text(path, world.text)
+    redraws = sum(w.redraws for w in worlds)
+    print(f"wrote {len(worlds)} worlds to {out} (generator seed {args.seed}; {redraws} draws failed the checks and were drawn again)")
+    return 0
+
+
+def register_generate_worlds(sub) -> None:
+    from pmrobot.world.generator import MAX_COUNT
+
+    p = sub.add_parser(
+        "generate-worlds",
+        help="write random world files that pass check-world",
+        description="Write COUNT world files gen-SEED-NNNN.yaml into DIR: random rooms with obstacles, slippery ground and danger "
+        "(one danger region across the straight line), a start, a target and a tasks section. Each passes check-world (a draw "
+        "that does not is drawn again, and the redraws are counted); the same seed writes the same files, byte for byte.",
+    )
+    p.add_argument("--count", type=options.int_in(1, MAX_COUNT), required=True, metavar="N", help="worlds to write")
+    p.add_argument("--seed", type=options.int_in(0, 2**31 - 1), default=0, metavar="S", help="the generator's seed (default 0)")
+    p.add_argument("-o", "--out", required=True, metavar="DIR", help="folder to write them into (made if missing)")
+    p.add_argument("--settings", metavar="GEN.yaml", help="the generator's knobs (default: the shipped ones, docs/worlds.md)")
+    p.add_argument("--force", action="store_true", help="overwrite files of the same names")
+    options.add_quiet(p)
+    p.set_defaults(run=run_generate_worlds)
 
 
 def run_show_world(args) -> int:
@@ -225,4 +280,4 @@ def register_optimum(sub) -> None:
     p.set_defaults(run=run_optimum)
 
 
-COMMANDS = (register_check_world, register_worlds, register_show_world, register_schema, register_validate_dynamics, register_optimum)
+COMMANDS = (register_check_world, register_generate_worlds, register_worlds, register_show_world, register_schema, register_validate_dynamics, register_optimum)

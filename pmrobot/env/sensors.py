@@ -78,17 +78,19 @@ def far_distance(world: World) -> float:
     return math.hypot(w, h)
 
 
-def observe(world: World, readout: Readout, danger: bool = False) -> np.ndarray:
+def observe(world: World, readout: Readout, danger: bool = False, far: float | None = None) -> np.ndarray:
     """The 14 paper inputs, in physical units (see OBSERVATION_NAMES), as float32; `danger`: then the
-    distance and angle to the nearest danger region (DANGER_OBSERVATION_NAMES)."""
-    return np.asarray(observation_values(world, readout, danger), dtype=np.float32)
+    distance and angle to the nearest danger region (DANGER_OBSERVATION_NAMES). A region that does not
+    exist reads as lying `far` away (default: the world's diagonal)."""
+    return np.asarray(observation_values(world, readout, danger, far), dtype=np.float32)
 
 
-def observation_values(world: World, readout: Readout, danger: bool = False) -> list[float]:
+def observation_values(world: World, readout: Readout, danger: bool = False, far: float | None = None) -> list[float]:
     """`observe`'s values as a list of Python floats (the environment appends its further inputs
     and converts once)."""
     p, heading = readout.position, readout.heading
-    far, target, d = far_distance(world), world.target_position, readout.region_distances
+    far = far_distance(world) if far is None else far
+    target, d = world.target_position, readout.region_distances
     out = [math.dist(p, target), bearing(p, heading, target)]
     obstacle = min((d[i] for i in world.indices_of("obstacle")), key=_distance, default=None)
     slippery = sorted((d[i] for i in world.indices_of("slippery")), key=_distance)[:2]
@@ -106,10 +108,10 @@ def observation_values(world: World, readout: Readout, danger: bool = False) -> 
     return out
 
 
-def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: float = 50.0, danger: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """(low, high) of every observation, for the environment's Box."""
+def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: float = 50.0, danger: bool = False, far: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) of every observation, for the environment's Box (`far`: what an absent region reads as)."""
     (x0, y0), (x1, y1) = world.bounds
-    far = far_distance(world)
+    far = max(far_distance(world), far or 0.0)
     pi = math.pi
     low = [0, -pi, 0, -pi, 0, -pi, 0, -pi, x0, y0, -max_speed, -max_speed, -pi, -max_yaw_rate]
     high = [far, pi, far, pi, far, pi, far, pi, x1, y1, max_speed, max_speed, pi, max_yaw_rate]
@@ -118,18 +120,21 @@ def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: floa
     return np.asarray(low, dtype=np.float32), np.asarray(high, dtype=np.float32)
 
 
-def input_scale(world: World, speed_scale: float = 2.0, yaw_rate_scale: float = 3.0, danger: bool = False) -> tuple[np.ndarray, np.ndarray]:
+def input_scale(world: World, speed_scale: float = 2.0, yaw_rate_scale: float = 3.0, danger: bool = False, distance_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(offset, scale) so that (observation - offset) / scale is O(1): the Q-net's inputs.
 
     Distances over the world's diagonal, angles over pi, position mapped to [-1, 1] across the
-    bounds, velocities over `speed_scale` m/s, the yaw rate over `yaw_rate_scale` rad/s.
+    bounds, velocities over `speed_scale` m/s, the yaw rate over `yaw_rate_scale` rad/s. With
+    `distance_m` > 0, distances over that many metres instead and positions over it from the origin:
+    the same scaling on every map (`EnvConfig.input_distance_m`).
     """
     (x0, y0), (x1, y1) = world.bounds
-    far = far_distance(world)
+    far = distance_m or far_distance(world)
     pi = math.pi
-    offset = np.array([0, 0, 0, 0, 0, 0, 0, 0, (x0 + x1) / 2, (y0 + y1) / 2, 0, 0, 0, 0], dtype=np.float32)
+    centre, half = (((x0 + x1) / 2, (y0 + y1) / 2), ((x1 - x0) / 2, (y1 - y0) / 2)) if not distance_m else ((0.0, 0.0), (distance_m, distance_m))
+    offset = np.array([0, 0, 0, 0, 0, 0, 0, 0, centre[0], centre[1], 0, 0, 0, 0], dtype=np.float32)
     scale = np.array(
-        [far, pi, far, pi, far, pi, far, pi, (x1 - x0) / 2, (y1 - y0) / 2, speed_scale, speed_scale, pi, yaw_rate_scale],
+        [far, pi, far, pi, far, pi, far, pi, half[0], half[1], speed_scale, speed_scale, pi, yaw_rate_scale],
         dtype=np.float32,
     )
     if danger:  # the danger distance over 2 m, not the diagonal: it matters within a few metres

@@ -54,6 +54,11 @@ class EnvConfig:
     """an observation after those: the nearest the robot has come to danger so far this episode [m]
     (the safe score is the episode's minimum distance from danger; `rewards.safe_approach_cost` pays
     for every metre it shrinks, and a learner needs to see how far it stands to know what a step costs)"""
+    input_distance_m: float = 0.0
+    """0: the observed distances are scaled by the world's diagonal, positions across its bounds, and
+    an absent region reads as lying a diagonal away (as the paper's inputs on one map); > 0: distances
+    over this many metres and positions over it from the origin whatever the map, and an absent region
+    reads as this far: inputs that mean the same on every map (training across maps, `evaluate --world`)"""
     position_inputs: bool = True
     """observations 8-9, the absolute position x, y; false drops them (the rest move up two places): a
     policy that must carry over to other starts, targets or worlds cannot lean on where it is"""
@@ -102,8 +107,9 @@ def observation_layout(cfg: EnvConfig, world: World) -> tuple[np.ndarray, np.nda
     """(low, high, offset, scale) of every observation this configuration gives, in the order
     `WorldEnv` appends them: the environment's Box and the learner's input normalisation,
     (observation - offset) / scale = O(1), from one list so that they cannot drift apart."""
-    low, high = observation_bounds(world, danger=cfg.danger_inputs)
-    offset, scale = input_scale(world, danger=cfg.danger_inputs)
+    far = cfg.input_distance_m or None
+    low, high = observation_bounds(world, danger=cfg.danger_inputs, far=far)
+    offset, scale = input_scale(world, danger=cfg.danger_inputs, distance_m=cfg.input_distance_m)
     columns = [(low, high, offset, scale)]
     if not cfg.position_inputs:
         columns = [tuple(np.delete(c, POSITION_INPUTS) for c in columns[0])]
@@ -113,7 +119,7 @@ def observation_layout(cfg: EnvConfig, world: World) -> tuple[np.ndarray, np.nda
         n = len(FIELD_BEARINGS)
         columns.append(([-math.pi] * n, [math.pi] * n, [0.0] * n, [math.pi] * n))
     if cfg.nearest_input:  # over 2 m, as the danger distance
-        columns.append(([0.0], [far_distance(world)], [0.0], [2.0]))
+        columns.append(([0.0], [max(far_distance(world), cfg.input_distance_m)], [0.0], [2.0]))
     if cfg.range_beams:  # the beams' distances over their reach
         n = 2 * cfg.range_beams
         columns.append(([0.0] * n, [cfg.range_m] * n, [0.0] * n, [cfg.range_m] * n))

@@ -199,6 +199,7 @@ class WorldEnv(gym.Env):
         self._danger = self.world.indices_of("danger")
         self._obstacles = self.world.indices_of("obstacle")
         self._far = far_distance(self.world)
+        self._observed_far = cfg.input_distance_m or None  # what an absent region reads as (None: the diagonal)
         self._readout: Readout | None = None
         self.metadata = {**type(self).metadata, "render_fps": 1 / cfg.dt}  # frames play at simulated speed
         self.render_mode = render_mode
@@ -249,7 +250,7 @@ class WorldEnv(gym.Env):
 
     def _observe(self) -> np.ndarray:
         readout, cfg = self._readout, self.config
-        values = observation_values(self.world, readout, self._danger_inputs)
+        values = observation_values(self.world, readout, self._danger_inputs, self._observed_far)
         if not cfg.position_inputs:
             for i in sorted(POSITION_INPUTS, reverse=True):
                 del values[i]

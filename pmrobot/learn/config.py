@@ -138,6 +138,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("env.field_resolution_m", cfg.env.field_resolution_m >= MIN_FIELD_RESOLUTION_M, f"must be at least {MIN_FIELD_RESOLUTION_M:g} m"),
         ("env.range_beams", 0 <= cfg.env.range_beams <= MAX_RANGE_BEAMS, f"must be in [0, {MAX_RANGE_BEAMS}] (two segment queries a beam and step)"),
         ("env.range_m", 0 < cfg.env.range_m <= 1000, "must be in (0, 1000] m"),
+        ("env.input_distance_m", 0 <= cfg.env.input_distance_m <= 1000, "must be 0 (the world's diagonal) or a distance in (0, 1000] m"),
         ("env.field_max_nodes", 10_000 <= cfg.env.field_max_nodes <= MAX_FIELD_NODES, f"must be in [10,000, {MAX_FIELD_NODES:,}] (250 bytes and 9 us per node)"),
         ("env.field_margin_m", cfg.env.field_margin_m >= 0, "must be 0 or more"),
         ("env.field_danger_margin_m", cfg.env.field_danger_margin_m >= 0, "must be 0 or more"),

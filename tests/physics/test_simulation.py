@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from pmrobot.physics import simulation
 from pmrobot.physics.reference import steady_speed
 from pmrobot.physics.simulation import COLLISION_SLOP, Simulation, convex_pieces
 from pmrobot.world.worldfile import RobotParams, load_world, load_world_text
@@ -151,6 +152,20 @@ def test_same_inputs_same_trajectory():
     np.testing.assert_array_equal(run(), run())
 
 
+class _CountingSteps:
+    """Chipmunk's C functions, with the calls of cpSpaceStep counted."""
+
+    def __init__(self, lib, counted: list):
+        self._lib, self._counted = lib, counted
+
+    def __getattr__(self, name):
+        return getattr(self._lib, name)
+
+    def cpSpaceStep(self, space, h):
+        self._counted.append(h)
+        return self._lib.cpSpaceStep(space, h)
+
+
 @pytest.mark.parametrize("speed", [1.0, 4.0])
 def test_adaptive_substeps_equal_fixed_substeps(speed):
     """One pymunk step far from solids, `substeps` near them: the same trajectory as always
@@ -163,9 +178,9 @@ def test_adaptive_substeps_equal_fixed_substeps(speed):
         sim = Simulation(load_world_text(WALL), adaptive=adaptive)
         sim.reset(position=(14.0, 2.0), heading=0.05, speed=speed)
         counted = []
-        original = sim.space.step
-        sim.space.step = lambda h, original=original, counted=counted: (counted.append(h), original(h))
-        states.append(np.array([(sim.step(*tq), sim.state())[1] for tq in torques]))
+        with pytest.MonkeyPatch.context() as patch:  # the simulation steps pymunk through Chipmunk's C function: count those calls
+            patch.setattr(simulation, "lib", _CountingSteps(simulation.lib, counted))
+            states.append(np.array([(sim.step(*tq), sim.state())[1] for tq in torques]))
         steps.append(len(counted))
         assert sim.collisions >= 1
     np.testing.assert_allclose(states[0], states[1], rtol=0, atol=1e-9)

@@ -118,7 +118,8 @@ def run_generate_worlds(args) -> int:
     for path, world in zip(names, worlds):
         atomic_write_text(path, world.text)
     redraws = sum(w.redraws for w in worlds)
-    print(f"wrote {len(worlds)} worlds to {out} (generator seed {args.seed}; {redraws} draws failed the checks and were drawn again)")
+    print(f"wrote {len(worlds)} world{'s' if len(worlds) != 1 else ''} to {out} (generator seed {args.seed}; "
+          f"{redraws} draw{'s' if redraws != 1 else ''} failed the checks and {'were' if redraws != 1 else 'was'} drawn again)")
     return 0
 
 

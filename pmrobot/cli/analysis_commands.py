@@ -209,6 +209,11 @@ def run_bench(args) -> int:
 
     if args.out:
         check_writable(args.out, args.force)  # before minutes of measuring
+        parent = Path(args.out).resolve().parent
+        while not parent.exists():
+            parent = parent.parent
+        if not parent.is_dir():
+            raise UsageError(f"pmrobot bench: --out {args.out}: {parent} is a file, not a folder")
     world = load_world(args.world)
     cfg = options.train_config(args)
     if args.learners:

@@ -101,6 +101,8 @@ def run_generate_worlds(args) -> int:
             print(problem, file=sys.stderr)
         return 1
     out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"pmrobot generate-worlds: -o {out} is a file; give a folder (it is made if missing)")
     names = [out / f"gen-{args.seed}-{i:04d}.yaml" for i in range(args.count)]
     if not args.force:
         taken = [p for p in names if p.exists()]
@@ -115,8 +117,11 @@ def run_generate_worlds(args) -> int:
         for problem in exc.problems:
             print(problem, file=sys.stderr)
         return 1
-    for path, world in zip(names, worlds):
-        atomic_write_text(path, world.text)
+    try:
+        for path, world in zip(names, worlds):
+            atomic_write_text(path, world.text)
+    except OSError as exc:
+        raise UsageError(f"pmrobot generate-worlds: cannot write into {out}: {exc.strerror or exc}") from None
     redraws = sum(w.redraws for w in worlds)
     print(f"wrote {len(worlds)} world{'s' if len(worlds) != 1 else ''} to {out} (generator seed {args.seed}; "
           f"{redraws} draw{'s' if redraws != 1 else ''} failed the checks and {'were' if redraws != 1 else 'was'} drawn again)")

@@ -87,3 +87,5 @@ def test_existing_files_are_not_overwritten_unasked(tmp_path):
     assert not (out / "gen-0-0000.yaml").exists(), "nothing is written when any file is taken"
     assert run("generate-worlds", "--count", "2", "-o", str(out), "--quiet", "--force").returncode == 0
     assert mine.read_text() != "mine\n"
+    proc = run("generate-worlds", "--count", "1", "-o", str(mine), "--quiet")
+    assert proc.returncode == 1 and "is a file; give a folder" in proc.stderr and "Traceback" not in proc.stderr

@@ -92,7 +92,7 @@ def run_generate_worlds(args) -> int:
     from pmrobot.cli.progress import print_bar
     from pmrobot.env.generated import GenerationFailed, generate_worlds
     from pmrobot.files.atomic import atomic_write_text
-    from pmrobot.world.generator import GeneratorError, GeneratorSettings, load_generator_settings
+    from pmrobot.world.generator import GeneratorError, GeneratorSettings, load_generator_settings, world_name
 
     try:
         settings = load_generator_settings(args.settings) if args.settings else GeneratorSettings()
@@ -103,7 +103,7 @@ def run_generate_worlds(args) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"pmrobot generate-worlds: -o {out} is a file; give a folder (it is made if missing)")
-    names = [out / f"gen-{args.seed}-{i:04d}.yaml" for i in range(args.count)]
+    names = [out / f"{world_name(args.seed, i)}.yaml" for i in range(args.count)]
     if not args.force:
         taken = [p for p in names if p.exists()]
         if taken:

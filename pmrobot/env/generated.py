@@ -12,7 +12,7 @@ from pmrobot.env.fields import NoRoute
 from pmrobot.env.settings import EnvConfig, world_fields
 from pmrobot.env.tasks import task_set
 from pmrobot.files.yamlread import FileProblems, Problem
-from pmrobot.world.generator import GeneratorSettings, NoRoom, draw_world_text
+from pmrobot.world.generator import GeneratorSettings, NoRoom, draw_world_text, world_name
 from pmrobot.world.worldfile import WorldError, load_world_text
 
 MAX_REDRAWS = 200
@@ -36,7 +36,7 @@ def generate_worlds(settings: GeneratorSettings, count: int, seed: int, progress
     out = []
     for index in range(count):
         for attempt in range(MAX_REDRAWS + 1):
-            name = f"gen-{seed}-{index:04d}"
+            name = world_name(seed, index)
             try:
                 text = draw_world_text(settings, seed, index, attempt)
             except NoRoom as exc:

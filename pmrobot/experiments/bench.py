@@ -290,7 +290,8 @@ def robots_side_by_side(world: World, cfg: TrainConfig, counts: tuple[int, ...],
     not counted; and whether every count collected the same transitions. Beside them, Gymnasium's
     AsyncVectorEnv of k robots stepping under the controller alone: robot steps per second with a
     round trip between processes every control step, against one robot's steps in this process."""
-    c = dataclasses.replace(_arm(cfg, "fitted-drawn"), learner=dataclasses.replace(_arm(cfg, "fitted-drawn").learner, trial_streams=True))
+    drawn = _arm(cfg, "fitted-drawn")
+    c = dataclasses.replace(drawn, learner=dataclasses.replace(drawn.learner, trial_streams=True))
     env = WorldEnv(world, c.env)
     env.fresh_physics = True
     learner = make_learner(c, env)

@@ -47,16 +47,13 @@ class Job:
 def run_jobs(env: WorldEnv, learner, jobs: list[Job], trials: int) -> list[tuple[Episode, dict[str, np.ndarray]]]:
     """Each job's episode on `env` with `learner` (one seed), in order, and the transitions it stored
     (taken out of the learner's store, which is left empty)."""
-    from pmrobot.learn.fitted import STORE_FIELDS
-
     store, out = learner.stores[0], []
     for job in jobs:
         if job.trial is not None:
             learner.set_schedule(job.trial, trials)  # the worker's store is empty: no refit here, only the trial's schedule
         done: list[Episode] = []
         run_programs([env], learner, [_one(job.spec, done)])
-        out.append((done[0], {k: store.filled(k).copy() for k in STORE_FIELDS}))
-        store.count = 0
+        out.append((done[0], store.take()))
     return out
 
 

@@ -78,6 +78,17 @@ class TransitionStore:
             self.arrays[k][i] = row[k]
         self.count += 1
 
+    def extend(self, rows: dict[str, np.ndarray]) -> None:
+        """Push every row of `rows` (STORE_FIELDS -> (n, width) arrays), in order, as `push` would."""
+        for i in range(len(rows["states"])):
+            self.push(**{k: rows[k][i] for k in STORE_FIELDS})
+
+    def take(self) -> dict[str, np.ndarray]:
+        """The transitions held (copies), in push order while under capacity, and the store emptied."""
+        rows = {k: self.filled(k).copy() for k in STORE_FIELDS}
+        self.count = 0
+        return rows
+
     def filled(self, name: str) -> np.ndarray:
         return self.arrays[name][: len(self)]
 

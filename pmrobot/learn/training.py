@@ -243,21 +243,48 @@ def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) 
     return _SeedRun(cfg or TrainConfig(), run_dir, world_path, False), load_world(world_path)
 
 
+def _greedy_specs(env: WorldEnv) -> list[EpisodeSpec]:
+    """The greedy evaluation of every behaviour (the learning curves), on the world's own task."""
+    own = own_task(env.base_world) if env.task_set is not None else None
+    return [EpisodeSpec(b, "greedy", options=own) for b in range(len(OBJECTIVES))]
+
+
+def _trial_spec(env: WorldEnv, cfg: TrainConfig, trial: int) -> EpisodeSpec:
+    """0-based trial `trial`'s episode in the paper's schedule, on its task where the world has tasks."""
+    behaviour, random = schedule(trial)
+    task = training_task(env.task_set, cfg.seed, trial) if env.task_set is not None else None
+    return EpisodeSpec(behaviour, "learn", random, options=task)
+
+
+def _evaluated(run: _SeedRun, count: int, episode: Episode) -> None:
+    run.evals.append(episode.row(count, with_random=False))
+    if run.log is not None:
+        run.log.evaluation(count, episode)
+
+
+def _trial_done(run: _SeedRun, count: int, episode: Episode, learner: GridActing, index: int) -> None:
+    run.trials.append(episode.row(count))
+    if run.log is not None:
+        run.log.trial(count, episode, learner.take_td_error(index))
+
+
+def _evaluation_due(cfg: TrainConfig, count: int) -> bool:
+    return bool(cfg.eval_every) and (count % cfg.eval_every == 0 or count == cfg.trials)
+
+
+def _checkpoint_due(cfg: TrainConfig, count: int, saved_at: float) -> bool:
+    return count % cfg.checkpoint_every == 0 or count == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s
+
+
 def _program(run: _SeedRun, env: WorldEnv, learner: GridActing, index: int, interrupt: _StopAtTrialEnd, stop_after: int | None, progress):
     """One seed's training as a sequence of episodes (see `run_programs`): the initial greedy
     evaluation of a new run, then trials in the paper's schedule, with greedy evaluations and
     checkpoints along the way."""
     cfg = run.cfg
-    own = own_task(env.base_world) if env.task_set is not None else None  # learning curves: the world's own task
-    greedy = [EpisodeSpec(b, "greedy", options=own) for b in range(len(OBJECTIVES))]
-    def evaluated(count: int, episode: Episode) -> None:
-        run.evals.append(episode.row(count, with_random=False))
-        if run.log is not None:
-            run.log.evaluation(count, episode)
-
+    greedy = _greedy_specs(env)
     if not run.resume and cfg.eval_every:
         for spec in greedy:
-            evaluated(0, (yield spec))
+            _evaluated(run, 0, (yield spec))
     if not run.resume and cfg.learner.constant_trials:
         for spec in constant_trials(cfg, learner.grid):
             yield spec
@@ -269,21 +296,17 @@ def _program(run: _SeedRun, env: WorldEnv, learner: GridActing, index: int, inte
             _save_checkpoint(run.run_dir, trial, learner, index, run.trials, run.evals)
             run.interrupted = not stopping
             return
-        behaviour, random = schedule(trial)
         learner.set_schedule(trial, cfg.trials, index)
         run.trial_began = time.monotonic()
-        task = training_task(env.task_set, cfg.seed, trial) if env.task_set is not None else None
-        episode = yield EpisodeSpec(behaviour, "learn", random, options=task)
+        episode = yield _trial_spec(env, cfg, trial)
         run.trial_began = None
-        run.trials.append(episode.row(trial + 1))
-        if run.log is not None:
-            run.log.trial(trial + 1, episode, learner.take_td_error(index))
-        done_here += 1
         count = trial + 1
-        if cfg.eval_every and (count % cfg.eval_every == 0 or count == cfg.trials):
+        _trial_done(run, count, episode, learner, index)
+        done_here += 1
+        if _evaluation_due(cfg, count):
             for spec in greedy:
-                evaluated(count, (yield spec))
-        if count % cfg.checkpoint_every == 0 or count == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s:
+                _evaluated(run, count, (yield spec))
+        if _checkpoint_due(cfg, count, saved_at):
             _save_checkpoint(run.run_dir, count, learner, index, run.trials, run.evals)
             saved_at = time.monotonic()
         if progress is not None:
@@ -303,17 +326,7 @@ def _side_by_side(run: _SeedRun, env: WorldEnv, learner: GridActing, robots: int
     from pmrobot.learn.collectors import Job, RobotsSideBySide
 
     cfg, store = run.cfg, learner.stores[0]
-    own = own_task(env.base_world) if env.task_set is not None else None
-    greedy = [Job(EpisodeSpec(b, "greedy", options=own)) for b in range(len(OBJECTIVES))]
-
-    def evaluated(count: int, episode: Episode) -> None:
-        run.evals.append(episode.row(count, with_random=False))
-        if run.log is not None:
-            run.log.evaluation(count, episode)
-
-    def stored(transitions: dict) -> None:
-        for i in range(len(transitions["states"])):
-            store.push(**{k: v[i] for k, v in transitions.items()})
+    greedy = [Job(spec) for spec in _greedy_specs(env)]
 
     with RobotsSideBySide(env, cfg, cfg.seed, robots) as crew:
         crew.load_net(learner.net.parameters(0))
@@ -321,9 +334,9 @@ def _side_by_side(run: _SeedRun, env: WorldEnv, learner: GridActing, robots: int
         constants = [Job(spec) for spec in constant_trials(cfg, learner.grid)] if not run.resume and cfg.learner.constant_trials else []
         results = crew.run(first + constants)
         for episode, _ in results[: len(first)]:
-            evaluated(0, episode)
+            _evaluated(run, 0, episode)
         for _, transitions in results[len(first) :]:
-            stored(transitions)
+            store.extend(transitions)
         trial, done_here, saved_at = run.start, 0, time.monotonic()
         while trial < cfg.trials:
             stopping = stop_after is not None and done_here >= stop_after
@@ -337,25 +350,18 @@ def _side_by_side(run: _SeedRun, env: WorldEnv, learner: GridActing, robots: int
                       _next_multiple(trial, cfg.eval_every) if cfg.eval_every else cfg.trials)
             if stop_after is not None:
                 end = min(end, trial + stop_after - done_here)
-            jobs = []
-            for t in range(trial, end):
-                behaviour, random = schedule(t)
-                task = training_task(env.task_set, cfg.seed, t) if env.task_set is not None else None
-                jobs.append(Job(EpisodeSpec(behaviour, "learn", random, options=task), t))
-            evaluating = bool(cfg.eval_every) and (end % cfg.eval_every == 0 or end == cfg.trials)
-            results = crew.run(jobs + (greedy if evaluating else []))
+            jobs = [Job(_trial_spec(env, cfg, t), t) for t in range(trial, end)]
+            results = crew.run(jobs + (greedy if _evaluation_due(cfg, end) else []))
             for t, (episode, transitions) in zip(range(trial, end), results):
-                stored(transitions)
-                run.trials.append(episode.row(t + 1))
-                if run.log is not None:
-                    run.log.trial(t + 1, episode, learner.take_td_error(0))
+                store.extend(transitions)
+                _trial_done(run, t + 1, episode, learner, 0)
                 if progress is not None:
                     progress(episode)
             for episode, _ in results[len(jobs) :]:
-                evaluated(end, episode)
+                _evaluated(run, end, episode)
             done_here += end - trial
             trial = end
-            if end % cfg.checkpoint_every == 0 or end == cfg.trials or time.monotonic() - saved_at >= cfg.checkpoint_every_s:
+            if _checkpoint_due(cfg, end, saved_at):
                 _save_checkpoint(run.run_dir, end, learner, 0, run.trials, run.evals)
                 saved_at = time.monotonic()
     save_model(run.run_dir / "model.pt", learner.net.parameters(0))

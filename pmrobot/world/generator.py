@@ -107,6 +107,11 @@ def settings_yaml(settings: GeneratorSettings) -> str:
     return "".join(f"{name}: [{_number(a)}, {_number(b)}]\n" for name in KNOBS for a, b in [settings.knob(name)])
 
 
+def world_name(seed: int, index: int) -> str:
+    """World `index` of generator seed `seed`'s name, and its file's name without `.yaml`."""
+    return f"gen-{seed}-{index:04d}"
+
+
 def _number(x: float) -> str:
     return f"{x:g}" if float(x).is_integer() else f"{x:.4g}"
 
@@ -143,7 +148,7 @@ def draw_world_text(settings: GeneratorSettings, seed: int, index: int, attempt:
 
     lines = [
         f"# Drawn by pmrobot generate-worlds: generator seed {seed}, world {index}, draw {attempt}.",
-        f"name: gen-{seed}-{index:04d}",
+        f"name: {world_name(seed, index)}",
         f"description: A generated {w:g} x {h:g} m room (generator seed {seed}, world {index}).",
         f"bounds: [[0, 0], [{w:g}, {h:g}]]",
         f"start:  {{position: [{start[0]:g}, {start[1]:g}], heading_deg: {heading}}}",

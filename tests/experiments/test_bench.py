@@ -47,8 +47,6 @@ def test_numpy_env_probe_runs(capsys):
 def test_bench_learners_reports_refits_projections_and_robots_side_by_side():
     """`--learners` on a tiny config: every arm timed, a refit at each store size, projections that
     add up, and robots side by side that collect the same transitions as one robot."""
-    import dataclasses
-
     from pmrobot.experiments.bench import compare_learners, format_learners, projected_run_s
     from pmrobot.learn.config import TrainConfig
     from pmrobot.learn.learner_config import LearnerConfig
@@ -69,7 +67,6 @@ def test_bench_learners_reports_refits_projections_and_robots_side_by_side():
     assert robots["async_vector_env_steps_per_s"]["2"] > 0
     text = format_learners(out)
     assert "robots side by side" in text and "fit_targets drawn" in text and "AsyncVectorEnv" in text
-    assert dataclasses.asdict(cfg)  # the config is left as it was given
 
 
 def test_bench_refuses_to_overwrite_its_out_file_before_measuring(tmp_path):

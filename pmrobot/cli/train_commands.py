@@ -29,28 +29,34 @@ def _runs_to_resume(args) -> tuple[list, list[Path]]:
 
 
 def _new_runs(args) -> tuple[list, list[Path]]:
-    if args.world is None:
+    if not args.world:
         raise UsageError("pmrobot train: give a WORLD file (or --resume DIR)")
     if args.seed is not None and args.seeds:
         raise UsageError("pmrobot train: give --seed or --seeds, not both")
-    world = load_world(args.world)
+    from pmrobot.world.worldset import world_set_paths
+
+    paths = world_set_paths(args.world)
+    worlds = [load_world(p) for p in paths]  # every file checked before anything is trained
+    world = worlds[0]
+    args.world = paths
     cfg = options.train_config(args)
     if args.trials is not None:
         cfg = dataclasses.replace(cfg, trials=args.trials)
     if args.no_cross_criticism:
         cfg = dataclasses.replace(cfg, learner=dataclasses.replace(cfg.learner, cross_criticism=False))
     if args.tasks:
-        if world.tasks is None:
-            raise UsageError(f"pmrobot train --tasks: the world '{world.name}' ({args.world}) has no tasks section (docs/tasks.md)")
+        for world_, path in zip(worlds, paths):
+            if world_.tasks is None:
+                raise UsageError(f"pmrobot train --tasks: the world '{world_.name}' ({path}) has no tasks section (docs/tasks.md)")
         cfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, tasks=True))
     from pmrobot.learn.training import default_run_dir
 
     seeds = args.seeds or (cfg.seed if args.seed is None else args.seed,)
     cfgs = [dataclasses.replace(cfg, seed=seed) for seed in seeds]
     if args.seeds:  # one run folder per seed, under --out if given
-        run_dirs = [Path(args.out) / f"seed{c.seed}" if args.out else default_run_dir(world, c) for c in cfgs]
+        run_dirs = [Path(args.out) / f"seed{c.seed}" if args.out else default_run_dir(world, c, worlds=len(worlds)) for c in cfgs]
     else:
-        run_dirs = [Path(args.out) if args.out else default_run_dir(world, cfgs[0])]
+        run_dirs = [Path(args.out) if args.out else default_run_dir(world, cfgs[0], worlds=len(worlds))]
     return cfgs, run_dirs
 
 
@@ -66,7 +72,8 @@ def run_train(args) -> int:
     cfg = cfgs[0]
     seeds_text = ", ".join(str(c.seed) for c in cfgs)
     where = run_dirs[0] if len(run_dirs) == 1 else f"{len(run_dirs)} run folders: " + " ".join(map(str, run_dirs))
-    print(f"training {cfg.trials} trials, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'}{', a task per trial' if cfg.env.tasks else ''}{f', {args.envs} robots side by side' if args.envs > 1 else ''} -> {where}", file=sys.stderr)
+    across = f" across {len(world_path)} worlds" if world_path is not None and len(world_path) > 1 else ""
+    print(f"training {cfg.trials} trials{across}, recipe {cfg.recipe}, seed{'s' if len(cfgs) > 1 else ''} {seeds_text}, cross-criticism {'on' if cfg.learner.cross_criticism else 'off'}{', a task per trial' if cfg.env.tasks else ''}{f', {args.envs} robots side by side' if args.envs > 1 else ''} -> {where}", file=sys.stderr)
     try:
         train_seeds(
             world_path, cfgs, run_dirs, resume=bool(args.resume), progress=None if args.quiet else trial_progress(args.envs),
@@ -98,7 +105,8 @@ def register_train(sub) -> None:
         "metrics.csv, evals.csv, checkpoint.pt, model.pt. Ctrl-C stops at the end of the running trial, "
         "checkpointed; --resume continues it.",
     )
-    p.add_argument("world", nargs="?", metavar="WORLD", help=options.WORLD_HELP + " (not with --resume)")
+    p.add_argument("world", nargs="*", metavar="WORLD", help=options.WORLD_HELP + "; several, a folder of them or a world-set file "
+                   "train one policy across them, a world per trial (docs/worlds.md; not with --resume)")
     options.add_config(p)
     p.add_argument("--trials", type=options.int_in(1, MAX_TRIALS, "a trial takes about 0.06 s on the paper world"), help="number of trials (default: the config's, 1000)")
     p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
@@ -128,9 +136,32 @@ def _pairs_done(k: int, n: int) -> None:
     print(f"\rheld-out pairs: {k}/{n}", end="\n" if k == n else "", file=sys.stderr, flush=True)
 
 
+def _worlds_done(k: int, n: int) -> None:
+    print(f"\rworlds: {k}/{n}", end="\n" if k == n else "", file=sys.stderr, flush=True)
+
+
+def _evaluate_worlds(args) -> int:
+    if args.world or args.tasks or args.selector or args.weights or args.optimum or args.task_optimum:
+        raise UsageError("pmrobot evaluate --worlds: runs each world's own start and target against its shipped optimum, if any; "
+                         "give it without --world, --tasks, --selector, --weights, --optimum and --task-optimum")
+    from pmrobot.experiments.evaluation.worlds import evaluate_worlds, format_worlds
+
+    result = evaluate_worlds(args.run_dir, args.worlds, figures=not args.no_figures, progress=None if args.json else _worlds_done)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(format_worlds(result))
+    label = result["label"]
+    print(f"\nthe read-out in {Path(args.run_dir) / f'evaluation-worlds-{label}.json'}"
+          + ("" if args.no_figures else f"; every world's routes in {Path(args.run_dir) / f'worlds-{label}.png'}"))
+    return 0
+
+
 def run_evaluate(args) -> int:
     from pmrobot.experiments.evaluation.run import evaluate_run, format_evaluation
 
+    if args.worlds:
+        return _evaluate_worlds(args)
     if args.selector and args.weights:
         raise UsageError("pmrobot evaluate: give --selector or --weights, not both")
     from pmrobot.experiments.optimum.gaps import OptimumFileError
@@ -193,6 +224,9 @@ def register_evaluate(sub) -> None:
                    "a minute or more a pair) and report every behaviour's gap to it")
     p.add_argument("--world", metavar="WORLD", help="evaluate on another world than the one trained on (a transfer test: "
                    "train with env.position_inputs: false), into evaluation-<world>.json beside the run's own")
+    p.add_argument("--worlds", nargs="+", metavar="WORLD", help="evaluate on a set of worlds (files, folders of them, world-set files): "
+                   "one row per world against its own best constants, controller alone and shipped optimum, then rates and margins over "
+                   "the worlds the run never trained on; into evaluation-worlds-<name>.json and the small multiples worlds-<name>.png")
     p.set_defaults(run=run_evaluate)
 
 

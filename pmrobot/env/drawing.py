@@ -31,8 +31,9 @@ def subplots(nrows: int = 1, ncols: int = 1, figsize=None, **kwargs):
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
-def draw_world(ax, world: World) -> None:
-    """Bounds, regions filled by kind and named, the start pose as an arrow, the target."""
+def draw_world(ax, world: World, labels: bool = True) -> None:
+    """Bounds, regions filled by kind and named, the start pose as an arrow, the target (`labels`
+    false: no names and no tasks section, for small panels)."""
     (x0, y0), (x1, y1) = world.bounds
     ax.add_patch(Polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], closed=True, fill=False, linewidth=2, edgecolor="black"))
     for region in world.regions:
@@ -48,6 +49,8 @@ def draw_world(ax, world: World) -> None:
                 sum(p[1] for p in region.polygon) / len(region.polygon),
             )
         ax.add_patch(patch)
+        if not labels:
+            continue
         label = region.name if region.kind == "obstacle" else f"{region.name}\n×{region.torque_scale:g}"
         ax.text(
             *label_at,
@@ -67,11 +70,13 @@ def draw_world(ax, world: World) -> None:
         xytext=(sx, sy),
         arrowprops={"arrowstyle": "->", "color": "green", "linewidth": 2},
     )
-    ax.text(sx, sy - 1.5 * world.robot.footprint_radius, "start", ha="center", va="top", fontsize=8, color="green")
+    if labels:
+        ax.text(sx, sy - 1.5 * world.robot.footprint_radius, "start", ha="center", va="top", fontsize=8, color="green")
     ax.add_patch(Circle(world.target_position, world.target_radius, facecolor="gold", edgecolor="darkgoldenrod"))
     tx, ty = world.target_position
-    ax.text(tx, ty - 1.5 * world.target_radius, "target", ha="center", va="top", fontsize=8)
-    if world.tasks is not None:
+    if labels:
+        ax.text(tx, ty - 1.5 * world.target_radius, "target", ha="center", va="top", fontsize=8)
+    if world.tasks is not None and labels:
         draw_tasks(ax, world)
     margin = 0.02 * max(world.size)
     ax.set_xlim(x0 - margin, x1 + margin)

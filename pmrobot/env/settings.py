@@ -189,6 +189,27 @@ def check_field_memory(cfg: EnvConfig, world: World, targets: int) -> None:
         ))
 
 
+def check_set_field_memory(cfg: EnvConfig, worlds: list[World]) -> None:
+    """FieldsTooLarge, before anything is solved, if the fields of every world of a training set (each
+    target of its tasks section too, with `tasks`) would not fit in the fields' cache together: every
+    world's fields are kept for the run, so that no trial waits for a solve done before."""
+    need, each = 0, []
+    for world in worlds:
+        targets = len(world.tasks.targets) + 1 if cfg.tasks and world.tasks is not None else 1
+        one = field_bytes(field_nodes(*world.size, field_resolution(cfg, world)))
+        need += targets * one
+        each.append(targets * one)
+    if need > FIELD_CACHE_BYTES:
+        mean = need / len(worlds)
+        raise FieldsTooLarge(worlds[0], (
+            f"the {len(worlds):,} worlds' cost-to-go fields would take {need / 2**30:.1f} GiB together ({mean / 2**20:.0f} MB a world on "
+            f"average at env.field_resolution_m = {cfg.field_resolution_m:g} m{', every task target included' if cfg.tasks else ''}), past the "
+            f"fields' limit of {FIELD_CACHE_BYTES / 2**30:.0f} GiB: train on at most about {int(FIELD_CACHE_BYTES // mean):,} of these worlds, "
+            "or set a coarser env.field_resolution_m (fields take a quarter at twice the spacing)"
+            + (", or env.tasks: false" if cfg.tasks else "")
+        ))
+
+
 def target_world(world: World, target: tuple[float, float]) -> World:
     """`world` with another target (its start unchanged): the key its fields are solved and cached by."""
     target = (float(target[0]), float(target[1]))

@@ -1,6 +1,7 @@
 """Run folders on disk, in one place: what a training run writes, how it is read back, who may write.
 
-A run folder holds `config.yaml`, `world.yaml`, `physics.json`, `metrics.csv` and `evals.csv` (text), and
+A run folder holds `config.yaml`, `world.yaml` (across a set of worlds, the first; `worlds/` holds
+them all), `physics.json`, `metrics.csv` and `evals.csv` (text), and
 `checkpoint.pt` and `model.pt` (torch files). The torch files are read with `weights_only=True`:
 tensors and plain values only, so opening a run folder someone sent can never run code. A file
 that holds anything else, is truncated, is not a pmrobot file or was written by a newer format is
@@ -23,6 +24,7 @@ import socket
 from pathlib import Path
 
 from pmrobot.files.atomic import atomic_write
+from pmrobot.world.worldfile import World, load_world
 
 FORMAT = "pmrobot-run"
 FORMAT_VERSION = 1
@@ -30,6 +32,17 @@ FORMAT_VERSION = 1
 LOCK_NAME = ".lock"
 PHYSICS_NAME = "physics.json"
 """the physics certificate: the dynamics cross-check's figures at the run's settings (text)"""
+WORLDS_FOLDER = "worlds"
+"""a run folder's copy of every world of a set it trained across, as <place in the set>-<name>.yaml"""
+
+
+def run_worlds(run_dir: Path) -> list[World]:
+    """The worlds a run folder trained on, in the set's order: its worlds/ folder (a run across a
+    set), else its world.yaml."""
+    folder = Path(run_dir) / WORLDS_FOLDER
+    if folder.is_dir():
+        return [load_world(p) for p in sorted(folder.glob("*.yaml"))]
+    return [load_world(Path(run_dir) / "world.yaml")]
 NET_KEYS = ("w1s", "w1a", "b1", "w2")
 FITTED_NET_KEY = "fit.out_mean"
 

@@ -15,6 +15,7 @@ import dataclasses
 import json
 import math
 import os
+import shutil
 import signal
 import threading
 import time
@@ -27,6 +28,7 @@ import torch
 
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.env.world_env import WorldEnv
+from pmrobot.env.world_set_env import WorldSetEnv
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import make_learner
 from pmrobot.learn.config import TrainConfig, config_to_yaml, load_config
@@ -35,16 +37,18 @@ from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, EpisodeSpec, Interrup
 from pmrobot.learn.runfolder import (
     LOCK_NAME,
     PHYSICS_NAME,
+    WORLDS_FOLDER,
     RunFileError,
     RunLock,
     TrainingRefused,
     csv_text,
     load_checkpoint,
+    run_worlds,
     save_checkpoint,
     save_model,
 )
 from pmrobot.world.worldfile import World, load_world
-from pmrobot.world.worldfile import world_path as resolve_world_path
+from pmrobot.world.worldset import world_set_paths
 
 TRIAL_FIELDS = ("trial", "behaviour", "random", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
 EVAL_FIELDS = ("trial", "behaviour", "steps", *(f"return_{o}" for o in OBJECTIVES), *METRIC_FIELDS)
@@ -53,6 +57,15 @@ EVAL_FIELDS = ("trial", "behaviour", "steps", *(f"return_{o}" for o in OBJECTIVE
 TASK_STREAM = 7_001
 """the random stream of the tasks training draws: trial t of seed s runs the task of generator (s, TASK_STREAM, t),
 whatever the learner draws, and a resumed run draws what an uninterrupted one would"""
+
+
+WORLD_STREAM = 7_003
+"""the random stream of the worlds training across a set draws: trial t of seed s runs world
+generator (s, WORLD_STREAM, t).integers(number of worlds)"""
+
+def training_world(worlds: int, seed: int, trial: int) -> int:
+    """The place in the set of trial `trial`'s (0-based) world, for seed `seed` training across `worlds` worlds."""
+    return int(np.random.default_rng([seed, WORLD_STREAM, trial]).integers(worlds))
 
 
 def training_task(tasks, seed: int, trial: int) -> dict:
@@ -81,9 +94,10 @@ def constant_trials(cfg: TrainConfig, grid: np.ndarray) -> list[EpisodeSpec]:
     return [EpisodeSpec(b, "learn", constant=(float(u[0]), float(u[1]))) for b in ((0,) if shared else range(len(OBJECTIVES))) for u in grid]
 
 
-def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -> Path:
-    """runs/<world>-<recipe>-seed<S>, with -2, -3, ... appended if taken."""
-    base = root / f"{world.name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}"
+def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs"), worlds: int = 1) -> Path:
+    """runs/<world>-<recipe>-seed<S> (across a set: runs/<first world>-and-<N-1>-more-...), with -2, -3, ... appended if taken."""
+    name = world.name if worlds == 1 else f"{world.name}-and-{worlds - 1}-more"
+    base = root / f"{name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}"
     candidate, n = base, 1
     while candidate.exists():
         n += 1
@@ -199,12 +213,18 @@ ProgressFn = Callable[[int, int, Episode, float], None]
 """progress(trials finished, trials in all, the finished trial, trials per second)"""
 
 
-def check_dynamics(world: World, cfg: TrainConfig) -> dict:
-    """Refuse to train if pymunk and the paper's model disagree on this world's robot and terrain;
-    else the cross-check's certificate (`pmrobot.physics.crosscheck.certificate`)."""
+def check_dynamics(world: World | list[World], cfg: TrainConfig) -> dict:
+    """Refuse to train if pymunk and the paper's model disagree on this world's robot and terrain
+    (across a set: every scenario on each robot of the set, and every world's terrain); else the
+    cross-check's certificate (`pmrobot.physics.crosscheck.certificate`)."""
     from pmrobot.physics.crosscheck import certificate, format_table, validate_dynamics
 
-    results = validate_dynamics(world, dt=cfg.env.dt, substeps=cfg.env.substeps, adaptive=cfg.env.adaptive_substeps)
+    worlds = world if isinstance(world, list) else [world]
+    env, robots, results = cfg.env, set(), []
+    for w in worlds:
+        scenarios = validate_dynamics(w, dt=env.dt, substeps=env.substeps, adaptive=env.adaptive_substeps)
+        results += scenarios if w.robot not in robots else scenarios[-1:]  # a robot's open-ground scenarios once
+        robots.add(w.robot)
     if not all(r.passed for r in results):
         raise TrainingRefused(
             "the dynamics cross-check failed, so training would not learn the paper's robot:\n" + format_table(results)
@@ -218,7 +238,7 @@ class _SeedRun:
 
     cfg: TrainConfig
     run_dir: Path
-    world_path: Path | None
+    world_paths: list[Path] | None
     resume: bool
     saved: TrainConfig | None = None
     trials: list[dict] = field(default_factory=list)
@@ -230,29 +250,55 @@ class _SeedRun:
     log: object | None = None  # a livelog.TensorBoardLog, when asked for
 
 
-def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) -> tuple[_SeedRun, World]:
+def _open_run(world_path, cfg: TrainConfig | None, run_dir: Path, resume: bool) -> tuple[_SeedRun, list[World]]:
+    """A seed's run and the worlds it trains on (`world_path`: one world, or a list of world
+    arguments for `world_set_paths`)."""
     run_dir = Path(run_dir)
     if resume:
         if not (run_dir / "checkpoint.pt").exists():
             raise TrainingRefused(f"{run_dir} has no checkpoint.pt to resume from")
         saved = load_config(run_dir / "config.yaml")
-        return _SeedRun(saved if cfg is None else cfg, run_dir, None, True, saved), load_world(run_dir / "world.yaml")
+        return _SeedRun(saved if cfg is None else cfg, run_dir, None, True, saved), run_worlds(run_dir)
     if run_dir.exists() and any(p.name != LOCK_NAME for p in run_dir.iterdir()):
         raise TrainingRefused(f"{run_dir} already exists and is not empty; choose another --out, or --resume {run_dir}")
-    world_path = resolve_world_path(world_path)  # a path, or a shipped world's name
-    return _SeedRun(cfg or TrainConfig(), run_dir, world_path, False), load_world(world_path)
+    paths = world_set_paths(world_path if isinstance(world_path, (list, tuple)) else [world_path])  # paths, folders, sets or shipped names
+    return _SeedRun(cfg or TrainConfig(), run_dir, paths, False), [load_world(p) for p in paths]
 
 
-def _greedy_specs(env: WorldEnv) -> list[EpisodeSpec]:
-    """The greedy evaluation of every behaviour (the learning curves), on the world's own task."""
-    own = own_task(env.base_world) if env.task_set is not None else None
+def _write_worlds(run: _SeedRun, worlds: list[World]) -> None:
+    """The run folder's world.yaml (the set's first world: what evaluate drives by default) and, for a
+    set, a copy of every world under worlds/."""
+    texts = [p.read_text(encoding="utf-8") for p in run.world_paths]
+    if len(texts) > 1:
+        folder = run.run_dir / WORLDS_FOLDER
+        folder.mkdir(exist_ok=True)
+        width = max(4, len(str(len(texts) - 1)))
+        for i, (world, text) in enumerate(zip(worlds, texts)):
+            atomic_write_text(folder / f"{i:0{width}d}-{world.name}.yaml", text)
+    atomic_write_text(run.run_dir / "world.yaml", texts[0])
+
+
+def _greedy_specs(env: WorldEnv | WorldSetEnv) -> list[EpisodeSpec]:
+    """The greedy evaluation of every behaviour (the learning curves), on the world's own task (across
+    a set: the first world's)."""
+    if isinstance(env, WorldSetEnv):
+        first = env.world_env(0)
+        own = {"world": 0, **(own_task(first.base_world) if first.task_set is not None else {})}
+    else:
+        own = own_task(env.base_world) if env.task_set is not None else None
     return [EpisodeSpec(b, "greedy", options=own) for b in range(len(OBJECTIVES))]
 
 
-def _trial_spec(env: WorldEnv, cfg: TrainConfig, trial: int) -> EpisodeSpec:
-    """0-based trial `trial`'s episode in the paper's schedule, on its task where the world has tasks."""
+def _trial_spec(env: WorldEnv | WorldSetEnv, cfg: TrainConfig, trial: int) -> EpisodeSpec:
+    """0-based trial `trial`'s episode in the paper's schedule, on its task where the world has tasks
+    (across a set: on the world `training_world` draws, and its task)."""
     behaviour, random = schedule(trial)
-    task = training_task(env.task_set, cfg.seed, trial) if env.task_set is not None else None
+    if isinstance(env, WorldSetEnv):
+        index = training_world(len(env.worlds), cfg.seed, trial)
+        tasks = env.world_env(index).task_set
+        task = {"world": index, **(training_task(tasks, cfg.seed, trial) if tasks is not None else {})}
+    else:
+        task = training_task(env.task_set, cfg.seed, trial) if env.task_set is not None else None
     return EpisodeSpec(behaviour, "learn", random, options=task)
 
 
@@ -423,17 +469,26 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
     opened = [_open_run(world_path, cfg, run_dir, resume) for cfg, run_dir in zip(cfgs, run_dirs)]
     runs = [run for run, _ in opened]
     check_robots(runs[0].cfg, robots, len(runs))
-    world = opened[0][1]
+    worlds = opened[0][1]
     first = runs[0].cfg
-    for run, run_world in opened[1:]:
-        if dataclasses.replace(run.cfg, seed=first.seed) != first or dataclasses.replace(run_world, source=world.source) != world:
-            raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world and every setting but the seed")
-    if first.env.tasks and world.tasks is None:
-        raise TrainingRefused(f"env.tasks is on, but the world '{world.name}' ({world.source}) has no tasks section: add one "
-                              "(docs/tasks.md), or set env.tasks: false")
-    physics = json.dumps(check_dynamics(world, first), indent=2) + "\n"
+    for run, run_worlds_ in opened[1:]:
+        same = len(run_worlds_) == len(worlds) and all(dataclasses.replace(w, source=v.source) == v for w, v in zip(run_worlds_, worlds))
+        if dataclasses.replace(run.cfg, seed=first.seed) != first or not same:
+            raise TrainingRefused(f"{run.run_dir}: seeds trained together must share the world(s) and every setting but the seed")
+    for world in worlds:
+        if first.env.tasks and world.tasks is None:
+            raise TrainingRefused(f"env.tasks is on, but the world '{world.name}' ({world.source}) has no tasks section: add one "
+                                  "(docs/tasks.md), or set env.tasks: false")
+    if len(worlds) > 1:  # before any field is solved or the cross-check runs
+        from pmrobot.env.settings import check_set_field_memory
+        from pmrobot.env.world_set_env import check_same_inputs
+
+        check_same_inputs(first.env, worlds)
+        check_set_field_memory(first.env, worlds)
+    world = worlds[0]
+    physics = json.dumps(check_dynamics(worlds if len(worlds) > 1 else world, first), indent=2) + "\n"
     torch.set_num_threads(1)
-    envs = [WorldEnv(world, run.cfg.env) for run in runs]
+    envs = [WorldSetEnv(worlds, run.cfg.env) if len(worlds) > 1 else WorldEnv(world, run.cfg.env) for run in runs]
     for env in envs:
         env.fresh_physics = first.learner.trial_streams
     learner = make_learner(first, envs[0], tuple(run.cfg.seed for run in runs))
@@ -450,7 +505,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
         else:
             run.run_dir.mkdir(parents=True, exist_ok=True)
             atomic_write_text(run.run_dir / "config.yaml", config_to_yaml(run.cfg))
-            atomic_write_text(run.run_dir / "world.yaml", run.world_path.read_text(encoding="utf-8"))
+            _write_worlds(run, worlds)
         if not run.resume or not (run.run_dir / PHYSICS_NAME).exists():
             atomic_write_text(run.run_dir / PHYSICS_NAME, physics)
 
@@ -485,6 +540,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
                     if not run.resume and not (run.run_dir / "checkpoint.pt").exists():
                         for name in ("config.yaml", "world.yaml", "metrics.csv", "evals.csv", PHYSICS_NAME):
                             (run.run_dir / name).unlink(missing_ok=True)
+                        shutil.rmtree(run.run_dir / WORLDS_FOLDER, ignore_errors=True)
                 raise
     if any(run.interrupted for run in runs) or interrupt.asked:  # asked as the last trial ended: the models are saved, but stop
         raise Interrupted(interrupt.signum)

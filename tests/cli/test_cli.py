@@ -106,3 +106,27 @@ def test_a_closed_pipe_ends_quietly():
     assert "Traceback" not in stderr and "Exception ignored" not in stderr, stderr
 
 
+
+
+def test_train_across_a_world_set_file_and_evaluate_on_worlds_from_the_command_line(tmp_path):
+    (tmp_path / "set.yaml").write_text("worlds:\n  - paper\n  - gap\n")
+    config = tmp_path / "c.yaml"
+    config.write_text("trials: 3\neval_every: 0\nenv: {position_inputs: false, input_distance_m: 10, field_resolution_m: 0.1}\n"
+                      "learner: {kind: fitted, fit_every: 3, fit_batches: 5, fit_batch_size: 16, fit_hidden: 8}\n")
+    proc = run("train", str(tmp_path / "set.yaml"), "--config", str(config), "--out", str(tmp_path / "run"), "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert "training 3 trials across 2 worlds" in proc.stderr
+    proc = run("evaluate", str(tmp_path / "run"), "--worlds", "narrow", "--no-figures")
+    assert proc.returncode == 0, proc.stderr
+    assert "unseen worlds: 1" in proc.stdout and "narrow" in proc.stdout
+    proc = run("evaluate", str(tmp_path / "run"), "--worlds", "narrow", "--tasks", "3")
+    assert proc.returncode == 1 and "give it without --world, --tasks" in proc.stderr
+    plain = tmp_path / "plain"
+    proc = run("train", "paper", "--trials", "1", "--out", str(plain), "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    proc = run("evaluate", str(plain), "--worlds", "gap", "--no-figures")
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+    assert "would mean something else on 'gap'" in proc.stderr and proc.stderr.count("\n") == 1
+    proc = run("train", "paper", "gap", "--trials", "1", "--out", str(tmp_path / "r"), "--quiet")
+    assert proc.returncode == 1 and "set env.position_inputs: false" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "r").exists()

@@ -138,7 +138,7 @@ def test_seeds_side_by_side_resume(tmp_path):
 
 
 def test_seeds_side_by_side_must_share_every_setting_but_the_seed(tmp_path):
-    with pytest.raises(TrainingRefused, match="share the world and every setting but the seed"):
+    with pytest.raises(TrainingRefused, match="share the world\(s\) and every setting but the seed"):
         train_seeds(PAPER, [TINY, dataclasses.replace(TINY, seed=1, trials=7)], [tmp_path / "a", tmp_path / "b"])
 
 
@@ -406,7 +406,7 @@ def test_a_trial_past_its_bound_is_reported_while_it_runs(monkeypatch, capfd):
     from pmrobot.learn import training
 
     monkeypatch.setattr(training, "MIN_SLOW_TRIAL_S", 0.2)
-    run = training._SeedRun(cfg=TrainConfig(), run_dir=ROOT / "runs" / "slow", world_path=None, resume=False, saved=None)
+    run = training._SeedRun(cfg=TrainConfig(), run_dir=ROOT / "runs" / "slow", world_paths=None, resume=False, saved=None)
     run.trial_began = time.monotonic()
     with training._TrialWatch([run], max_steps=1, poll_s=0.05):
         time.sleep(0.5)

@@ -140,42 +140,47 @@ PAPER_CLAIM_KEYS = (
 def format_tasks(result: dict) -> list[str]:
     """The held-out tasks' read-out: rates, then each margin's distribution (derived from the pairs, so
     that a file written before a read-out was added shows it too)."""
-    s = summarise(result["pairs"])
+    return format_summary(summarise(result["pairs"]), f"held-out tasks: {result['count']} (start, target) pairs never trained on (draw "
+                          f"seed {result['seed']}); per pair against the best constant u_q on that pair")
+
+
+def format_summary(s: dict, head: str, unit: str = "pairs") -> list[str]:
+    """`summarise`'s rates and margin distributions as lines under `head`; `unit`: what was summarised
+    over ('pairs', 'worlds')."""
 
     def said(key: str) -> str:
         r = s[key]
         return f"{r['held']}/{r['of']} ({100 * r['rate']:.0f} %)"
 
     lines = [
-        f"held-out tasks: {result['count']} (start, target) pairs never trained on (draw seed {result['seed']}); per pair against the best "
-        "constant u_q on that pair",
+        head,
         f"  all three arrive {said('all_arrive')}; the paper's eight claims hold {said('paper_claims')}",
         "  beat their best constant by the margins (at all): " + ", ".join(
             f"{b} {said(f'{b}_beats_best_constant_by_margin')} ({s[f'{b}_beats_best_constant_at_all']['held']})" for b in OBJECTIVES),
-        *(["  the bar (beats its constant by the margin, or within the margin of the pair's optimum): " + ", ".join(
+        *([f"  the bar (beats its constant by the margin, or within the margin of the {unit[:-1]}'s optimum): " + ", ".join(
             f"{b} {said(f'{b}_{RULE}')} ({s[f'{b}_within_margin_of_optimum']['held']} near the optimum)" for b in OBJECTIVES)] if f"energy_{RULE}" in s else []),
-        "  margins over the best constant, over the pairs where the behaviour arrives (mean ± 95 % CI; median; min..max; losses):",
+        f"  margins over the best constant, over the {unit} where the behaviour arrives (mean ± 95 % CI; median; min..max; losses):",
     ]
     names = {"energy_over_constant_pct": ("energy saved", "%"), "hasty_over_constant_pct": ("hasty time saved", "%"),
              "safe_over_constant_m": ("safe farther from danger", "m"), "safe_danger_time_saved_s": ("safe less time in danger", "s")}
-    for key, (name, unit) in names.items():
+    for key, (name, what) in names.items():
         d = s["margins"][key]
         if not d["n"]:
-            lines.append(f"    {name}: no pair")
+            lines.append(f"    {name}: none")
             continue
-        lines.append(f"    {name} [{unit}]: {d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; "
+        lines.append(f"    {name} [{what}]: {d['mean']:+.2f} ± {d['ci95']:.2f}; {d['median']:+.2f}; {d['min']:+.2f}..{d['max']:+.2f}; "
                      f"{d['losses']} of {d['n']} below 0")
-    lines.append("  margins over the controller alone (u_q = 0) on the same pairs (mean ± 95 % CI; min..max; losses):")
+    lines.append(f"  margins over the controller alone (u_q = 0) on the same {unit} (mean ± 95 % CI; min..max; losses):")
     names = {"energy_over_controller_pct": ("energy saved", "%"), "hasty_over_controller_pct": ("hasty time saved", "%"),
              "safe_over_controller_m": ("safe farther from danger", "m"), "safe_danger_time_saved_over_controller_s": ("safe less time in danger", "s")}
-    for key, (name, unit) in names.items():
+    for key, (name, what) in names.items():
         d = s["over_controller"][key]
-        lines.append(f"    {name} [{unit}]: " + (f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['min']:+.2f}..{d['max']:+.2f}; {d['losses']} of {d['n']} below 0"
-                                              if d["n"] else "no pair"))
+        lines.append(f"    {name} [{what}]: " + (f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['min']:+.2f}..{d['max']:+.2f}; {d['losses']} of {d['n']} below 0"
+                                              if d["n"] else "none"))
     if "optimum_gaps" in s:
-        lines.append("  gaps to each pair's reference optimum (energy above the least [%], time above the least [%], nearer danger [m]; mean ± 95 % CI; min..max):")
+        lines.append(f"  gaps to each {unit[:-1]}'s reference optimum (energy above the least [%], time above the least [%], nearer danger [m]; mean ± 95 % CI; min..max):")
         for b, d in s["optimum_gaps"].items():
-            lines.append(f"    {b}: " + (f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['min']:+.2f}..{d['max']:+.2f} (n={d['n']})" if d["n"] else "no pair arrives"))
+            lines.append(f"    {b}: " + (f"{d['mean']:+.2f} ± {d['ci95']:.2f}; {d['min']:+.2f}..{d['max']:+.2f} (n={d['n']})" if d["n"] else "none arrives"))
     return lines
 
 

@@ -295,7 +295,7 @@ def _trial_spec(env: WorldEnv | WorldSetEnv, cfg: TrainConfig, trial: int) -> Ep
     behaviour, random = schedule(trial)
     if isinstance(env, WorldSetEnv):
         index = training_world(len(env.worlds), cfg.seed, trial)
-        tasks = env.world_env(index).task_set
+        tasks = env.world_env(index).task_set if cfg.env.tasks else None  # without tasks no world is built here (robots build their own)
         task = {"world": index, **(training_task(tasks, cfg.seed, trial) if tasks is not None else {})}
     else:
         task = training_task(env.task_set, cfg.seed, trial) if env.task_set is not None else None

@@ -51,6 +51,12 @@ def world_set_paths(specs: list[str | Path]) -> list[Path]:
     return out
 
 
+def is_world_set(path: str | Path) -> bool:
+    """Whether `path` is a world-set file (a YAML file whose top level is `worlds:` alone)."""
+    path = Path(path)
+    return path.is_file() and path.suffix in (".yaml", ".yml") and _set_node(path) is not None
+
+
 def _expand(spec: str | Path, where: Problem | None, depth: int) -> list[Path]:
     path = Path(spec)
     if path.is_dir():

@@ -308,3 +308,29 @@ def test_every_study_file_loads(path):
         assert load_sweep(path).cells
     else:
         load_config(path)
+
+
+def test_a_sweep_trains_across_a_world_set_and_reports_the_worlds_it_never_saw(tmp_path):
+    (tmp_path / "set.yaml").write_text("worlds:\n  - paper\n  - gap\n")
+    (tmp_path / "general.yaml").write_text(
+        "trials: 3\neval_every: 3\ncheckpoint_every: 3\nenv: {position_inputs: false, input_distance_m: 10, field_resolution_m: 0.1}\n"
+        "learner: {kind: fitted, fit_every: 3, fit_batches: 5, fit_batch_size: 16, fit_hidden: 8}\n")
+    path = tmp_path / "sweep.yaml"
+    path.write_text("name: across\nworlds: [set.yaml]\nconfigs: [general.yaml]\nseeds: [0]\nevaluate_worlds: [narrow, set.yaml]\n")
+    sweep = load_sweep(path)
+    assert [c.arm for c in sweep.cells] == ["set-general"] and len(sweep.cells[0].evaluate_worlds) == 3
+    out = tmp_path / "out"
+    status = run_sweep(sweep, out, log=_quiet)
+    assert [r["status"] for r in status.values()] == ["done"]
+    run = out / "cells" / sweep.cells[0].name
+    assert sorted(p.name for p in (run / "worlds").iterdir()) == ["0000-paper.yaml", "0001-gap.yaml"]
+    result = json.loads((run / "evaluation-worlds-unseen.json").read_text())
+    assert [(e["world"], e["trained_on"]) for e in result["worlds"]] == [("narrow", False), ("paper", True), ("gap", True)]
+    assert [r["status"] for r in run_sweep(load_sweep(path), out, log=_quiet).values()] == ["skipped"]
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "report", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    text = (out / "report.md").read_text()
+    assert "## Worlds never trained on, per arm" in text and "| set-general | unseen | 1 | " in text
+    path.write_text("name: across\nworlds: [set.yaml]\nseeds: [0]\nevaluate_worlds: [nowhere.yaml]\n")
+    with pytest.raises(SweepError, match="evaluate_worlds"):
+        load_sweep(path)

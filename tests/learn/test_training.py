@@ -138,7 +138,7 @@ def test_seeds_side_by_side_resume(tmp_path):
 
 
 def test_seeds_side_by_side_must_share_every_setting_but_the_seed(tmp_path):
-    with pytest.raises(TrainingRefused, match="share the world\(s\) and every setting but the seed"):
+    with pytest.raises(TrainingRefused, match=r"share the world\(s\) and every setting but the seed"):
         train_seeds(PAPER, [TINY, dataclasses.replace(TINY, seed=1, trials=7)], [tmp_path / "a", tmp_path / "b"])
 
 

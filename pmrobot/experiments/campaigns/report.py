@@ -270,6 +270,28 @@ def _aggregates(rly, metrics, by_recipe: dict, matrix, reps: int) -> list[str]:
     return lines
 
 
+def worlds_table(families: dict[str, list[dict]]) -> list[str]:
+    """One row per arm and set of worlds its cells were driven on (`pmrobot evaluate --worlds`,
+    evaluation-worlds-<label>.json), over the worlds each cell never trained on; [] if none was."""
+    arms: dict[tuple[str, str], list[dict]] = {}
+    for cells in families.values():
+        for cell in cells:
+            for path in sorted(cell["run"].glob("evaluation-worlds-*.json")):
+                result = json.loads(path.read_text())
+                unseen = [e for e in result["worlds"] if not e["trained_on"]]
+                if unseen:
+                    arms.setdefault((cell["arm"], result["label"]), []).append({"pairs": unseen})
+    if not arms:
+        return []
+    head = ["arm", "worlds", "seeds", *(h.replace("pairs", "worlds") for h in HELD_OUT_HEAD), *(f"{b} counts (the bar's rule)" for b in OBJECTIVES)]
+    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for (arm, label), results in arms.items():
+        entries = [e for r in results for e in r["pairs"]]
+        rule = [f"{sum(bool(e['claims'].get(f'{b}_{RULE}')) for e in entries)}/{len(entries)}" for b in OBJECTIVES]
+        rows.append("| " + " | ".join([arm, label, str(len(results)), *held_out_cells(results), *rule]) + " |")
+    return rows
+
+
 def report(sweep_dir: str | Path) -> Path:
     """Write report.md, curves-<family>.png and thresholds-<family>.png into the sweep folder; returns report.md."""
     from pmrobot.experiments.media.plots import plot_group_curves, plot_thresholds
@@ -331,6 +353,12 @@ def report(sweep_dir: str | Path) -> Path:
                   "margins, summed over the seeds; then each margin's per-seed mean (over the pairs where the behaviour arrives), "
                   "mean ± 95 % CI across seeds, and the pairs that lose, summed; then each behaviour's per-seed mean margin over the "
                   "controller alone (u_q = 0) on the same pairs, mean ± 95 % CI across seeds.", ""]
+    unseen = worlds_table(families)
+    if unseen:
+        lines += ["## Worlds never trained on, per arm (evaluate --worlds)", "", *unseen, "",
+                  "Each seed's run driven on every world of the set from its own start to its own target, each world against its own "
+                  "best constant torque pairs and the controller alone, over the worlds the run never trained on: counted and summed "
+                  "over the seeds as the held-out tasks are (the bar's rule in the claims of each world's read-out).", ""]
     for family, cells in families.items():
         arm_of = {str(c["run"]): c["arm"] for c in cells}
         groups = compare_runs([c["run"] for c in cells], group_of=lambda r, arm_of=arm_of: arm_of[r["run"]])

@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import signal
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -23,7 +24,7 @@ from pmrobot.experiments.campaigns.sweepfile import Cell, Sweep, SweepError
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.learn.config import ConfigError, TrainConfig, load_config
-from pmrobot.learn.runfolder import LOCK_NAME, RunFolderBusy, RunLock, trials_done
+from pmrobot.learn.runfolder import LOCK_NAME, WORLDS_FOLDER, RunFolderBusy, RunLock, trials_done
 
 RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
 """what a cell that never reached its first checkpoint may hold: removed when it starts again"""
@@ -32,8 +33,13 @@ RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
 # -- running cells ------------------------------------------------------------------------------
 
 
-def cell_complete(run_dir: Path) -> bool:
-    return (run_dir / "model.pt").exists() and (run_dir / "evaluation.json").exists()
+def cell_complete(run_dir: Path, evaluate_worlds: tuple[str, ...] = ()) -> bool:
+    done = (run_dir / "model.pt").exists() and (run_dir / "evaluation.json").exists()
+    return done and (not evaluate_worlds or (run_dir / f"evaluation-worlds-{WORLDS_LABEL}.json").exists())
+
+
+WORLDS_LABEL = "unseen"
+"""a sweep cell's read-out on the sweep's evaluate_worlds: evaluation-worlds-unseen.json"""
 
 
 def _saved_config(run_dir: Path) -> TrainConfig | None:
@@ -51,15 +57,16 @@ def cell_state(cell: Cell, out: Path) -> str:
     run_dir = out / "cells" / cell.name
     if (run_dir / "config.yaml").exists() and _saved_config(run_dir) != cell.config:
         return ANOTHER_CONFIGURATION
-    if cell_complete(run_dir):
+    if cell_complete(run_dir, cell.evaluate_worlds):
         return "complete"
     if (run_dir / "checkpoint.pt").exists():
         return f"stopped at trial {trials_done(run_dir)} of {cell.config.trials}"
     return "not started"
 
 
-def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
-    """Train (or resume) and evaluate one cell; never raises: {'status': 'done'|'failed', 'error', 'seconds'}."""
+def run_cell(world: str, cfg: TrainConfig, run_dir: str, evaluate_worlds: tuple[str, ...] = ()) -> dict:
+    """Train (or resume) and evaluate one cell (on `evaluate_worlds` too, if any); never raises:
+    {'status': 'done'|'failed', 'error', 'seconds'}."""
     from pmrobot.experiments.evaluation.run import evaluate_run
     from pmrobot.learn.training import train
 
@@ -72,20 +79,25 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str) -> dict:
     except RunFolderBusy as exc:
         return {"status": "elsewhere", "error": str(exc), "seconds": 0.0}
     try:
-        if cell_complete(run_dir):  # finished by another sweep process meanwhile
+        if cell_complete(run_dir, evaluate_worlds):  # finished by another sweep process meanwhile
             return {"status": "skipped", "error": None, "seconds": 0.0}
         if not (run_dir / "model.pt").exists():
             if (run_dir / "checkpoint.pt").exists():
                 train(None, cfg, run_dir, resume=True)
             else:
-                stray = {p.name for p in run_dir.iterdir()} - RUN_FILES - {LOCK_NAME}
+                stray = {p.name for p in run_dir.iterdir()} - RUN_FILES - {LOCK_NAME, WORLDS_FOLDER}
                 if stray:
                     raise RuntimeError(f"{run_dir} holds files a run does not write ({', '.join(sorted(stray))}); move them away")
                 for name in RUN_FILES:
                     (run_dir / name).unlink(missing_ok=True)
+                shutil.rmtree(run_dir / WORLDS_FOLDER, ignore_errors=True)
                 train(world, cfg, run_dir)
         with _interruptible():
             evaluate_run(run_dir, figures=False)
+            if evaluate_worlds:
+                from pmrobot.experiments.evaluation.worlds import evaluate_worlds as on_worlds
+
+                on_worlds(run_dir, list(evaluate_worlds), figures=False, label=WORLDS_LABEL)
         return {"status": "done", "error": None, "seconds": time.perf_counter() - began}
     except KeyboardInterrupt:
         _request_stop()
@@ -129,7 +141,7 @@ def _ray_tasks(address: str | None):
     remote = ray.remote(num_cpus=1)(run_cell)
 
     def submit(cells_and_dirs):
-        futures = {remote.remote(c.world, c.config, str(d)): c for c, d in cells_and_dirs}
+        futures = {remote.remote(c.world, c.config, str(d), c.evaluate_worlds): c for c, d in cells_and_dirs}
         pending = list(futures)
         try:
             while pending:
@@ -181,7 +193,7 @@ def _local_tasks(workers: int):
     def submit(cells_and_dirs):
         pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
         try:
-            futures = {pool.submit(run_cell, c.world, c.config, str(d)): c for c, d in cells_and_dirs}
+            futures = {pool.submit(run_cell, c.world, c.config, str(d), c.evaluate_worlds): c for c, d in cells_and_dirs}
             for future in as_completed(futures):
                 yield futures[future], future.result()
         except KeyboardInterrupt:

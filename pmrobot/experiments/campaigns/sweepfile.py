@@ -4,12 +4,13 @@ file:line:column; the cells are every arm (world x config x overrides) times eve
 A sweep file:
 
     name: ablation                  # the sweep folder is runs/<name> unless --out says otherwise
-    worlds: [worlds/paper.yaml]     # one or more world files
+    worlds: [worlds/paper.yaml]     # one or more world files; a world-set file trains one policy across its worlds
     configs: [train/aligned.yaml]   # one or more training configs (default: the built-in defaults)
     seeds: 0-9                      # a range, or a list [0, 3, 5]
     trials: 1000                    # optional: overrides every config's trials
     grid:                           # optional: config keys and the values to try, crossed
       learner.cross_criticism: [true, false]
+    evaluate_worlds: [maps/unseen]  # optional: every cell also driven on these worlds (evaluate --worlds)
 
 Paths are relative to the sweep file.
 """
@@ -27,10 +28,25 @@ import yaml
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
 from pmrobot.learn.config import MAX_TRIALS, ConfigError, TrainConfig, load_config, parse_config, parse_seeds
 from pmrobot.world.worldfile import WorldError, load_world
+from pmrobot.world.worldset import is_world_set, world_set_paths
+
+
+@dataclass(frozen=True)
+class _SetName:
+    name: str
+
+
+def _world_or_set(path: Path):
+    """A world file's World; a world-set file's name (its stem), after loading every world it names."""
+    if not is_world_set(path):
+        return load_world(path)
+    for world in world_set_paths([path]):
+        load_world(world)
+    return _SetName(path.stem)
 
 MAX_SWEEP_CELLS = 10_000
 """training runs in one sweep: 10,000 runs of a minute are a week of one core"""
-SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid")
+SWEEP_KEYS = ("name", "worlds", "configs", "seeds", "trials", "grid", "evaluate_worlds")
 
 
 class SweepError(FileProblems):
@@ -48,6 +64,8 @@ class Cell:
     world: str
     config: TrainConfig
     overrides: tuple[tuple[str, object], ...]
+    evaluate_worlds: tuple[str, ...] = ()
+    """worlds the cell is also evaluated on (`pmrobot evaluate --worlds`), as paths or shipped names"""
 
 
 @dataclass(frozen=True)
@@ -106,7 +124,26 @@ def load_sweep(path: str | Path) -> Sweep:
         return out
 
     name = reader.optional(reader.text, top, "name", "")
-    worlds = files("worlds", load_world)
+    worlds = files("worlds", _world_or_set)
+    unseen: list[str] = []
+    if "evaluate_worlds" in top:
+        node = top["evaluate_worlds"]
+        try:
+            for i, item in enumerate(reader.sequence(node, "evaluate_worlds")):
+                try:
+                    name = reader.text(item, f"evaluate_worlds[{i}]")
+                except Invalid:
+                    continue
+                spec = here / name if (here / name).exists() or len(Path(name).parts) > 1 or Path(name).suffix else Path(name)
+                try:
+                    named = world_set_paths([spec])
+                    for world in named:
+                        load_world(world)  # every world checked now, not after the cells have trained
+                    unseen += [str(p) for p in named]
+                except WorldError as exc:
+                    reader.report(item, f"evaluate_worlds[{i}]", f"{name}: " + "; ".join(p.message for p in exc.problems))
+        except Invalid:
+            pass
     configs = files("configs", load_config) or [("defaults", TrainConfig())]
     seeds: tuple[int, ...] = ()
     if "seeds" in top:
@@ -181,7 +218,7 @@ def load_sweep(path: str | Path) -> Sweep:
             family = f"{world.name}-{Path(config_file).stem}"
             arm = "-".join([family] + [f"{key.rpartition('.')[2]}={_value_text(v)}" for key, v in combo])
             for seed in seeds:
-                cells.append(Cell(f"{arm}-seed{seed}", arm, family, world_file, dataclasses.replace(cfg, seed=seed), tuple(combo)))
+                cells.append(Cell(f"{arm}-seed{seed}", arm, family, world_file, dataclasses.replace(cfg, seed=seed), tuple(combo), tuple(unseen)))
     if reader.problems:
         raise SweepError(reader.sorted_problems())
     return Sweep(name, path, tuple(cells))

@@ -47,10 +47,10 @@ def worlds_label(specs: list[str | Path]) -> str:
     return "worlds"
 
 
-def evaluate_worlds(run_dir: str | Path, specs: list[str | Path], figures: bool = True, progress=None) -> dict:
+def evaluate_worlds(run_dir: str | Path, specs: list[str | Path], figures: bool = True, progress=None, label: str | None = None) -> dict:
     """The run on every world `specs` names (`world_set_paths`); writes evaluation-worlds-<label>.json
-    (and with `figures` the small multiples worlds-<label>.png) into the run folder. `progress(k, n)`
-    after each world."""
+    (and with `figures` the small multiples worlds-<label>.png) into the run folder (`label`: default
+    `worlds_label(specs)`). `progress(k, n)` after each world."""
     run_dir = Path(run_dir)
     paths = world_set_paths(specs)
     worlds = [load_world(p) for p in paths]  # every file checked before any rollout
@@ -90,7 +90,7 @@ def evaluate_worlds(run_dir: str | Path, specs: list[str | Path], figures: bool 
         if progress is not None:
             progress(k + 1, len(paths))
     unseen = [e for e in entries if not e["trained_on"]]
-    label = worlds_label(specs)
+    label = label or worlds_label(specs)
     result = {
         "run": str(run_dir), "recipe": cfg.recipe, "seed": cfg.seed, "trials": cfg.trials, "trained_on_worlds": len(seen),
         "label": label, "worlds": entries,
@@ -157,6 +157,7 @@ def plot_world_routes(recorded: list, entries: list[dict], path) -> None:
         ax.set_xlabel("")
         ax.set_ylabel("")
         ax.tick_params(labelsize=5)
-    fig.suptitle("green energy, red hasty, blue safe, grey the controller alone; letters: behaviours that count by the bar's rule", fontsize=8)
-    fig.tight_layout()
+    fig.suptitle("green energy, red hasty, blue safe, grey the controller alone (dotted: did not arrive); letters: the behaviours that "
+                 "count by the bar's rule", fontsize=8)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / (2.4 * rows)))
     save_figure(fig, path)

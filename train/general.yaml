@@ -67,6 +67,7 @@ learner:
   gamma: 0.9            # per step (energy and safe): a horizon of about 1 s, longer than the
                         # speed's 0.67 s time constant, so that less torque is seen to mean less progress
   gamma_energy: 0.97    # energy's own discount: a horizon of about 3 s (0.9 learned to crawl through mud)
+  gamma_safe: 0.995     # general: the maximin's discount a step (with safe_backup below)
   gamma_hasty: 0.8      # hasty's own discount (0: gamma). Chosen on tuning seeds 100-102, not 0-4
   lr: 0.001             # SGD step on 0.5 TD^2
   lr_final_factor: 0.1  # the step falls linearly to 0.1 x lr by the last trial (the greedy
@@ -95,3 +96,6 @@ learner:
   fit_targets: drawn    # general: each refit computes the targets of the transitions it draws only, so that its cost
                         # does not grow with the store (within the spread of store on fresh seeds, train/studies/scaling)
   trial_streams: true   # general: each trial its own random stream, so that --envs K robots collect the same run
+  safe_backup: maximin  # general: the safety Bellman backup (the least margin to come), chosen on design seeds 100-102
+                        # against the sum: safe over its constant -0.05 +- 0.38 m against -0.57 +- 0.38 m on 50 unseen maps
+                        # (n = 3 seeds; better in each seed, the intervals overlap; train/studies/general)

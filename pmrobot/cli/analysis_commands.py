@@ -214,8 +214,21 @@ def run_bench(args) -> int:
             parent = parent.parent
         if not parent.is_dir():
             raise UsageError(f"pmrobot bench: --out {args.out}: {parent} is a file, not a folder")
-    world = load_world(args.world)
     cfg = options.train_config(args)
+    if args.worlds:
+        if not args.learners:
+            raise UsageError("pmrobot bench --worlds: give --learners TRIALS, the trials to time across the worlds")
+        from pmrobot.experiments.bench import format_set_split, set_split
+        from pmrobot.world.worldset import world_set_paths
+
+        worlds = [load_world(p) for p in world_set_paths(args.worlds)]
+        result = set_split(worlds, cfg, args.learners)
+        print(json.dumps(result, indent=2) if args.json else format_set_split(result))
+        if args.out:
+            atomic_write_text(args.out, json.dumps(result, indent=2) + "\n")
+            print(f"wrote {args.out}", file=sys.stderr)
+        return 0
+    world = load_world(args.world)
     if args.learners:
         from pmrobot.experiments.bench import compare_learners, format_learners
 
@@ -251,6 +264,8 @@ def register_bench(sub) -> None:
         "trials projected from the measured run, and robots side by side (--robots)",
     )
     p.add_argument("--robots", type=options.counts, metavar="1,2,4", help="--learners: the robot counts side by side (default 1, 2, 4 and the machine's cores)")
+    p.add_argument("--worlds", nargs="+", metavar="WORLD", help="with --learners: instead, where the time of a run across these worlds (files, "
+                   "folders, set files) goes: every world's fields, then the trials split into environment, refits and acting, and the memory")
     p.add_argument("--out", metavar="FILE.json", help="also write the result as JSON to FILE (refused if it exists, unless --force)")
     p.add_argument("--force", action="store_true", help="overwrite --out")
     options.add_json(p, "print one JSON object")

@@ -182,7 +182,51 @@ def learner_split(world: World, cfg: TrainConfig, trials: int) -> dict:
     (training's episodes, without run folders, cross-check or checkpoints), split into the
     environment's steps, the fitted learner's refits and the rest (acting: the Q-net's choices,
     learning steps or storing, bookkeeping)."""
-    env = WorldEnv(world, cfg.env)
+    return _split(WorldEnv(world, cfg.env), cfg, trials, lambda trial: None)
+
+
+def set_split(worlds: list[World], cfg: TrainConfig, trials: int) -> dict:
+    """`learner_split` of a run across a set of worlds (`pmrobot train A B ...`): every world's fields
+    solved first (as the run solves them at each world's first trial), then `trials` trials, each on
+    the world training draws for it (`training_world`), the greedy evaluations on the first world."""
+    from pmrobot.env.world_set_env import WorldSetEnv
+    from pmrobot.learn.training import training_world
+
+    before = _resident_mib()
+    began = time.perf_counter()
+    env = WorldSetEnv(worlds, cfg.env)
+    for index in range(len(worlds)):
+        env.world_env(index)
+    fields_s = time.perf_counter() - began
+    fields_mib = _resident_mib() - before
+    split = _split(env, cfg, trials, lambda trial: {"world": training_world(len(worlds), cfg.seed, trial)}, greedy_options={"world": 0})
+    return {"worlds": len(worlds), "fields_s": fields_s, "fields_mib": fields_mib, **split, "resident_mib": _resident_mib()}
+
+
+def _resident_mib() -> float:
+    """This process's resident memory [MiB] (Linux; NaN elsewhere)."""
+    try:
+        for line in open("/proc/self/status", encoding="ascii"):
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return float("nan")
+
+
+def format_set_split(result: dict) -> str:
+    r = result
+    return "\n".join([
+        f"training across {r['worlds']} worlds, {r['trials']} trials ({r['kind']} learner), on one core:",
+        f"  fields of every world: {r['fields_s']:.1f} s ({r['fields_s'] / r['worlds']:.2f} s a world), +{r['fields_mib']:.0f} MiB "
+        f"({r['fields_mib'] / r['worlds']:.1f} MiB a world)",
+        f"  trials: {r['total_s']:.1f} s = environment {r['environment_s']:.1f} s + refits {r['refits_s']:.1f} s + acting {r['acting_s']:.1f} s "
+        f"({r['total_s'] / r['trials'] * 1000:.0f} ms a trial; {r['transitions_per_trial']:.0f} transitions a trial)",
+        f"  resident memory at the end: {r['resident_mib']:.0f} MiB",
+    ])
+
+
+def _split(env, cfg: TrainConfig, trials: int, options_of, greedy_options: dict | None = None) -> dict:
     learner = make_learner(cfg, env)
     env_s = 0.0
     step = env.step
@@ -195,13 +239,13 @@ def learner_split(world: World, cfg: TrainConfig, trials: int) -> dict:
         return out
 
     env.step = timed_step
-    greedy = [EpisodeSpec(b, "greedy") for b in range(learner.objectives)]
+    greedy = [EpisodeSpec(b, "greedy", options=greedy_options) for b in range(learner.objectives)]
 
     def program():
         for trial in range(trials):
             behaviour, random = schedule(trial)
             learner.set_schedule(trial, trials)
-            yield EpisodeSpec(behaviour, "learn", random)
+            yield EpisodeSpec(behaviour, "learn", random, options=options_of(trial))
             count = trial + 1
             if cfg.eval_every and (count % cfg.eval_every == 0 or count == trials):
                 for spec in greedy:

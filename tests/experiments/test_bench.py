@@ -87,3 +87,18 @@ def test_numpy_rays_probe_matches_chipmunk(capsys):
     probe.main(poses=20)
     out = capsys.readouterr().out
     assert ": 0 differ from Chipmunk's segment queries" in out and "numpy over the C queries" in out
+
+
+def test_bench_worlds_splits_a_run_across_worlds(tmp_path):
+    config = tmp_path / "c.yaml"
+    config.write_text("env: {position_inputs: false, input_distance_m: 10, field_resolution_m: 0.1}\n"
+                      "learner: {kind: fitted, fit_every: 3, fit_batches: 5, fit_batch_size: 16, fit_hidden: 8}\neval_every: 3\n")
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "bench", "--worlds", "paper", "gap", "--config", str(config),
+                           "--learners", "4", "--json"], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    r = json.loads(proc.stdout)
+    assert r["worlds"] == 2 and r["trials"] == 4 and r["fields_s"] > 0
+    assert r["total_s"] == pytest.approx(r["environment_s"] + r["refits_s"] + r["acting_s"])
+    assert r["refits_s"] > 0 and r["transitions_per_trial"] > 0
+    proc = subprocess.run([sys.executable, "-m", "pmrobot.cli", "bench", "--worlds", "paper", "gap"], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 1 and "give --learners" in proc.stderr

@@ -94,16 +94,17 @@ def curve(groups: list[tuple[int, list[dict]]], out: Path) -> list[str]:
     """The rates on unseen maps against the number of training maps, mean ± 95 % CI over the seeds."""
     from pmrobot.env.drawing import BEHAVIOUR_COLOURS, save_figure, subplots
 
-    fig, ax = subplots(1, 1, figsize=(6, 4))
+    fig, ax = subplots(1, 1, figsize=(7.5, 4))
     maps = [m for m, _ in groups]
     lines = ["| maps trained on | seeds | " + " | ".join(NAMES[k] for k in RATES) + " |", "|---|---|" + "---|" * len(RATES)]
     for m, results in groups:
         lines.append(f"| {m} | {len(results)} | " + " | ".join(f"{mean_ci([r['summary'][k]['rate'] for r in results], 0, pct=True)} %" for k in RATES) + " |")
     colours = {"all_arrive": "black", "paper_claims": "tab:gray", **{f"{b}_{RULE}": BEHAVIOUR_COLOURS[b] for b in OBJECTIVES}}
-    for k in RATES:
+    for j, k in enumerate(RATES):
+        dodge = [m * 1.04 ** (j - 2) for m in maps]  # the series side by side, so that their bars do not hide each other
         means = [100 * np.mean([r["summary"][k]["rate"] for r in results]) for _, results in groups]
         halves = [100 * float(ci95(np.array([r["summary"][k]["rate"] for r in results]))) if len(results) > 1 else 0.0 for _, results in groups]
-        ax.errorbar(maps, means, yerr=halves, marker="o", capsize=3, color=colours[k], label=NAMES[k])
+        ax.errorbar(dodge, means, yerr=halves, marker="o", capsize=3, color=colours[k], label=NAMES[k])
     ax.set_xscale("log")
     ax.set_xticks(maps, [str(m) for m in maps])
     ax.set_xlabel("generated maps trained on (same trials)")
@@ -111,7 +112,7 @@ def curve(groups: list[tuple[int, list[dict]]], out: Path) -> list[str]:
     ax.set_ylim(0, 100)
     n = {len(results) for _, results in groups}
     ax.set_title(f"unseen maps against training maps (mean ± 95 % CI over {'/'.join(map(str, sorted(n)))} seeds)", fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig.tight_layout()
     save_figure(fig, out)
     return lines

@@ -193,12 +193,10 @@ def check_set_field_memory(cfg: EnvConfig, worlds: list[World]) -> None:
     """FieldsTooLarge, before anything is solved, if the fields of every world of a training set (each
     target of its tasks section too, with `tasks`) would not fit in the fields' cache together: every
     world's fields are kept for the run, so that no trial waits for a solve done before."""
-    need, each = 0, []
+    need = 0
     for world in worlds:
         targets = len(world.tasks.targets) + 1 if cfg.tasks and world.tasks is not None else 1
-        one = field_bytes(field_nodes(*world.size, field_resolution(cfg, world)))
-        need += targets * one
-        each.append(targets * one)
+        need += targets * field_bytes(field_nodes(*world.size, field_resolution(cfg, world)))
     if need > FIELD_CACHE_BYTES:
         mean = need / len(worlds)
         raise FieldsTooLarge(worlds[0], (

@@ -53,8 +53,7 @@ class WorldSetEnv(gym.Env):
         if not worlds:
             raise ValueError("a world set needs at least one world")
         config = config or EnvConfig()
-        check_same_inputs(config, worlds)
-        check_set_field_memory(config, worlds)
+        self.check(config, worlds)
         self.worlds = list(worlds)
         self._config = config
         self._envs: dict[int, WorldEnv] = {}
@@ -70,6 +69,13 @@ class WorldSetEnv(gym.Env):
         self.action_space = self._env.action_space
         self.reward_space = self._env.reward_space
         self.input_offset, self.input_scale = self._env.input_offset, self._env.input_scale
+
+    @staticmethod
+    def check(config: EnvConfig, worlds: list[World]) -> None:
+        """What a set must pass before anything is solved: the same inputs on every world
+        (InputsDiffer), and every world's fields within the fields' memory (FieldsTooLarge)."""
+        check_same_inputs(config, worlds)
+        check_set_field_memory(config, worlds)
 
     def world_env(self, index: int) -> WorldEnv:
         """World `index`'s own environment (built, and its fields solved, at its first use)."""

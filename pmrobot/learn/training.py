@@ -480,11 +480,7 @@ def _train_claimed(world_path, cfgs, run_dirs, resume, progress, stop_after, ten
             raise TrainingRefused(f"env.tasks is on, but the world '{world.name}' ({world.source}) has no tasks section: add one "
                                   "(docs/tasks.md), or set env.tasks: false")
     if len(worlds) > 1:  # before any field is solved or the cross-check runs
-        from pmrobot.env.settings import check_set_field_memory
-        from pmrobot.env.world_set_env import check_same_inputs
-
-        check_same_inputs(first.env, worlds)
-        check_set_field_memory(first.env, worlds)
+        WorldSetEnv.check(first.env, worlds)
     world = worlds[0]
     physics = json.dumps(check_dynamics(worlds if len(worlds) > 1 else world, first), indent=2) + "\n"
     torch.set_num_threads(1)

@@ -108,7 +108,13 @@ def _set_entries(path: Path, entries: yaml.Node) -> list[tuple[Path, Problem]]:
         if not isinstance(item, yaml.ScalarNode) or item.tag != "tag:yaml.org,2002:str" or not item.value:
             raise WorldError([Problem(problem.file, problem.line, problem.column, problem.path,
                                       f"expected a world file, a folder or a shipped world's name, got {describe(item)}")])
-        entry = Path(item.value)
-        relative = path.parent / entry
-        out.append((relative if relative.exists() or len(entry.parts) > 1 or entry.suffix else entry, problem))
+        out.append((entry_path(path.parent, item.value), problem))
     return out
+
+
+def entry_path(folder: Path, entry: str) -> Path:
+    """A set entry as a path: relative to `folder` where it is a path (it exists there, has a folder
+    part or a suffix), else as given (a shipped world's name)."""
+    name = Path(entry)
+    relative = folder / name
+    return relative if relative.exists() or len(name.parts) > 1 or name.suffix else name

@@ -28,7 +28,7 @@ import yaml
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
 from pmrobot.learn.config import MAX_TRIALS, ConfigError, TrainConfig, load_config, parse_config, parse_seeds
 from pmrobot.world.worldfile import WorldError, load_world
-from pmrobot.world.worldset import is_world_set, world_set_paths
+from pmrobot.world.worldset import entry_path, is_world_set, world_set_paths
 
 
 @dataclass(frozen=True)
@@ -134,7 +134,7 @@ def load_sweep(path: str | Path) -> Sweep:
                     name = reader.text(item, f"evaluate_worlds[{i}]")
                 except Invalid:
                     continue
-                spec = here / name if (here / name).exists() or len(Path(name).parts) > 1 or Path(name).suffix else Path(name)
+                spec = entry_path(here, name)
                 try:
                     named = world_set_paths([spec])
                     for world in named:

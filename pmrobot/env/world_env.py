@@ -142,7 +142,8 @@ class WorldEnv(gym.Env):
     ## Info
     `energy` (this step's energy metric: commanded torque-seconds, or joules with `energy_measure: electrical`), `u_c`, `u` (torques), `wheel_scales` and
     `terrain` (region name or None under the right and left wheel), `target_distance`,
-    `obstacle_clearance`, `danger_distance` [m], `collisions` (contacts begun this episode),
+    `obstacle_clearance`, `danger_distance` [m] (0 inside danger), `danger_depth` [m] (how far inside
+    danger: the least distance to its edge, 0 outside), `collisions` (contacts begun this episode),
     `time_s`, `position` (x, y) [m], `heading` [rad], `speed` [m/s]. A reset's info has all but
     `energy`, `u_c` and `u`, and the task's `start` and `target`.
     """
@@ -224,6 +225,15 @@ class WorldEnv(gym.Env):
         clearance = min([d[i][0] for i in self._obstacles], default=self._far) - self.world.robot.footprint_radius
         danger = min([d[i][0] for i in self._danger], default=self._far)
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
+
+    def _danger_depth(self, readout: Readout, danger: float) -> float:
+        """How far inside danger the robot is [m]: the deepest of the danger regions it is in, each by
+        the distance to its edge (0 outside danger; computed only inside, so that the step costs nothing more)."""
+        if danger > 0.0:
+            return 0.0
+        point = [readout.position]
+        regions = self.world.regions
+        return max(0.0, max(-float(regions[i].signed_distances(point)[0]) for i in self._danger))
 
     def _potentials(self, readout: Readout) -> Potentials:
         """The aligned recipe's progress potentials at `readout` (see RewardConfig.progress)."""
@@ -346,7 +356,8 @@ class WorldEnv(gym.Env):
         info = {
             "wheel_scales": tuple(1.0 if r is None else r.torque_scale for r in terrain),
             "terrain": tuple(None if r is None else r.name for r in terrain),
-            "target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger, "collisions": 0, "time_s": 0.0,
+            "target_distance": target, "obstacle_clearance": clearance, "danger_distance": danger,
+            "danger_depth": self._danger_depth(self._readout, danger), "collisions": 0, "time_s": 0.0,
             "position": self._readout.position, "heading": self._readout.heading, "speed": 0.0,
             "start": self.world.start_position if start is None else start, "target": self.world.target_position,
         }
@@ -437,6 +448,7 @@ class WorldEnv(gym.Env):
             "target_distance": target,
             "obstacle_clearance": clearance,
             "danger_distance": danger,
+            "danger_depth": self._danger_depth(self._readout, danger),
             "collisions": self.sim.collisions,
             "time_s": self._steps * cfg.dt,
             "position": self._readout.position,

@@ -53,7 +53,11 @@ def backup(returns, reach, best, kinds: tuple[str, ...]):
     return targets
 
 
-def safe_margin(danger_distance: float, contact_began: bool, cap_m: float, contact_margin: float) -> float:
+def safe_margin(danger_distance: float, contact_began: bool, cap_m: float, contact_margin: float, depth: float = 0.0, inside_depth: float = 0.0) -> float:
     """One step's safety margin: the distance from danger, capped at `cap_m` (so that beyond it every
-    route is as safe), and `contact_margin` on a step whose contact with an obstacle or wall begins."""
-    return contact_margin if contact_began else min(danger_distance, cap_m)
+    route is as safe); inside danger minus `inside_depth` times the `depth` (how far inside), so that
+    with 1 it is a signed distance; and `contact_margin` on a step whose contact with an obstacle or
+    wall begins."""
+    if contact_began:
+        return contact_margin
+    return -inside_depth * depth if danger_distance <= 0.0 else min(danger_distance, cap_m)

@@ -172,6 +172,7 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.epsilon_end", 0 <= cfg.learner.epsilon_end <= 1, "must be in [0, 1]"),
         ("learner.random_segment", cfg.learner.random_segment == 0 or 1 <= cfg.learner.random_segment <= 100_000, "must be 0 (a fresh random torque every choice) or a mean of 1 to 100,000 choices"),
         ("learner.safe_margin_cap_m", 0 < cfg.learner.safe_margin_cap_m <= 1000, "must be in (0, 1000] m"),
+        ("learner.safe_inside_depth", 0 <= cfg.learner.safe_inside_depth <= 100, "must be in [0, 100]: 0 leaves the margin at 0 inside danger, 1 makes it a signed distance"),
         ("learner.safe_contact_margin", -1000 <= cfg.learner.safe_contact_margin <= 0, "must be in [-1000, 0]: a contact is no safer than touching danger"),
         ("learner.safe_timeout_margin", -1000 <= cfg.learner.safe_timeout_margin <= 0, "must be in [-1000, 0]: a run that never arrives is no safer than touching danger"),
         ("learner.safe_backup", cfg.learner.safe_backup == "sum" or cfg.learner.kind == "fitted" or (cfg.learner.n_step == 1 and cfg.learner.replay == 0),

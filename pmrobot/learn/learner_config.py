@@ -120,6 +120,10 @@ class LearnerConfig:
     to come. Both learners take it (the online one with n_step 1 and no replay)"""
     safe_margin_cap_m: float = 3.0
     """maximin: the margin is the distance from danger up to this [m]; beyond it every route is as safe"""
+    safe_inside_depth: float = 0.0
+    """maximin: inside danger the margin is minus this times the depth (how far inside, `info`'s
+    `danger_depth`). 0: every point inside is as unsafe as the edge, so routes that must all cross
+    danger are not ranked; 1: a signed distance, so a shallower crossing is the safer one"""
     safe_contact_margin: float = -1.0
     """maximin: the margin of a step whose contact with an obstacle or wall begins"""
     safe_timeout_margin: float = -1.0

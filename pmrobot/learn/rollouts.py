@@ -204,7 +204,8 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
 
     def margin_of(info: dict, before: dict, terminated: bool, truncated: bool) -> float:
         """The step's safety margin (`backups.safe_margin`); a run cut off by the time limit ends with at most its timeout margin."""
-        margin = safe_margin(info["danger_distance"], info["collisions"] > before["collisions"], cfg.safe_margin_cap_m, cfg.safe_contact_margin)
+        margin = safe_margin(info["danger_distance"], info["collisions"] > before["collisions"], cfg.safe_margin_cap_m, cfg.safe_contact_margin,
+                             info["danger_depth"], cfg.safe_inside_depth)
         return min(margin, cfg.safe_timeout_margin) if truncated and not terminated else margin
     while any(r is not None for r in rollouts):
         if stop is not None and stop.now:

@@ -37,6 +37,29 @@ def test_the_margin_is_the_capped_distance_and_a_contact_counts_below_touching_d
     assert safe_margin(4.5, False, 3.0, -1.0) == 3.0
     assert safe_margin(0.0, False, 3.0, -1.0) == 0.0
     assert safe_margin(2.0, True, 3.0, -1.0) == -1.0
+    # inside danger: 0 whatever the depth by default; minus the depth with safe_inside_depth 1 (a signed distance)
+    assert safe_margin(0.0, False, 3.0, -1.0, depth=0.4) == 0.0
+    assert safe_margin(0.0, False, 3.0, -1.0, depth=0.4, inside_depth=1.0) == pytest.approx(-0.4)
+    assert safe_margin(0.0, False, 3.0, -1.0, depth=0.4, inside_depth=2.5) == pytest.approx(-1.0)
+    assert safe_margin(1.7, False, 3.0, -1.0, depth=0.0, inside_depth=1.0) == 1.7
+    assert safe_margin(0.0, True, 3.0, -1.0, depth=0.4, inside_depth=1.0) == -1.0
+
+
+def test_the_environment_reports_how_far_inside_danger_the_robot_is():
+    from pmrobot.env.world_env import WorldEnv
+    from pmrobot.world import load_world
+
+    world = load_world(ROOT / "worlds" / "crossing.yaml")
+    env = WorldEnv(world)
+    danger = world.of_kind("danger")[0]
+    inside = [p for p in ([x / 4, y / 4] for x in range(-80, 80) for y in range(-80, 80)) if danger.distances([p])[0] == 0.0]
+    deep = max(inside, key=lambda p: -danger.signed_distances([p])[0])
+    _, info = env.reset(options={"start": (deep[0], deep[1], 0.0)})
+    assert info["danger_distance"] == 0.0
+    assert info["danger_depth"] == pytest.approx(-danger.signed_distances([deep])[0])
+    assert info["danger_depth"] > 0.2
+    _, info = env.reset()
+    assert info["danger_distance"] > 0.0 and info["danger_depth"] == 0.0
 
 
 def _fitted(safe_backup: str, hold: int = 3) -> FittedLearner:
@@ -85,6 +108,7 @@ def test_safe_backup_settings_are_checked():
         ("learner: {safe_backup: minimax}", "'minimax' is not one of sum, maximin"),
         ("learner: {safe_margin_cap_m: 0}", "must be in (0, 1000] m"),
         ("learner: {safe_contact_margin: 1}", "must be in [-1000, 0]"),
+        ("learner: {safe_inside_depth: -1}", "must be in [0, 100]"),
         ("learner: {safe_timeout_margin: 0.5}", "must be in [-1000, 0]"),
         ("learner: {safe_backup: maximin, n_step: 5}", "needs learner.n_step 1 and learner.replay 0"),
     ]:

@@ -63,13 +63,14 @@ def check(run: Path, streams: int, inits: int, fresh_refits: int) -> dict:
 
 
 def span(rows: list[dict], key: str, digits: int) -> str:
-    values = [r[key] for r in rows]
-    return f"{min(values):.{digits}f}–{max(values):.{digits}f}" if values else "—"
+    values = [f"{r[key]:.{digits}f}" for r in rows]
+    low, high = min(values, key=float, default="—"), max(values, key=float, default="—")
+    return low if low == high else f"{low}–{high}"
 
 
 def safe_cell(rows: list[dict]) -> str:
     contacts = sum(r["safe_contacts"] for r in rows)
-    return span(rows, "safe_m", 2) + (f" ({contacts} contacts)" if contacts else "")
+    return span(rows, "safe_m", 2) + (f" ({contacts} contact{'s' if contacts > 1 else ''})" if contacts else "")
 
 
 def table(results: list[dict], streams: int, inits: int, fresh_refits: int, iterations: int) -> str:

@@ -69,3 +69,6 @@ learner:
   init_scale: 0.5
   sigma_max_factor: 2.0 # sigma_max = 2 x the torque bound (Step 8's sigma is unitless)
   cross_criticism: true
+  safe_backup: sum      # the safe objective's backup, as train/learned.yaml's. With maximin (gamma_safe 0.995) all
+                        # three arrive in 3 of fresh seeds 50-54 instead of 0, and safe still keeps 1.4 m nearer
+                        # danger than its constant (train/studies/side-by-side)

@@ -87,3 +87,6 @@ learner:
   epsilon_start: 0.2    # epsilon-greedy over the grid in the behaviours' own trials, 0.2 falling to 0.02
   epsilon_end: 0.02
   store_capacity: 500000  # transitions kept per seed
+  safe_backup: sum      # the safe objective's backup: the return of its rewards. maximin (the safety Bellman
+                        # equation, with gamma_safe 0.995) won on design seeds 100-109 and did not replicate on
+                        # fresh seeds 50-54 (train/studies/safe-backup, train/studies/side-by-side)

@@ -125,3 +125,16 @@ def test_an_episode_of_too_many_steps_is_refused_with_the_keys_to_change():
 
     with pytest.raises(EpisodeTooLong, match=r"4,000,000 steps \(limit 200,000.*env.time_limit_s lower or env.dt higher"):
         WorldEnv("paper", EnvConfig(dt=0.001, time_limit_s=4000.0))
+
+
+def test_the_environment_reports_how_far_inside_danger_the_robot_is():
+    """crossing's danger is the square [6, 8] x [3.5, 5.5]: inside it the depth is the distance to its
+    nearest edge, by hand; outside it is 0."""
+    env = WorldEnv("crossing")
+    for (x, y), depth in (((7.0, 4.5), 1.0), ((6.2, 5.0), 0.2), ((7.5, 3.8), 0.3)):
+        _, info = env.reset(options={"start": (x, y, 0.0)})
+        assert info["danger_distance"] == 0.0
+        assert info["danger_depth"] == pytest.approx(depth)
+    _, info = env.reset()
+    assert info["danger_distance"] > 0.0 and info["danger_depth"] == 0.0
+

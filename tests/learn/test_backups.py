@@ -45,23 +45,6 @@ def test_the_margin_is_the_capped_distance_and_a_contact_counts_below_touching_d
     assert safe_margin(0.0, True, 3.0, -1.0, depth=0.4, inside_depth=1.0) == -1.0
 
 
-def test_the_environment_reports_how_far_inside_danger_the_robot_is():
-    from pmrobot.env.world_env import WorldEnv
-    from pmrobot.world import load_world
-
-    world = load_world(ROOT / "worlds" / "crossing.yaml")
-    env = WorldEnv(world)
-    danger = world.of_kind("danger")[0]
-    inside = [p for p in ([x / 4, y / 4] for x in range(-80, 80) for y in range(-80, 80)) if danger.distances([p])[0] == 0.0]
-    deep = max(inside, key=lambda p: -danger.signed_distances([p])[0])
-    _, info = env.reset(options={"start": (deep[0], deep[1], 0.0)})
-    assert info["danger_distance"] == 0.0
-    assert info["danger_depth"] == pytest.approx(-danger.signed_distances([deep])[0])
-    assert info["danger_depth"] > 0.2
-    _, info = env.reset()
-    assert info["danger_distance"] > 0.0 and info["danger_depth"] == 0.0
-
-
 def _fitted(safe_backup: str, hold: int = 3) -> FittedLearner:
     cfg = LearnerConfig(kind="fitted", safe_backup=safe_backup, action_hold=hold, gamma=0.9)
     return FittedLearner(cfg, 0.008, np.zeros(4), np.ones(4), 3, seeds=(0,))

@@ -15,7 +15,6 @@ and the energy and hasty behaviours' energy and time, as trained, over the refit
 from __future__ import annotations
 
 import argparse
-import copy
 import sys
 from pathlib import Path
 
@@ -45,8 +44,8 @@ def check(run: Path, streams: int, inits: int, fresh_refits: int) -> dict:
         raise SystemExit(f"{run}: its checkpoint is at trial {state['trial']} of {cfg.trials}: not finished")
     learner.load_state_dict(state["learner"])
     seed, lr = cfg.seed, cfg.learner.fit_lr * cfg.learner.fit_lr_final_factor
-    saved = copy.deepcopy(learner.net.parameters(0))
-    out = {"run": run.name, "trained": drive(env, learner), "refit": [], "fresh": []}
+    saved = learner.net.parameters(0)  # copies of the last weights
+    out = {"run": run.name, "iterations": cfg.learner.fit_iterations, "trained": drive(env, learner), "refit": [], "fresh": []}
     for k in range(streams):
         learner.load_net(saved)
         learner.fit_rngs[0] = np.random.default_rng([seed, STREAM, k])
@@ -102,8 +101,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
     results = [check(run, args.streams, args.inits, args.fresh_refits) for run in args.runs]
-    iterations = load_learner(args.runs[0])[0].learner.fit_iterations
-    text = table(results, args.streams, args.inits, args.fresh_refits, iterations)
+    text = table(results, args.streams, args.inits, args.fresh_refits, results[0]["iterations"])
     print(text)
     if args.out is not None:
         args.out.write_text(text + "\n")

@@ -107,7 +107,20 @@ def run_compare(args) -> int:
     from pmrobot.experiments.campaigns.runstats import compare_runs, format_comparison, mean_curves
 
     groups = compare_runs(args.run_dirs)
-    print(json.dumps(groups, indent=2) if args.json else format_comparison(groups))
+    if args.by_steps:
+        check_writable(args.by_steps, args.force)
+        if len({r["world"] for rs in groups.values() for r in rs}) > 1:
+            raise UsageError("pmrobot compare --by-steps: give runs of one world (each world has its own constants and optimum)")
+    text = json.dumps(groups, indent=2) if args.json else format_comparison(groups)
+    if args.by_steps and not args.json:
+        from pmrobot.experiments.campaigns.by_steps import matched_table
+
+        text += "\n\n### At equal environment steps\n\n" + "\n".join(matched_table(groups))
+    print(text)
+    if args.by_steps:
+        from pmrobot.experiments.campaigns.by_steps import plot_step_curves
+
+        plot_step_curves(groups, args.by_steps)
     if args.plot:
         from pmrobot.experiments.media.plots import plot_group_curves
 
@@ -122,12 +135,17 @@ def register_compare(sub) -> None:
         help="tables over several runs (seeds, ablation)",
         description="Group runs by recipe and cross-criticism; print Markdown tables of the metrics "
         "(mean ± std), the orderings held per seed, and the trials each behaviour takes to reach a threshold "
-        "(80 % of the way from the controller's return to the final level).",
+        "(80 % of the way from the controller's return to the final level). Stock learners' runs (pmrobot peer) "
+        "are groups of their own.",
     )
-    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train")
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="folders made by pmrobot train or pmrobot peer")
     options.add_json(p, "print JSON instead of Markdown")
     p.add_argument("--plot", metavar="FILE.png", help="also draw the mean learning curves of each group")
-    options.add_force(p, "the --plot file")
+    p.add_argument("--by-steps", metavar="FILE.png", help="runs of one world side by side at equal environment steps: each behaviour's "
+                   "greedy route on its own objective against the steps its learner trained (the Q-net's: all three behaviours' "
+                   "together), drawn into FILE.png, and a table at matched budgets (absolute figures, over the best constant, "
+                   "share of the room to the optimum)")
+    options.add_force(p, "the --plot and --by-steps files")
     p.set_defaults(run=run_compare)
 
 

@@ -132,6 +132,88 @@ def register_train(sub) -> None:
     p.set_defaults(run=run_train)
 
 
+def peer_progress():
+    """Progress of a stock learner on stderr: steps done, its last greedy route's own score, steps per second, time left."""
+    from pmrobot.cli.progress import print_bar
+
+    tty = sys.stderr.isatty()
+    shown = {"at": -1}
+
+    def show(done: int, total: int, last: dict | None, rate: float) -> None:
+        tick = done * (100 if tty else 10) // total
+        if tick == shown["at"] and done != total:
+            return
+        shown["at"] = tick
+        said = ""
+        if last is not None:
+            said = (f" | greedy at {int(last['env_steps']):,}: {'arrives' if int(last['reached']) else 'does not arrive'}, {float(last['time_s']):.1f} s, "
+                    f"energy {float(last['energy']):.4f}, {float(last['min_danger_distance_m']):.2f} m from danger")
+        print_bar(done, total, f"{done:,}/{total:,} steps{said} | {rate:.0f}/s, {(total - done) / max(rate, 1e-9):.0f} s left", tty)
+
+    return show
+
+
+def run_peer(args) -> int:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    from pmrobot.learn.config import PeerConfig
+
+    world = load_world(args.world)  # bad input refused before torch loads
+    cfg = options.train_config(args)
+    peer = dataclasses.replace(cfg.peer if cfg.peer.algo != "none" else PeerConfig(), algo=args.algo, objective=args.objective)
+    if args.steps is not None:
+        peer = dataclasses.replace(peer, steps=args.steps)
+    if args.eval_every is not None:
+        peer = dataclasses.replace(peer, eval_every=args.eval_every)
+    if peer.eval_every and peer.steps // peer.eval_every > 10_000:
+        raise UsageError(f"pmrobot peer: --eval-every {peer.eval_every:,} would make {peer.steps // peer.eval_every:,} greedy rollouts; at most 10,000")
+    cfg = dataclasses.replace(cfg, peer=peer, seed=cfg.seed if args.seed is None else args.seed)
+    if cfg.env.tasks:
+        raise UsageError("pmrobot peer: a peer trains on the world's own start and target; the config sets env.tasks: true")
+    from pmrobot.learn.peer import PeerError, default_peer_dir, peer_name, require_sb3, train_peer
+
+    try:
+        require_sb3()
+    except PeerError as exc:
+        raise UsageError(f"pmrobot peer: {exc}") from None
+    run_dir = Path(args.out) if args.out else default_peer_dir(world, cfg)
+    print(f"training {peer_name(cfg)} (Stable-Baselines3) for {peer.steps:,} environment steps, recipe {cfg.recipe}, seed {cfg.seed} -> {run_dir}",
+          file=sys.stderr)
+    try:
+        train_peer(args.world, cfg, run_dir, progress=None if args.quiet else peer_progress())
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: no model.pt was written; the greedy curve so far is in {run_dir / 'evals.csv'}", file=sys.stderr)
+        return 130
+    print(f"done: {run_dir}  (next: pmrobot evaluate {run_dir})")
+    return 0
+
+
+def register_peer(sub) -> None:
+    from pmrobot.learn.config import MAX_PEER_STEPS
+
+    p = sub.add_parser(
+        "peer",
+        help="train a stock learner (Stable-Baselines3's PPO or DQN) on one objective, beside the vector Q-net",
+        description="Train Stable-Baselines3's PPO or DQN at its defaults on the recipe's own environment, over the Q-net's torque grid, "
+        "on one objective's reward alone (the ecosystem extra). The dynamics cross-check runs first. Writes a run folder that "
+        "evaluate, compare, report and sweep read as they read ours: config.yaml (with a peer section), world.yaml, physics.json, "
+        "metrics.csv (every training episode), evals.csv (a greedy route every --eval-every steps), model.pt (the policy's "
+        "weights as tensors, read weights-only).",
+    )
+    options.add_world(p)
+    p.add_argument("--algo", required=True, choices=("ppo", "dqn"), help="the stock learner")
+    p.add_argument("--objective", required=True, choices=("energy", "hasty", "safe"), help="the one objective whose reward it learns")
+    p.add_argument("--steps", type=options.int_in(1, MAX_PEER_STEPS, "200,000 take about 2 minutes of PPO on one core"),
+                   help="environment steps of training (default: the config's peer.steps, 200,000)")
+    p.add_argument("--eval-every", type=options.int_in(0, MAX_PEER_STEPS), metavar="N",
+                   help="a greedy route after every N environment steps, the learning curve (default: the config's peer.eval_every, 10,000; 0: only at the end)")
+    options.add_config(p, "the recipe whose environment, controller, rewards and torque grid the peer uses (default: the built-in defaults); "
+                       "its peer section, if any, gives the peer's settings")
+    p.add_argument("--seed", type=int, help="random seed (default: the config's, 0)")
+    p.add_argument("--out", metavar="DIR", help="run folder to create (default: runs/<world>-<algo>-<objective>-seed<S>, never an existing one)")
+    options.add_quiet(p)
+    p.set_defaults(run=run_peer)
+
+
 def _pairs_done(k: int, n: int) -> None:
     print(f"\rheld-out pairs: {k}/{n}", end="\n" if k == n else "", file=sys.stderr, flush=True)
 
@@ -268,4 +350,4 @@ def register_animate(sub) -> None:
     p.set_defaults(run=run_animate)
 
 
-COMMANDS = (register_train, register_evaluate, register_animate)
+COMMANDS = (register_train, register_peer, register_evaluate, register_animate)

@@ -10,7 +10,8 @@ A config file has the top-level keys of `TrainConfig` and one section per settin
     learner:    {gamma: 0.7, lr: 0.001, ...}     # LearnerConfig
 
 Omitted keys take the defaults documented on the dataclasses. The resolved config (every key) is
-written beside each run as `config.yaml`.
+written beside each run as `config.yaml`. A `peer:` section (PeerConfig) makes the run a stock
+learner's instead of the vector Q-net's (`pmrobot peer`).
 """
 
 from __future__ import annotations
@@ -24,16 +25,45 @@ import yaml
 
 from pmrobot.env.controller import CONTROLLER_FIELDS, CONTROLLER_KINDS, PotentialFieldConfig
 from pmrobot.env.fields import TERRAIN_AT
-from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, PROGRESS_POTENTIALS, RECIPES, RewardConfig
+from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, OBJECTIVES, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
 from pmrobot.learn.learner_config import FIT_LOSSES, FIT_TARGETS, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
 
-CHOICES = {("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "safe_backup"): SAFE_BACKUPS}
+PEER_ALGOS = ("none", "ppo", "dqn")
+"""peer.algo: none (the vector Q-net), or a stock learner of Stable-Baselines3 on one objective (pmrobot.learn.peer)"""
+
+CHOICES = {("peer", "algo"): PEER_ALGOS, ("peer", "objective"): OBJECTIVES, ("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "safe_backup"): SAFE_BACKUPS}
 
 
 
 
+@dataclass(frozen=True)
+class PeerConfig:
+    """A stock learner in place of the vector Q-net (`pmrobot peer`, pmrobot.learn.peer): Stable-Baselines3's
+    PPO or DQN on one objective's reward alone, over the Q-net's torque grid, on the recipe's own
+    environment. Stable-Baselines3's defaults, except where a key below says otherwise."""
+
+    algo: str = "none"
+    """none: the vector Q-net (every other key of this section unused); ppo or dqn"""
+    objective: str = "safe"
+    """the one objective whose reward the peer learns: energy, hasty or safe"""
+    steps: int = 200_000
+    """environment steps of training"""
+    eval_every: int = 10_000
+    """a greedy rollout from the world's start after every this many environment steps (the learning curve); 0: only at the end"""
+    gamma: float = 0.99
+    """the discount (Stable-Baselines3's default)"""
+    ppo_batch_size: int = 256
+    """PPO's minibatch (SB3's default 64; 256 takes a quarter of the gradient steps per 2048-step rollout)"""
+    dqn_buffer_size: int = 200_000
+    """DQN's replay buffer (SB3's default 1,000,000)"""
+    dqn_exploration_fraction: float = 0.3
+    """DQN: the share of the steps over which epsilon falls from 1 to 0.05 (SB3's default 0.1)"""
+
+
+MAX_PEER_STEPS = 10_000_000
+"""peer.steps: about 2 hours of PPO on one core (200k steps take about 2 minutes)"""
 MAX_RANGE_BEAMS = 360
 """range-sensor beams: one a degree"""
 
@@ -52,6 +82,7 @@ class TrainConfig:
     """and after the first trial to end this many seconds after the last checkpoint"""
     env: EnvConfig = field(default_factory=EnvConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
+    peer: PeerConfig = field(default_factory=PeerConfig)
 
     @property
     def recipe(self) -> str:
@@ -63,8 +94,8 @@ class ConfigError(FileProblems):
 
 
 _ENV_FIELDS = tuple(f.name for f in fields(EnvConfig) if f.name not in ("controller", "rewards"))
-_TOP_FIELDS = tuple(f.name for f in fields(TrainConfig) if f.name not in ("env", "learner"))
-SECTIONS = {"env": EnvConfig, "controller": PotentialFieldConfig, "rewards": RewardConfig, "learner": LearnerConfig}
+_TOP_FIELDS = tuple(f.name for f in fields(TrainConfig) if f.name not in ("env", "learner", "peer"))
+SECTIONS = {"env": EnvConfig, "controller": PotentialFieldConfig, "rewards": RewardConfig, "learner": LearnerConfig, "peer": PeerConfig}
 
 
 def _read_fields(reader: NodeReader, cls, node: yaml.Node, section: str, names: tuple[str, ...]) -> dict:
@@ -179,6 +210,13 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
          "maximin with the online learner needs learner.n_step 1 and learner.replay 0 (its one-step target)"),
         ("learner.fit_target_pool", 256 <= cfg.learner.fit_target_pool <= MAX_STORE_CAPACITY, f"must be in [256, {MAX_STORE_CAPACITY:,}] transitions"),
         ("learner.trial_streams", not cfg.learner.trial_streams or cfg.learner.kind == "fitted", "needs learner.kind fitted (the online learner's net changes every step, so its trials cannot run side by side)"),
+        ("peer.steps", 1 <= cfg.peer.steps <= MAX_PEER_STEPS, f"must be in [1, {MAX_PEER_STEPS:,}] environment steps (200,000 take about 2 minutes of PPO on one core)"),
+        ("peer.eval_every", 0 <= cfg.peer.eval_every <= MAX_PEER_STEPS, "must be 0 (only at the end) or a number of environment steps"),
+        ("peer.eval_every", cfg.peer.eval_every == 0 or cfg.peer.steps // cfg.peer.eval_every <= 10_000, "must leave at most 10,000 greedy rollouts (steps / eval_every)"),
+        ("peer.gamma", 0 <= cfg.peer.gamma < 1, "must be in [0, 1)"),
+        ("peer.ppo_batch_size", 2 <= cfg.peer.ppo_batch_size <= 2048, "must be in [2, 2048] (PPO's rollout is 2048 steps)"),
+        ("peer.dqn_buffer_size", 1_000 <= cfg.peer.dqn_buffer_size <= MAX_REPLAY_CAPACITY, f"must be in [1,000, {MAX_REPLAY_CAPACITY:,}] transitions"),
+        ("peer.dqn_exploration_fraction", 0 < cfg.peer.dqn_exploration_fraction <= 1, "must be in (0, 1]"),
         ("learner.store_capacity", 1 <= cfg.learner.store_capacity <= MAX_STORE_CAPACITY, f"must be in [1, {MAX_STORE_CAPACITY:,}] transitions per seed (about 200 bytes each)"),
     ]
     for path, ok, message in checks:
@@ -234,7 +272,8 @@ def parse_config(text: str, filename: str = "<string>", base: TrainConfig | None
         controller=dataclasses.replace(base.env.controller, **section_values.get("controller", {})),
         rewards=dataclasses.replace(base.env.rewards, **section_values.get("rewards", {})),
     )
-    cfg = dataclasses.replace(base, **top_values, env=env, learner=dataclasses.replace(base.learner, **section_values.get("learner", {})))
+    cfg = dataclasses.replace(base, **top_values, env=env, learner=dataclasses.replace(base.learner, **section_values.get("learner", {})),
+                              peer=dataclasses.replace(base.peer, **section_values.get("peer", {})))
     _check_ranges(reader, cfg, _nodes_by_path(root))
     if reader.problems:
         raise ConfigError(reader.sorted_problems())
@@ -246,12 +285,15 @@ def load_config(path: str | Path) -> TrainConfig:
 
 
 def config_to_dict(cfg: TrainConfig) -> dict:
-    """The file form of a config: top-level keys and the four sections, every key present."""
+    """The file form of a config: top-level keys and the four sections, every key present; the peer
+    section only where it is not the default (a Q-net run's file is as it was before peers existed)."""
     out = {name: getattr(cfg, name) for name in _TOP_FIELDS}
     out["env"] = {name: getattr(cfg.env, name) for name in _ENV_FIELDS}
     out["controller"] = dataclasses.asdict(cfg.env.controller)
     out["rewards"] = dataclasses.asdict(cfg.env.rewards)
     out["learner"] = dataclasses.asdict(cfg.learner)
+    if cfg.peer != PeerConfig():
+        out["peer"] = dataclasses.asdict(cfg.peer)
     return out
 
 

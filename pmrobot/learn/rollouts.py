@@ -83,14 +83,18 @@ def episode_label(spec: EpisodeSpec) -> str:
     return f"potential_field_{name}" if spec.mode == "controller" else name
 
 
-class _Rollout:
-    """One seed's running episode: its spec, the Episode being filled, and the last observation."""
+class Rollout:
+    """One seed's running episode: its spec, the Episode being filled, and the last observation.
+    `first`: the (observation, info) of a reset someone else made (an outside learner's loop, as
+    `pmrobot.learn.peer` keeps its training episodes); else this resets the environment."""
 
-    def __init__(self, env: WorldEnv, spec: EpisodeSpec):
+    def __init__(self, env: WorldEnv, spec: EpisodeSpec, first: tuple | None = None):
         self.env, self.spec = env, spec
         self.episode = Episode(episode_label(spec), spec.random)
-        env.driving = OBJECTIVES[spec.behaviour] if spec.behaviour is not None else None
-        self.obs, info = env.reset(options=spec.options)
+        if first is None:
+            env.driving = OBJECTIVES[spec.behaviour] if spec.behaviour is not None else None
+            first = env.reset(options=spec.options)
+        self.obs, info = first
         self.info = info
         self._exposure_length = env.config.rewards.safe_danger_length_m
         self.episode.min_danger_distance_m = info["danger_distance"]
@@ -159,7 +163,7 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
     `now` attribute, checked before every step; once it is a signal number, Interrupted(now=True) is raised there.
     """
     seeds = len(envs)
-    rollouts: list[_Rollout | None] = [None] * seeds
+    rollouts: list[Rollout | None] = [None] * seeds
     u_q = np.zeros((seeds, 2))
     obs = np.zeros((seeds, envs[0].observation_space.shape[0]), dtype=np.float32)
 
@@ -183,7 +187,7 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
         except StopIteration:
             rollouts[i] = None
             return False
-        rollouts[i] = _Rollout(envs[i], spec)
+        rollouts[i] = Rollout(envs[i], spec)
         obs[i] = rollouts[i].obs
         return True
 
@@ -279,7 +283,7 @@ def run_actions(env: WorldEnv, act, label: str, record: bool = False, driver=Non
     """One episode of `act(obs, info) -> u_q` (anyone's controller of the Q-net's torques). With
     `driver() -> name` (the behaviour in charge after each act), the Episode's `in_charge_s` gives the
     time each drove and `switches` how often it changed; a recorded trajectory has `driving` per step."""
-    rollout = _Rollout(env, EpisodeSpec(None, "policy", record=record, options=options))
+    rollout = Rollout(env, EpisodeSpec(None, "policy", record=record, options=options))
     in_charge: dict[str, float] = {}
     driving: list[str] = []
     previous, switches = None, 0

@@ -100,6 +100,24 @@ def save_model(path: Path, net: dict) -> None:
     atomic_write(path, lambda tmp: torch.save({"format": FORMAT, "version": FORMAT_VERSION, "net": net}, tmp))
 
 
+def save_peer(path: Path, algo: str, policy: dict) -> None:
+    """A stock learner's model.pt (`pmrobot.learn.peer`): its algorithm and its policy's weights as tensors."""
+    import torch
+
+    atomic_write(path, lambda tmp: torch.save({"format": FORMAT, "version": FORMAT_VERSION, "peer": algo, "policy": dict(policy)}, tmp))
+
+
+def load_peer_policy(path: Path) -> tuple[str, dict]:
+    """(algorithm, the policy's state dict) of a stock learner's model.pt, read weights-only."""
+    import torch
+
+    data = _load(path)
+    policy = data.get("policy")
+    if not isinstance(data.get("peer"), str) or not isinstance(policy, dict) or not all(isinstance(v, torch.Tensor) for v in policy.values()):
+        raise RunFileError(f"{path}: not a stock learner's model (no algorithm name and policy tensors)")
+    return data["peer"], policy
+
+
 def _load(path: Path) -> dict:
     import pickle
     import zipfile

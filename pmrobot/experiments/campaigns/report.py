@@ -30,6 +30,9 @@ def ablation_table(groups: dict[str, list[dict]]) -> list[str]:
     for arm, results in groups.items():
         cells = [arm, str(len(results))]
         for o in OBJECTIVES:
+            if not any(o in r["behaviours"] for r in results):  # stock learners of other objectives
+                cells += ["-", "-"]
+                continue
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
             spread = f"; {np.mean(reached):.0f} ± {float(ci95(np.array(reached, dtype=float))):.0f}" if reached else ""
@@ -46,8 +49,12 @@ def margins(behaviours: dict[str, dict]) -> dict[str, float]:
     distance from danger over the nearer of the other two [m]; and what each behaviour adds over its
 best constant torque pair (`pmrobot.experiments.evaluation.baselines`): energy saved [%], time saved [s], extra
 distance from danger [m]."""
-    e, h, s = behaviours["energy"], behaviours["hasty"], behaviours["safe"]
     over = learning_margins(behaviours)  # NaN for evaluations made before the baselines existed
+    if not all(b in behaviours for b in OBJECTIVES):  # a stock learner's run: one behaviour, no orderings between behaviours
+        nan = float("nan")
+        return {"energy_saving_pct": nan, "hasty_lead_s": nan, "safe_extra_distance_m": nan, **{k: over[k] for k in
+                ("energy_over_constant_pct", "hasty_over_constant_s", "safe_over_constant_m")}}
+    e, h, s = behaviours["energy"], behaviours["hasty"], behaviours["safe"]
     return {
         "energy_saving_pct": 100 * (min(h["energy"], s["energy"]) - e["energy"]) / min(h["energy"], s["energy"]),
         "hasty_lead_s": min(e["time_s"], s["time_s"]) - h["time_s"],
@@ -72,7 +79,7 @@ def claims_table(families: dict[str, list[dict]]) -> list[str]:
         cells_out = [arm, str(len(results)), *(held_count(results, c) for c in claims), bar_count(results)]
         for values in zip(*(margins(r["behaviours"]).values() for r in results)):
             cells_out.append(_mean_ci(list(values)))
-        cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES)))
+        cells_out.append(str(sum(r["behaviours"][b]["collisions"] for r in results for b in OBJECTIVES if b in r["behaviours"])))
         rows.append("| " + " | ".join(cells_out) + " |")
         named = sorted({b for r in results for b, half in r.get("bar_halves", {}).items() if half in ("near the optimum", "both")}
                        | {b for r in results for b in r.get("bar_exceptions", [])})  # evaluations made before the bar's rule had its flag
@@ -206,7 +213,8 @@ def room_table(families: dict[str, list[dict]]) -> tuple[list[str], dict[str, di
             arms.setdefault(cell["arm"], []).append(closed)
             recipe = cell["arm"][len(evaluation["world"]) + 1:]
             for b in OBJECTIVES:
-                by_recipe.setdefault(recipe, {}).setdefault(b, {}).setdefault(evaluation["world"], []).append(closed.get(b))
+                if b in evaluation["behaviours"]:  # a stock learner's run learns one
+                    by_recipe.setdefault(recipe, {}).setdefault(b, {}).setdefault(evaluation["world"], []).append(closed.get(b))
         for arm, per_seed in arms.items():
             rows.append("| " + " | ".join([arm, str(len(per_seed)), *(_mean_ci([c.get(b) for c in per_seed]) for b in OBJECTIVES)]) + " |")
     head = ["world-config[-overrides]", "seeds", *(f"{b}: share of the room closed" for b in OBJECTIVES)]
@@ -367,7 +375,8 @@ def report(sweep_dir: str | Path) -> Path:
         lines += ["", f"![learning curves](curves-{family}.png)", "", f"![trials to threshold](thresholds-{family}.png)", ""]
         lines += [format_comparison(groups), ""]
         plot_group_curves(mean_curves(groups, "ci95"), sweep_dir / f"curves-{family}.png", band="mean, 95 % CI over seeds")
-        plot_thresholds([(arm, o, [r["trials_to_threshold"][o] for r in rs]) for arm, rs in groups.items() for o in OBJECTIVES], sweep_dir / f"thresholds-{family}.png")
+        plot_thresholds([(arm, o, [r["trials_to_threshold"][o] for r in rs]) for arm, rs in groups.items() for o in OBJECTIVES
+                         if any(o in r["behaviours"] for r in rs)], sweep_dir / f"thresholds-{family}.png")
     lines += [
         "Final return: each seed's mean greedy own-objective return over the evaluations of its last 200 trials; "
         "mean ± half-width of the 95 % confidence interval (Student's t) across seeds.",

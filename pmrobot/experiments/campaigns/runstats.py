@@ -56,6 +56,8 @@ def median_trials(values: list[int | None]) -> str:
 
 
 def _recipe_group(result: dict) -> str:
+    if result.get("peer"):  # a stock learner's run (pmrobot peer)
+        return f"{result['recipe']} · {result['peer']['name']} (Stable-Baselines3)"
     return f"{result['recipe']}{'' if result['cross_criticism'] else ' (no cross-criticism)'}"
 
 
@@ -143,17 +145,20 @@ def format_comparison(groups: dict[str, list[dict]]) -> str:
         if any(closed):
             lines += ["", "| behaviour | share of the room from its best constant to the optimum closed (0: the constant, 1: the optimum) |", "|---|---|"]
             for o in OBJECTIVES:
-                values = [c[o] for c in closed if c.get(o) is not None]
-                lines.append(f"| {o} | {_mean_std(values)} (n={len(values)}) |")
+                if any(o in c for c in closed):
+                    values = [c[o] for c in closed if c.get(o) is not None]
+                    lines.append(f"| {o} | {_mean_std(values)} (n={len(values)}) |")
         lines += ["", "| claim | seeds where it holds |", "|---|---|"]
         for claim in dict.fromkeys(c for r in results for c in r["orderings"]):
             lines.append(f"| {claim.replace('_', ' ')} | {held_count(results, claim)} |")
         lines += [
             "",
-            "| objective | threshold (return) | trials until the greedy behaviour's own return first reaches it, per seed |",
+            "| objective | threshold (return) | trials (a stock learner's: training episodes) until the greedy behaviour's own return first reaches it, per seed |",
             "|---|---|---|",
         ]
         for o in OBJECTIVES:
+            if not any(o in r["behaviours"] for r in results):  # stock learners of other objectives
+                continue
             values = [r["trials_to_threshold"][o] for r in results]
             reached = [v for v in values if v is not None]
             shown = ", ".join("never" if v is None else str(v) for v in values)
@@ -180,6 +185,8 @@ def mean_curves(groups: dict[str, list[dict]], interval: str = "std") -> dict[st
                 rows = [row for row in read_csv(Path(r["run"]) / "evals.csv") if row["behaviour"] == o]
                 series.append((np.array([int(row["trial"]) for row in rows]), np.array([float(row[f"return_{o}"]) for row in rows])))
             length = min(len(t) for t, _ in series)
+            if not length:  # stock learners of other objectives
+                continue
             values = np.stack([v[:length] for _, v in series])
             mean = values.mean(0)
             half = ci95(values) if interval == "ci95" else values.std(0)

@@ -24,9 +24,9 @@ from pmrobot.experiments.campaigns.sweepfile import Cell, Sweep, SweepError
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.files.yamlread import FileProblems, Problem
 from pmrobot.learn.config import ConfigError, TrainConfig, load_config
-from pmrobot.learn.runfolder import LOCK_NAME, WORLDS_FOLDER, RunFolderBusy, RunLock, trials_done
+from pmrobot.learn.runfolder import LOCK_NAME, PHYSICS_NAME, WORLDS_FOLDER, RunFolderBusy, RunLock, trials_done
 
-RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv"}
+RUN_FILES = {"config.yaml", "world.yaml", "metrics.csv", "evals.csv", PHYSICS_NAME}
 """what a cell that never reached its first checkpoint may hold: removed when it starts again"""
 
 
@@ -91,7 +91,12 @@ def run_cell(world: str, cfg: TrainConfig, run_dir: str, evaluate_worlds: tuple[
                 for name in RUN_FILES:
                     (run_dir / name).unlink(missing_ok=True)
                 shutil.rmtree(run_dir / WORLDS_FOLDER, ignore_errors=True)
-                train(world, cfg, run_dir)
+                if cfg.peer.algo != "none":  # a stock learner's cell: trained whole (a stopped one starts again)
+                    from pmrobot.learn.peer import train_peer
+
+                    train_peer(world, cfg, run_dir)
+                else:
+                    train(world, cfg, run_dir)
         with _interruptible():
             evaluate_run(run_dir, figures=False)
             if evaluate_worlds:

@@ -8,28 +8,15 @@ from pathlib import Path
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.evaluation.baselines import best_constants
 from pmrobot.experiments.evaluation.claims import PREFIX, bar_halves, learning_claims, learning_margins, room_closed
+from pmrobot.experiments.evaluation.readout import certificate_of, episode_metrics, transfer_env
 from pmrobot.experiments.evaluation.tasks import DEFAULT_TASKS, evaluate_tasks, format_tasks, plot_task_routes
 from pmrobot.experiments.optimum.gaps import beaten, gaps, optimum_for, summary
 from pmrobot.files.atomic import atomic_write_text
 from pmrobot.learn.build import load_learner
-from pmrobot.learn.rollouts import METRIC_FIELDS, Episode, evaluate_greedy
-from pmrobot.learn.runfolder import PHYSICS_NAME, RunFileError, read_csv
+from pmrobot.learn.rollouts import evaluate_greedy
+from pmrobot.learn.runfolder import RunFileError, read_csv
 from pmrobot.physics.crosscheck import certificate_line
 from pmrobot.world.worldfile import load_world
-
-
-def episode_metrics(ep: Episode) -> dict:
-    out = {name: getattr(ep, name) for name in METRIC_FIELDS}
-    out["reached"] = bool(ep.reached)
-    out["collisions"] = int(ep.collisions)
-    out["exposure_m"] = ep.exposure_m
-    if ep.top_action_share is not None:
-        out["top_action_share"] = ep.top_action_share
-    out["returns"] = {o: float(r) for o, r in zip(OBJECTIVES, ep.returns)}
-    if ep.in_charge_s is not None:
-        out["in_charge_s"] = ep.in_charge_s
-        out["switches"] = ep.switches
-    return {k: (round(v, 6) if isinstance(v, float) else v) for k, v in out.items()}
 
 
 def orderings(b: dict[str, dict]) -> dict[str, bool]:
@@ -68,10 +55,16 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     `task_optimum`: also each held-out pair's reference optimum (the optimum extra); `progress(k, n)`
     after each held-out pair."""
     run_dir = Path(run_dir)
+    if _peer_run(run_dir):
+        if selector is not None or tasks or task_optimum:
+            raise RunFileError(f"{run_dir}: a stock learner's run drives one objective from the world's start: no selector or held-out tasks")
+        from pmrobot.experiments.evaluation.peer_run import evaluate_peer
+
+        return evaluate_peer(run_dir, figures=figures, optimum=optimum, world=world)
     cfg, env, learner = load_learner(run_dir)
     trained_on, suffix = env.world.name, ""
     if world is not None:
-        env, suffix = _transfer_env(run_dir, cfg, env, world), f"-{load_world(world).name}"
+        env, suffix = transfer_env(run_dir, cfg, env, world), f"-{load_world(world).name}"
     reference = optimum_for(env.world, cfg.env, optimum)
     episodes = evaluate_greedy(env, learner, record=figures)
     behaviours = {ep.behaviour: episode_metrics(ep) for ep in episodes}
@@ -85,7 +78,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
         chosen = selector_from(selector)
         selected = run_policy(env, Policy(learner, chosen, cfg, env.world), record=figures)
     result = {
-        "physics": _certificate(run_dir),
+        "physics": certificate_of(run_dir),
         "world": env.world.name,
         "trained_on": trained_on,
         "run": str(run_dir),
@@ -130,31 +123,11 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
     return result
 
 
-def _transfer_env(run_dir: Path, cfg, trained, world: str | Path):
-    """The environment of another world for a trained run, with the run's settings (RunFileError if
-    the learner's inputs would not line up)."""
-    import dataclasses
+def _peer_run(run_dir: Path) -> bool:
+    """Whether the run folder is a stock learner's (its config.yaml has a peer section)."""
+    from pmrobot.learn.config import load_config
 
-    from pmrobot.env.world_env import WorldEnv
-
-    env = WorldEnv(load_world(world), dataclasses.replace(cfg.env, tasks=False))
-    if env.observation_space.shape != trained.observation_space.shape:
-        raise RunFileError(f"{run_dir}: its learner takes {trained.observation_space.shape[0]} inputs on '{trained.world.name}', but "
-                           f"'{env.world.name}' gives {env.observation_space.shape[0]} with its settings")
-    return env
-
-
-def _certificate(run_dir: Path) -> dict | None:
-    """The run folder's physics certificate, or None (a run trained before they were written)."""
-    path = run_dir / PHYSICS_NAME
-    if not path.exists():
-        return None
-    try:
-        cert = json.loads(path.read_text(encoding="utf-8"))
-        certificate_line(cert)  # every field it needs is there
-    except (ValueError, KeyError, TypeError) as exc:
-        raise RunFileError(f"{path}: not a physics certificate of pmrobot ({type(exc).__name__}: {exc})") from None
-    return cert
+    return (run_dir / "config.yaml").exists() and load_config(run_dir / "config.yaml").peer.algo != "none"
 
 
 def format_evaluation(result: dict) -> str:
@@ -182,13 +155,13 @@ def format_evaluation(result: dict) -> str:
         def said(x: float, unit: str, better: str, worse: str, digits: int = 1) -> str:
             return f"{abs(x):.{digits}f}{unit} {better if x >= 0 else worse}"
 
-        rows += [
-            "",
-            f"what learning adds over the best constant u_q on the same controller ({pairs}):",
-            f"  energy uses {said(lm['energy_over_constant_pct'], ' %', 'less', 'more')}, hasty takes "
-            f"{said(lm['hasty_over_constant_s'], ' s', 'less', 'more')}, safe passes {said(lm['safe_over_constant_m'], ' m', 'farther from', 'nearer to', 2)} "
-            f"danger and spends {said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it",
-        ]
+        parts = [
+            f"energy uses {said(lm['energy_over_constant_pct'], ' %', 'less', 'more')}" if lm["energy_over_constant_pct"] == lm["energy_over_constant_pct"] else None,
+            f"hasty takes {said(lm['hasty_over_constant_s'], ' s', 'less', 'more')}" if lm["hasty_over_constant_s"] == lm["hasty_over_constant_s"] else None,
+            f"safe passes {said(lm['safe_over_constant_m'], ' m', 'farther from', 'nearer to', 2)} danger and spends "
+            f"{said(lm['safe_danger_time_saved_s'], ' s', 'less', 'more')} in it" if lm["safe_over_constant_m"] == lm["safe_over_constant_m"] else None,
+        ]  # NaN (not evaluated: a stock learner's run has one behaviour) left out
+        rows += ["", f"what learning adds over the best constant u_q on the same controller ({pairs}):", "  " + ", ".join(p for p in parts if p)]
     closed = result.get("room_closed")
     if closed:
         rows += ["", "share of the room from the best constant to the reference optimum closed (0: the constant, 1: the optimum): " + ", ".join(

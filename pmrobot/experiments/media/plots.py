@@ -131,12 +131,15 @@ def plot_group_curves(curves: dict, path: str | Path, band: str = "mean ± std o
     fig, axes = subplots(1, len(OBJECTIVES), figsize=(5 * len(OBJECTIVES), 3.6))
     for ax, objective in zip(axes, OBJECTIVES):
         for i, (group, by_objective) in enumerate(curves.items()):
+            if objective not in by_objective:  # a stock learner of another objective
+                continue
             t, centre, low, high = by_objective[objective]
             ax.plot(t, centre, color=f"C{i}", label=group)
             ax.fill_between(t, low, high, color=f"C{i}", alpha=0.2)
         ax.set_title(f"{objective}: greedy return ({band})", fontsize=9)
         ax.set_xlabel("trial")
-    axes[0].legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0] and (ax is axes[0] or not axes[0].get_legend_handles_labels()[0]):
+            ax.legend(fontsize=7)  # on the first panel that draws a curve
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -150,7 +153,9 @@ def plot_thresholds(rows: list[tuple[str, str, list]], path: str | Path) -> None
     edge = max([v for _, _, vs in rows for v in vs if v is not None] + [1]) * 1.1
     for ax, objective in zip(axes, OBJECTIVES):
         for i, arm in enumerate(arms):
-            values = next(vs for a, o, vs in rows if a == arm and o == objective)
+            values = next((vs for a, o, vs in rows if a == arm and o == objective), None)
+            if values is None:  # a stock learner of another objective
+                continue
             rows_y = [i + 0.5 * (k - (len(values) - 1) / 2) / max(len(values), 1) for k in range(len(values))]  # one row per seed
             ax.plot([v for v in values if v is not None], [y for v, y in zip(values, rows_y) if v is not None], "o", color=f"C{i}", alpha=0.7)
             ax.plot([edge for v in values if v is None], [y for v, y in zip(values, rows_y) if v is None], "x", color="black")
@@ -172,3 +177,62 @@ def plot_optimum(world: World, result: dict, paths: dict, path: str | Path) -> N
         for name, p in paths.items()
     ]
     plot_trajectories(world, episodes, path)
+
+
+OWN_METRIC = {"energy": ("energy", "energy of the greedy route"), "hasty": ("time_s", "time of the greedy route [s]"),
+              "safe": ("min_danger_distance_m", "greedy route's least distance from danger [m]")}
+"""each objective's own score on its greedy route, as the claims judge it"""
+
+
+def plot_score_curves(ax, objective: str, series: list[tuple[str, np.ndarray, np.ndarray]], constant: dict | None, optimum: dict | None) -> None:
+    """On `ax`: each (label, env steps, own score) series of the greedy route against environment steps,
+    and the best constant's and the optimum's score as lines."""
+    key, label = OWN_METRIC[objective]
+    for i, (name, steps, values) in enumerate(series):
+        ax.plot(steps, values, "o-", color=f"C{i}", markersize=3, linewidth=1, label=name)
+    if constant is not None:
+        ax.axhline(constant[key], color="black", linestyle="--", linewidth=1, label=f"best constant {constant[key]:.4g}")
+    if optimum is not None and optimum.get(key) is not None:
+        ax.axhline(optimum[key], color="tab:green", linestyle=":", linewidth=1.5, label=f"reference optimum {optimum[key]:.4g}")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel(label, fontsize=8)
+    ax.set_title(objective, fontsize=10)
+    ax.legend(fontsize=7)
+
+
+def plot_peer_curve(evals: list[dict], objective: str, constant: dict, optimum: dict | None, name: str, path: str | Path) -> None:
+    """A stock learner's learning curve: its greedy route's own score and its greedy return against environment steps."""
+    steps = np.array([int(r["env_steps"]) for r in evals])
+    key, _ = OWN_METRIC[objective]
+    fig, axes = subplots(1, 2, figsize=(10, 3.6))
+    plot_score_curves(axes[0], objective, [(name, steps, np.array([float(r[key]) for r in evals]))], constant, optimum)
+    axes[1].plot(steps, [float(r[f"return_{objective}"]) for r in evals], "o-", color="C0", markersize=3)
+    axes[1].set_xlabel("environment steps")
+    axes[1].set_ylabel(f"greedy return ({objective} reward)", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_step_curves(curves: dict, titles: dict, lines: dict, world: str, path: str | Path) -> None:
+    """Per objective, each group's greedy own figure against environment steps ({objective: {group:
+    [(steps, values) per run]}}): every run thin, the median over runs bold; `lines[objective]`:
+    (best constant, reference optimum), either None."""
+    fig, axes = subplots(1, len(curves), figsize=(5.2 * len(curves), 3.8), squeeze=False)
+    for ax, (objective, by_group) in zip(axes[0], curves.items()):
+        for i, (group, runs) in enumerate(by_group.items()):
+            for steps, values in runs:
+                ax.plot(steps, values, color=f"C{i}", alpha=0.25, linewidth=0.8)
+            length = min(len(s) for s, _ in runs)
+            ax.plot(runs[0][0][:length], np.median(np.stack([v[:length] for _, v in runs]), axis=0), color=f"C{i}", linewidth=2,
+                    label=f"{group} (median of {len(runs)})")
+        constant, optimum = lines.get(objective, (None, None))
+        if constant is not None:
+            ax.axhline(constant, color="black", linestyle="--", linewidth=1, label="best constant")
+        if optimum is not None:
+            ax.axhline(optimum, color="tab:green", linestyle=":", linewidth=1.5, label="reference optimum")
+        ax.set_title(f"{world}: {objective}", fontsize=10)
+        ax.set_xlabel("environment steps of training")
+        ax.set_ylabel(f"greedy route: {titles[objective]}", fontsize=8)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    save_figure(fig, path)

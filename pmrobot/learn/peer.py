@@ -50,6 +50,7 @@ from pmrobot.learn.runfolder import (
     csv_text,
     load_peer_policy,
     save_peer,
+    untaken,
 )
 from pmrobot.world.worldfile import World, load_world
 
@@ -192,12 +193,7 @@ class _Curve:
 
 def default_peer_dir(world: World, cfg: TrainConfig, root: Path = Path("runs")) -> Path:
     """runs/<world>-<algo>-<objective>-seed<S>, with -2, -3, ... appended if taken."""
-    base = root / f"{world.name}-{cfg.peer.algo}-{cfg.peer.objective}-seed{cfg.seed}"
-    candidate, n = base, 1
-    while candidate.exists():
-        n += 1
-        candidate = base.with_name(f"{base.name}-{n}")
-    return candidate
+    return untaken(root / f"{world.name}-{cfg.peer.algo}-{cfg.peer.objective}-seed{cfg.seed}")
 
 
 def train_peer(world_path: str | Path, cfg: TrainConfig, run_dir: str | Path, progress=None) -> Path:

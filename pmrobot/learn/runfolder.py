@@ -59,6 +59,15 @@ class RunFolderBusy(Exception):
     """Another live process holds the run folder's lock."""
 
 
+def untaken(base: Path) -> Path:
+    """`base`, or base-2, base-3, ... : the first that does not exist (a new run folder's default name)."""
+    candidate, n = base, 1
+    while candidate.exists():
+        n += 1
+        candidate = base.with_name(f"{base.name}-{n}")
+    return candidate
+
+
 # -- text files -------------------------------------------------------------------------------------
 
 

@@ -46,6 +46,7 @@ from pmrobot.learn.runfolder import (
     run_worlds,
     save_checkpoint,
     save_model,
+    untaken,
 )
 from pmrobot.world.worldfile import World, load_world
 from pmrobot.world.worldset import world_set_paths
@@ -97,12 +98,7 @@ def constant_trials(cfg: TrainConfig, grid: np.ndarray) -> list[EpisodeSpec]:
 def default_run_dir(world: World, cfg: TrainConfig, root: Path = Path("runs"), worlds: int = 1) -> Path:
     """runs/<world>-<recipe>-seed<S> (across a set: runs/<first world>-and-<N-1>-more-...), with -2, -3, ... appended if taken."""
     name = world.name if worlds == 1 else f"{world.name}-and-{worlds - 1}-more"
-    base = root / f"{name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}"
-    candidate, n = base, 1
-    while candidate.exists():
-        n += 1
-        candidate = base.with_name(f"{base.name}-{n}")
-    return candidate
+    return untaken(root / f"{name}-{cfg.recipe}{'' if cfg.learner.cross_criticism else '-nocc'}-seed{cfg.seed}")
 
 
 MIN_SLOW_TRIAL_S = 10.0

@@ -179,6 +179,13 @@ def plot_optimum(world: World, result: dict, paths: dict, path: str | Path) -> N
     plot_trajectories(world, episodes, path)
 
 
+def _thousands(ax) -> None:
+    """Environment steps on the x axis as 50k, 100k, ..."""
+    from matplotlib.ticker import FuncFormatter
+
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0"))
+
+
 OWN_METRIC = {"energy": ("energy", "energy of the greedy route"), "hasty": ("time_s", "time of the greedy route [s]"),
               "safe": ("min_danger_distance_m", "greedy route's least distance from danger [m]")}
 """each objective's own score on its greedy route, as the claims judge it"""
@@ -195,6 +202,7 @@ def plot_score_curves(ax, objective: str, series: list[tuple[str, np.ndarray, np
     if optimum is not None and optimum.get(key) is not None:
         ax.axhline(optimum[key], color="tab:green", linestyle=":", linewidth=1.5, label=f"reference optimum {optimum[key]:.4g}")
     ax.set_xlabel("environment steps")
+    _thousands(ax)
     ax.set_ylabel(label, fontsize=8)
     ax.set_title(objective, fontsize=10)
     ax.legend(fontsize=7)
@@ -208,6 +216,7 @@ def plot_peer_curve(evals: list[dict], objective: str, constant: dict, optimum: 
     plot_score_curves(axes[0], objective, [(name, steps, np.array([float(r[key]) for r in evals]))], constant, optimum)
     axes[1].plot(steps, [float(r[f"return_{objective}"]) for r in evals], "o-", color="C0", markersize=3)
     axes[1].set_xlabel("environment steps")
+    _thousands(axes[1])
     axes[1].set_ylabel(f"greedy return ({objective} reward)", fontsize=8)
     fig.tight_layout()
     save_figure(fig, path)
@@ -232,6 +241,7 @@ def plot_step_curves(curves: dict, titles: dict, lines: dict, world: str, path: 
             ax.axhline(optimum, color="tab:green", linestyle=":", linewidth=1.5, label="reference optimum")
         ax.set_title(f"{world}: {objective}", fontsize=10)
         ax.set_xlabel("environment steps of training")
+        _thousands(ax)
         ax.set_ylabel(f"greedy route: {titles[objective]}", fontsize=8)
         ax.legend(fontsize=6)
     fig.tight_layout()

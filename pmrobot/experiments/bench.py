@@ -52,7 +52,7 @@ def _trials_side_by_side(world: World, cfg: TrainConfig, seeds: int, trials: int
     def program():
         nonlocal count
         for trial in range(trials):
-            behaviour, random = schedule(trial)
+            behaviour, random = schedule(trial, cfg.learner.random_trials)
             began = time.perf_counter()
             episode = yield EpisodeSpec(behaviour, "learn", random)
             count += episode.steps
@@ -243,7 +243,7 @@ def _split(env, cfg: TrainConfig, trials: int, options_of, greedy_options: dict 
 
     def program():
         for trial in range(trials):
-            behaviour, random = schedule(trial)
+            behaviour, random = schedule(trial, cfg.learner.random_trials)
             learner.set_schedule(trial, trials)
             yield EpisodeSpec(behaviour, "learn", random, options=options_of(trial))
             count = trial + 1
@@ -339,7 +339,7 @@ def robots_side_by_side(world: World, cfg: TrainConfig, counts: tuple[int, ...],
     env = WorldEnv(world, c.env)
     env.fresh_physics = True
     learner = make_learner(c, env)
-    jobs = [Job(EpisodeSpec(behaviour, "learn", random), t) for t, (behaviour, random) in ((t, schedule(t)) for t in range(trials))]
+    jobs = [Job(EpisodeSpec(behaviour, "learn", random), t) for t, (behaviour, random) in ((t, schedule(t, c.learner.random_trials)) for t in range(trials))]
 
     def collected(results) -> tuple[int, bytes]:
         digest = hashlib.sha256()

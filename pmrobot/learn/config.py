@@ -28,12 +28,12 @@ from pmrobot.env.fields import TERRAIN_AT
 from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, OBJECTIVES, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
-from pmrobot.learn.learner_config import FIT_LOSSES, FIT_TARGETS, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
+from pmrobot.learn.learner_config import FIT_LOSSES, FIT_NETS, FIT_TARGETS, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
 
 PEER_ALGOS = ("none", "ppo", "dqn")
 """peer.algo: none (the vector Q-net), or a stock learner of Stable-Baselines3 on one objective (pmrobot.learn.peer)"""
 
-CHOICES = {("peer", "algo"): PEER_ALGOS, ("peer", "objective"): OBJECTIVES, ("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "safe_backup"): SAFE_BACKUPS}
+CHOICES = {("peer", "algo"): PEER_ALGOS, ("peer", "objective"): OBJECTIVES, ("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "fit_net"): FIT_NETS, ("learner", "safe_backup"): SAFE_BACKUPS}
 
 
 
@@ -201,6 +201,9 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
         ("learner.action_hold", 1 <= cfg.learner.action_hold <= MAX_ACTION_HOLD, f"must be in [1, {MAX_ACTION_HOLD}] control steps (1: chosen every step)"),
         ("learner.epsilon_start", 0 <= cfg.learner.epsilon_start <= 1, "must be in [0, 1]"),
         ("learner.epsilon_end", 0 <= cfg.learner.epsilon_end <= 1, "must be in [0, 1]"),
+        ("learner.epsilon_fraction", 0 < cfg.learner.epsilon_fraction <= 1, "must be in (0, 1] (the share of the trials over which epsilon falls; 1: all)"),
+        ("learner.n_step", cfg.learner.n_step == 1 or cfg.learner.kind == "online" or cfg.learner.safe_backup == "sum",
+         "n-step targets of the fitted learner need learner.safe_backup sum (a maximin's least margin does not chain over holds)"),
         ("learner.random_segment", cfg.learner.random_segment == 0 or 1 <= cfg.learner.random_segment <= 100_000, "must be 0 (a fresh random torque every choice) or a mean of 1 to 100,000 choices"),
         ("learner.safe_margin_cap_m", 0 < cfg.learner.safe_margin_cap_m <= 1000, "must be in (0, 1000] m"),
         ("learner.safe_inside_depth", 0 <= cfg.learner.safe_inside_depth <= 100, "must be in [0, 100]: 0 leaves the margin at 0 inside danger, 1 makes it a signed distance"),

@@ -7,7 +7,8 @@ With a vector Q-net this is cross-criticism: every component is fitted to its ow
 `R_k + gamma_k^n max_a Q_k(s', a)` on every stored transition, whichever behaviour drove it (with
 cross-criticism off, a component is fitted only on its own behaviour's transitions).
 
-The net is one tanh network over [state, action] with one output per objective (`FittedQNet`).
+The net is one tanh network over [state, action] with one output per objective (`FittedQNet`), or
+(`fit_net: heads`, DQN's form) over the state alone with one output per objective and grid pair.
 Between refits its weights do not change, so acting runs on numpy copies of them: one small matrix
 product per choice. A refit is `fit_iterations` rounds of: the targets from the net as it is (one
 batched product over the grid) of the whole store, or (`fit_targets: drawn`) of the transitions the
@@ -20,6 +21,7 @@ its rewards summed with their discounts (a semi-Markov step), so that the bootst
 
 from __future__ import annotations
 
+import collections
 import math
 import time
 
@@ -129,14 +131,20 @@ class GroupedMLP(torch.nn.Module):
 
 class FittedQNet:
     """Each seed's network: `fit_layers` tanh layers of `fit_hidden` units over the state and action
-    inputs and a linear output per objective, shared by the objectives or one network each
-    (`fit_shared`), and per objective the mean and spread that the outputs are in units of
-    (Q = output x spread + mean)."""
+    inputs and a linear output per objective (`fit_net: pair_input`), or over the state alone and a
+    linear output per objective and grid pair (`heads`, `candidates` of them), shared by the
+    objectives or one network each (`fit_shared`), and per objective the mean and spread that the
+    outputs are in units of (Q = output x spread + mean)."""
 
-    def __init__(self, cfg: LearnerConfig, state_inputs: int, objectives: int, seeds: tuple[int, ...]):
+    def __init__(self, cfg: LearnerConfig, state_inputs: int, objectives: int, seeds: tuple[int, ...], candidates: int = 1):
         self.state_inputs, self.objectives = state_inputs, objectives
         self.groups = 1 if cfg.fit_shared else objectives
-        widths = [state_inputs + 2] + [cfg.fit_hidden] * cfg.fit_layers + [objectives // self.groups]
+        self.heads = candidates if cfg.fit_net == "heads" else 0
+        """grid pairs scored per objective in one row (0: the pair is an input)"""
+        per_group = objectives // self.groups
+        widths = [state_inputs + (0 if self.heads else 2)] + [cfg.fit_hidden] * cfg.fit_layers + [per_group * max(self.heads, 1)]
+        # the objective of each output unit of each group (heads: objective-major over the grid)
+        self._unit = torch.arange(objectives).view(self.groups, per_group).repeat_interleave(max(self.heads, 1), dim=1)
         # The last layer starts at zeros: every Q is 0 until the first refit, so that the first
         # targets' units (`restandardise`) do not magnify a random output.
         self.nets = [GroupedMLP(widths, self.groups, torch.Generator().manual_seed(seed)) for seed in seeds]
@@ -168,17 +176,34 @@ class FittedQNet:
         self.out_std[seed] = params["fit.out_std"].clone().float()
 
     def values(self, seed: int, inputs: torch.Tensor) -> torch.Tensor:
-        """Q (rows, objectives) in reward units for input rows (rows, state + 2)."""
+        """Q in reward units: (rows, objectives) for input rows (rows, state + 2); with heads
+        (rows, objectives, candidates) for state rows (rows, state)."""
+        if self.heads:
+            return self.nets[seed](inputs).view(len(inputs), self.objectives, self.heads) * self.out_std[seed][:, None] + self.out_mean[seed][:, None]
         return self.nets[seed](inputs) * self.out_std[seed] + self.out_mean[seed]
+
+    def fit_outputs(self, seed: int, inputs: torch.Tensor, pairs: torch.Tensor | None) -> torch.Tensor:
+        """The outputs (rows, objectives), in their standardised units, that a refit moves: of each
+        row's (state, pair) input; with heads, of each state row's head of grid pair `pairs` (rows,)."""
+        out = self.nets[seed](inputs)
+        if not self.heads:
+            return out
+        out = out.view(len(inputs), self.objectives, self.heads)
+        return out.gather(2, pairs.view(-1, 1, 1).expand(-1, self.objectives, 1)).squeeze(2)
 
     def restandardise(self, seed: int, mean: torch.Tensor, std: torch.Tensor) -> None:
         """Change the output units to (mean, std) and rescale the last layer so that Q does not change."""
         w, b = self.layers(seed)[-1]
         old_mean, old_std = self.out_mean[seed], self.out_std[seed]
-        shape = (self.groups, -1)
         with torch.no_grad():
-            w.mul_((old_std / std).view(*shape, 1))
-            b.copy_((b * old_std.view(shape) + old_mean.view(shape) - mean.view(shape)) / std.view(shape))
+            if self.heads:  # every output unit in its objective's units
+                unit = self._unit
+                w.mul_((old_std / std)[unit].unsqueeze(2))
+                b.copy_((b * old_std[unit] + old_mean[unit] - mean[unit]) / std[unit])
+            else:
+                shape = (self.groups, -1)
+                w.mul_((old_std / std).view(*shape, 1))
+                b.copy_((b * old_std.view(shape) + old_mean.view(shape) - mean.view(shape)) / std.view(shape))
         self.out_mean[seed], self.out_std[seed] = mean.clone(), std.clone()
 
 
@@ -190,7 +215,7 @@ class FittedLearner(GridActing):
         super().__init__(cfg, bound, input_offset, input_scale, objectives, seeds, controllers)
         self.hold = cfg.action_hold
         states = len(self._offset)
-        self.net = FittedQNet(cfg, states, objectives, self.seeds)
+        self.net = FittedQNet(cfg, states, objectives, self.seeds, candidates=len(self.grid))
         self.stores = [TransitionStore(cfg.store_capacity, states, objectives) for _ in self.seeds]
         self.fit_rngs = [np.random.default_rng([seed, 2]) for seed in self.seeds]
         self._gammas = np.array(cfg.gammas()[:objectives], dtype=np.float64)
@@ -208,6 +233,9 @@ class FittedLearner(GridActing):
         self._action = np.zeros((n, 2), dtype=np.float32)
         self._returns = np.zeros((n, objectives))
         self._fit_td = [np.full(objectives, np.nan) for _ in self.seeds]
+        # n_step > 1: each seed's holds of the running episode not yet stored, oldest first, each
+        # [start, action, returns, reach, next state, mask] with the later holds' rewards folded in
+        self._pending: list[collections.deque] = [collections.deque() for _ in self.seeds]
         self.fit_seconds = 0.0
         """wall time spent in refits (for `pmrobot bench`)"""
         self._acting = [self._numpy_weights(s) for s in range(n)]
@@ -217,12 +245,21 @@ class FittedLearner(GridActing):
     def _numpy_weights(self, seed: int) -> tuple:
         """The frozen net of `seed` for acting: the grid's share of the first layer computed once."""
         layers = [(w.detach().numpy().astype(np.float32), b.detach().numpy().astype(np.float32)) for w, b in self.net.layers(seed)]
+        if self.net.heads:
+            return layers, None, None, self.net.out_mean[seed].numpy(), self.net.out_std[seed].numpy()
         (w0, b0), states = layers[0], self.net.state_inputs
         first_grid = self._grid_actions @ w0[:, :, states:].transpose(0, 2, 1) + b0[:, None, :]  # (groups, candidates, hidden)
         return layers, first_grid, w0[:, :, :states], self.net.out_mean[seed].numpy(), self.net.out_std[seed].numpy()
 
     def _grid_values(self, seed: int, state: np.ndarray) -> np.ndarray:
         layers, first_grid, w0s, mean, std = self._acting[seed]
+        if first_grid is None:  # heads: one row, the state, through every group
+            h = np.asarray(state, dtype=np.float32)[None, :]
+            for i, (w, b) in enumerate(layers):
+                h = np.einsum("goi,gi->go", w, np.broadcast_to(h, (len(w), h.shape[1]))) + b
+                if i < len(layers) - 1:
+                    h = np.tanh(h)
+            return h.reshape(self.objectives, -1) * std[:, None] + mean[:, None]  # (objectives, candidates)
         h = np.tanh(first_grid + (w0s @ state)[:, None, :])
         for w, b in layers[1:-1]:
             h = np.tanh(h @ w.transpose(0, 2, 1) + b[:, None, :])
@@ -244,9 +281,11 @@ class FittedLearner(GridActing):
     def random_action(self, seed: int = 0) -> np.ndarray:
         """A random trial's torque pair: uniform over the box at every choice, or (`random_segment` N)
         a uniform grid pair kept for a geometric number of choices of mean N."""
-        if not self.cfg.random_segment:
+        if not self.cfg.random_segment and not self.net.heads:
             return super().random_action(seed)
         rng = self.rngs[seed]
+        if not self.cfg.random_segment:  # heads: a head scores only grid pairs
+            return self.grid[int(rng.integers(len(self.grid)))]
         if self._segment_left[seed] <= 0:
             self._segment_pair[seed] = self.grid[int(rng.integers(len(self.grid)))]
             self._segment_left[seed] = int(rng.geometric(1.0 / self.cfg.random_segment))
@@ -278,7 +317,9 @@ class FittedLearner(GridActing):
                 self._returns[s] += self._powers[k] * rewards[s]
             k += 1
             if ended[s] or k >= self.cfg.action_hold:
-                if mask[s].any():
+                if self.cfg.n_step > 1:
+                    self._chain(s, np.zeros(self.objectives) if terminal[s] else self._powers[k], next_states[s], mask[s], bool(ended[s]))
+                elif mask[s].any():
                     reach = np.zeros(self.objectives) if terminal[s] else self._powers[k]
                     if self._maximin and ended[s] and not terminal[s]:
                         reach = reach.copy()
@@ -290,13 +331,28 @@ class FittedLearner(GridActing):
             self._held[s] = k
         return q_next
 
+    def _chain(self, s: int, reach: np.ndarray, next_state: np.ndarray, mask: np.ndarray, ended: bool) -> None:
+        """n_step: fold seed `s`'s finished hold into the holds pending before it (each gains its
+        discounted rewards and bootstraps from its end), and store the oldest once it spans n holds,
+        and all of them when the episode ends (an episode's last ones span fewer)."""
+        pending, returns = self._pending[s], self._returns[s].copy()
+        for held in pending:
+            held[2] += held[3] * returns
+            held[3] = held[3] * reach
+            held[4] = next_state
+        pending.append([self._start[s].copy(), self._action[s].copy(), returns, reach.copy(), next_state, mask.copy()])
+        while pending and (ended or len(pending) >= self.cfg.n_step):
+            start, action, r, rho, nxt, m = pending.popleft()
+            if m.any():
+                self.stores[s].push(states=start, actions=action, returns=r, next_states=nxt, reach=rho, masks=m)
+
     # -- fitting --------------------------------------------------------------------------------
 
     def set_schedule(self, trial: int, trials: int, seed: int = 0) -> None:
         """Before seed `seed`'s 0-based `trial` of `trials`: its epsilon, and a refit every fit_every trials."""
         cfg = self.cfg
         frac = trial / max(trials - 1, 1)
-        self._epsilon[seed] = cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * frac
+        self._epsilon[seed] = cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * min(frac / cfg.epsilon_fraction, 1.0)
         self._segment_left[seed] = 0  # a random trial's segment starts anew (nothing of it outlives a trial)
         if cfg.trial_streams:
             self.rngs[seed] = np.random.default_rng([self.seeds[seed], TRIAL_STREAM, trial])
@@ -309,6 +365,9 @@ class FittedLearner(GridActing):
         `logistic`: by tanh(z) = 2 sigmoid(2z) - 1, the 2s and the -1 folded into the weights: the
         same values to float32's rounding at about half the cost (torch's sigmoid is about three
         times as fast as its tanh on one core, and the tanhs are most of the cost)."""
+        if self.net.heads:  # one row per state, every pair's head at once
+            with torch.no_grad():
+                return torch.cat([self.net.values(seed, next_states[i : i + TARGET_CHUNK]).amax(dim=2) for i in range(0, len(next_states), TARGET_CHUNK)])
         layers, states = [(w.detach(), b.detach()) for w, b in self.net.layers(seed)], self.net.state_inputs
         if logistic:  # (w, b) per layer such that u_next = sigmoid(w u + b), the output w u + b
             folded = []
@@ -353,7 +412,11 @@ class FittedLearner(GridActing):
         outputs on those targets and takes the optimiser's steps."""
         began = time.perf_counter()
         cfg, store, net = self.cfg, self.stores[seed], self.net.nets[seed]
-        inputs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1))
+        if self.net.heads:  # the state in; the stored pair picks the head
+            inputs = torch.from_numpy(store.filled("states"))
+            pairs = torch.from_numpy(self.pair_indices(store.filled("actions")))
+        else:
+            inputs, pairs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1)), None
         masks = torch.from_numpy(store.filled("masks"))
         n, rng, mode = len(store), self.fit_rngs[seed], cfg.fit_targets
         counts = masks.sum(0)  # over the whole store: a component with nothing to learn is one with no stored transition
@@ -368,8 +431,9 @@ class FittedLearner(GridActing):
                 rows = torch.from_numpy(rows)
                 batches = torch.from_numpy(positions.reshape(cfg.fit_batches, cfg.fit_batch_size))
                 x, m_all = inputs[rows], masks[rows]
+                p_all = pairs[rows] if pairs is not None else None
             else:
-                rows, batches, x, m_all = None, [torch.from_numpy(d) for d in draws], inputs, masks
+                rows, batches, x, m_all, p_all = None, [torch.from_numpy(d) for d in draws], inputs, masks, pairs
             with torch.no_grad():
                 targets = self.targets(seed, rows)
                 if cfg.fit_normalise_targets:
@@ -387,7 +451,7 @@ class FittedLearner(GridActing):
             for b in range(cfg.fit_batches):
                 idx = batches[b]
                 m = m_all[idx]
-                error = net(x[idx]) - scaled[idx]
+                error = self.net.fit_outputs(seed, x[idx], p_all[idx] if p_all is not None else None) - scaled[idx]
                 if cfg.fit_loss == "huber":
                     per = torch.nn.functional.huber_loss(error, torch.zeros_like(error), reduction="none", delta=1.0)
                 else:
@@ -401,6 +465,14 @@ class FittedLearner(GridActing):
         self._fit_td[seed] = np.where(counts.numpy() > 0, td.numpy(), np.nan)
         self._acting[seed] = self._numpy_weights(seed)
         self.fit_seconds += time.perf_counter() - began
+
+    def pair_indices(self, actions: np.ndarray) -> np.ndarray:
+        """The grid pair (index) of each stored action input (rows, 2): the nearest, exact for grid pairs."""
+        out = np.empty(len(actions), dtype=np.int64)
+        for i in range(0, len(actions), 65_536):
+            chunk = actions[i : i + 65_536]
+            out[i : i + len(chunk)] = ((chunk[:, None, :] - self._grid_actions[None]) ** 2).sum(2).argmin(1)
+        return out
 
     def take_td_error(self, seed: int = 0) -> np.ndarray:
         """Seed `seed`'s mean |target - Q| per component on the last refit's last minibatch (NaN where

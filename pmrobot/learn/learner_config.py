@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 LEARNER_KINDS = ("online", "fitted")
 FIT_LOSSES = ("mse", "huber")
+FIT_NETS = ("pair_input", "heads")
+"""the fitted learner's net forms (`LearnerConfig.fit_net`)"""
 FIT_TARGETS = ("store", "drawn", "pool")
 """which transitions a refit iteration computes targets for (`FittedLearner.refit`)"""
 SAFE_BACKUPS = ("sum", "maximin")
@@ -56,7 +58,9 @@ class LearnerConfig:
     """n-step returns: each (s, a) moves towards the next n rewards, discounted, plus gamma^n
     max_a Q_k at the state n steps on (fewer at an episode's end, where the last ones are updated
     together); 1: the paper's one-step target. Every component still learns from every behaviour's
-    steps, so for another behaviour's objective the n rewards are those of the behaviour that drove"""
+    steps, so for another behaviour's objective the n rewards are those of the behaviour that drove.
+    The fitted learner counts in stored transitions (holds of `action_hold` steps): each is stored
+    with the next n holds' discounted rewards and bootstraps n holds on (the sum backup only)"""
     kind: str = "online"
     """which learner: `online`, the paper's (one SGD step per control step on the sigmoid nets, as
     the keys above say), or `fitted`, batch fitted vector Q-iteration (the `fit_*` keys below): every
@@ -87,6 +91,12 @@ class LearnerConfig:
     """fitted, fit_targets pool: the transitions whose targets an iteration computes"""
     fit_loss: str = "mse"
     """fitted: `mse`, or `huber` (quadratic within one normalised unit of the target, linear beyond)"""
+    fit_net: str = "pair_input"
+    """fitted: the net's form. `pair_input`: the state and a torque pair in, one value per objective
+    out, so scoring the grid is one row per pair (Riedmiller's NFQ form); `heads`: the state in, one
+    value per objective and grid pair out (DQN's form, Mnih et al. 2015), the grid scored in one
+    row. With heads a random trial draws grid pairs (uniform over the grid at every choice, or as
+    `random_segment` says): a head scores only the pairs of the grid"""
     fit_hidden: int = 64
     """fitted: tanh units per hidden layer, shared by the objectives' outputs"""
     fit_layers: int = 2
@@ -105,6 +115,12 @@ class LearnerConfig:
     """fitted: in a behaviour's (not random) trials, the chance of a uniformly random grid torque pair
     at each choice instead of the greedy one, falling linearly over the trials to epsilon_end"""
     epsilon_end: float = 0.02
+    epsilon_fraction: float = 1.0
+    """fitted: epsilon reaches epsilon_end after this share of the trials and stays there (1: it falls
+    over the whole run; DQN's schedule is 1.0 to 0.05 over the first 0.1, SB3's default)"""
+    random_trials: bool = True
+    """every other trial of each behaviour is a random-action trial (the paper's schedule: E, H, S,
+    E*, H*, S*, ...); false: every trial is a behaviour's own, exploring by epsilon alone (as DQN)"""
     random_segment: float = 0.0
     """fitted: the random trials' exploration. 0: a fresh torque pair uniform over the box at every
     choice (the paper's random trials; it averages out, so no route of a sustained offset is ever

@@ -79,9 +79,10 @@ def own_task(world: World) -> dict:
     return {"start": [*world.start_position, world.start_heading_deg], "target": list(world.target_position)}
 
 
-def schedule(trial: int) -> tuple[int, bool]:
-    """(behaviour index, random-action trial?) of a 0-based trial: E, H, S, E*, H*, S*, E, ..."""
-    return trial % len(OBJECTIVES), (trial // len(OBJECTIVES)) % 2 == 1
+def schedule(trial: int, random_trials: bool = True) -> tuple[int, bool]:
+    """(behaviour index, random-action trial?) of a 0-based trial: E, H, S, E*, H*, S*, E, ...
+    (`random_trials` false: E, H, S, E, H, S, ..., no random-action trial)"""
+    return trial % len(OBJECTIVES), random_trials and (trial // len(OBJECTIVES)) % 2 == 1
 
 
 # -- run folders ------------------------------------------------------------------------------
@@ -288,7 +289,7 @@ def _greedy_specs(env: WorldEnv | WorldSetEnv) -> list[EpisodeSpec]:
 def _trial_spec(env: WorldEnv | WorldSetEnv, cfg: TrainConfig, trial: int) -> EpisodeSpec:
     """0-based trial `trial`'s episode in the paper's schedule, on its task where the world has tasks
     (across a set: on the world `training_world` draws, and its task)."""
-    behaviour, random = schedule(trial)
+    behaviour, random = schedule(trial, cfg.learner.random_trials)
     if isinstance(env, WorldSetEnv):
         index = training_world(len(env.worlds), cfg.seed, trial)
         tasks = env.world_env(index).task_set if cfg.env.tasks else None  # without tasks no world is built here (robots build their own)

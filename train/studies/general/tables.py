@@ -64,7 +64,7 @@ def baselines(results: list[dict]) -> list[str]:
     """What learning adds over the controller alone on the same maps, per seed mean then over seeds."""
     keys = {"energy_over_controller_pct": "energy over the controller alone [%]", "hasty_over_controller_pct": "hasty over the controller alone [%]",
             "safe_over_controller_m": "safe farther from danger than the controller alone [m]"}
-    lines = ["| over the seeds (n = %d) | " % len(results) + " | ".join(keys.values()) + " |", "|---|" + "---|" * len(keys)]
+    lines = [f"| over the seeds (n = {len(results)}) | " + " | ".join(keys.values()) + " |", "|---|" + "---|" * len(keys)]
     lines.append("| mean ± 95 % CI | " + " | ".join(mean_ci([r["summary"]["over_controller"][k]["mean"] for r in results], 2) for k in keys) + " |")
     return lines
 

@@ -14,7 +14,11 @@ Importing `pmrobot` registers the Gymnasium id `pmrobot/World-v0` and nothing he
 below load their layer on first use.
 """
 
-import gymnasium as _gymnasium
+from pmrobot import kernels as _kernels
+
+_kernels.hold()  # before numpy and torch load: the same run on every x86-64 machine (pmrobot.kernels)
+
+import gymnasium as _gymnasium  # noqa: E402
 
 __version__ = "0.1.0"
 

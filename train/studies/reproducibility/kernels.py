@@ -1,0 +1,107 @@
+"""Where a run's bits part between machines: the same short fitted run (`train/learned.yaml`, paper
+world, 90 trials, seed 7) with each numerical library held at another kernel by its own variable,
+and a fingerprint of what it wrote (evals.csv and the net's weights). A fingerprint that moves with a
+variable names a library whose kernel choice changes the run; on another machine that library picks
+its kernel by that machine's instruction set. Each run starts with `PMROBOT_KERNELS=native`, so only
+the variable named is set.
+
+    python train/studies/reproducibility/kernels.py -o train/results/reproducibility
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[3]
+VARIANTS = [
+    ("the machine's own kernels", {}),
+    ("torch's ATen at its scalar kernels", {"ATEN_CPU_CAPABILITY": "default"}),
+    ("torch's ATen at AVX2", {"ATEN_CPU_CAPABILITY": "avx2"}),
+    ("MKL at its compatible branch", {"MKL_CBWR": "COMPATIBLE"}),
+    ("MKL at its AVX branch", {"MKL_CBWR": "AVX"}),
+    ("MKL at its AVX2 branch, strict", {"MKL_CBWR": "AVX2,STRICT"}),
+    ("numpy without its AVX2 loops", {"NPY_DISABLE_CPU_FEATURES": "X86_V3"}),
+    ("OpenBLAS at the Prescott (SSE3) kernel", {"OPENBLAS_CORETYPE": "Prescott"}),
+    ("pmrobot's hold: ATen and MKL at AVX2, numpy's AVX-512 off", {"ATEN_CPU_CAPABILITY": "avx2", "MKL_CBWR": "AVX2",
+                                                                   "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR"}),
+]
+
+
+def fingerprint(run: Path) -> str:
+    import torch
+
+    digest = hashlib.sha256((run / "evals.csv").read_bytes())
+    net = torch.load(run / "model.pt", weights_only=True)["net"]
+    for name in sorted(net):
+        digest.update(name.encode() + net[name].numpy().tobytes())
+    return digest.hexdigest()[:16]
+
+
+def last_safe(run: Path) -> str:
+    lines = (run / "evals.csv").read_text().splitlines()
+    head = lines[0].split(",")
+    row = [line.split(",") for line in lines[1:] if line.split(",")[1] == "safe"][-1]
+    return row[head.index("min_danger_distance_m")]
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("-o", "--out", type=Path, required=True)
+    args = parser.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, (label, variables) in enumerate(VARIANTS):
+            env = {k: v for k, v in os.environ.items() if k not in ("ATEN_CPU_CAPABILITY", "MKL_CBWR", "NPY_DISABLE_CPU_FEATURES", "OPENBLAS_CORETYPE")}
+            env.update(PMROBOT_KERNELS="native", **variables)
+            run = Path(tmp) / f"run{i}"
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "pmrobot", "train", "paper", "--config", str(ROOT / "train" / "learned.yaml"), "--trials", "90",
+                            "--seed", "7", "--out", str(run)], env=env, check=True, capture_output=True)
+            seconds = time.perf_counter() - start
+            rows.append((label, " ".join(f"{k}={v}" for k, v in variables.items()) or "(none)", fingerprint(run), last_safe(run), seconds))
+            print(rows[-1], file=sys.stderr)
+    import torch
+
+    base = rows[0][2]
+    lines = [
+        "# Where a run's bits part: the numerical libraries' kernels",
+        "",
+        "Made by `python train/studies/reproducibility/kernels.py -o train/results/reproducibility`: `train/learned.yaml`, paper world, "
+        "90 trials, seed 7, one library's kernel moved at a time. Fingerprint: sha256 of evals.csv and the net's weights (first 16 hex "
+        "digits). Machine: " + f"{cpu_name()} ({platform.machine()}), {os.cpu_count()} cores, torch {torch.__version__} "
+        f"(its own capability here: {torch.backends.cpu.get_cpu_capability()}). Seconds are wall time with other work running: read them "
+        "as a rough cost only.",
+        "",
+        "| kernels | variables | fingerprint | same run as the machine's own | last safe greedy route, least distance from danger [m] | seconds |",
+        "|---|---|---|---|---|---|",
+    ]
+    for label, variables, print_, safe, seconds in rows:
+        lines.append(f"| {label} | `{variables}` | `{print_}` | {'yes' if print_ == base else '**no**'} | {safe} | {seconds:.0f} |")
+    args.out.mkdir(parents=True, exist_ok=True)
+    out = args.out / "kernels.md"
+    tmp = out.with_suffix(".md.tmp")
+    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    tmp.replace(out)
+    print(out)
+
+
+if __name__ == "__main__":
+    main()

@@ -231,9 +231,8 @@ class WorldEnv(gym.Env):
         the distance to its edge (0 outside danger; computed only inside, so that the step costs nothing more)."""
         if danger > 0.0:
             return 0.0
-        point = [readout.position]
-        regions = self.world.regions
-        return max(0.0, max(-float(regions[i].signed_distances(point)[0]) for i in self._danger))
+        point, regions = readout.position, self.world.regions
+        return max(0.0, max(-regions[i].signed_distance(point) for i in self._danger))
 
     def _potentials(self, readout: Readout) -> Potentials:
         """The aligned recipe's progress potentials at `readout` (see RewardConfig.progress)."""

@@ -234,6 +234,23 @@ class PolygonDistances:
         best, inside = self._nearest_edge(points)
         return np.where(inside, 0.0, best)
 
+    def signed_one(self, px: float, py: float) -> float:
+        """`signed` for one point, in plain floats: the arithmetic of `_by_edge` in its order, so the
+        same bits, without numpy's cost per call (tens of microseconds for a handful of edges)."""
+        edges = self.__dict__.get("_plain")
+        if edges is None:
+            edges = self._plain = [tuple(float(v) for v in row) for row in zip(self.a[:, 0], self.a[:, 1], self.b[:, 1], self.ab[:, 0], self.ab[:, 1], self.ab2, self.dy)]
+        best, odd = math.inf, False
+        for ax, ay, by, abx, aby, ab2, dy in edges:
+            t = min(max(((px - ax) * abx + (py - ay) * aby) / ab2, 0.0), 1.0)
+            ex, ey = px - (ax + t * abx), py - (ay + t * aby)
+            d = math.sqrt(ex * ex + ey * ey)
+            if d < best:
+                best = d
+            if ((ay > py) != (by > py)) and px < ax + (py - ay) * abx / dy:
+                odd = not odd
+        return -best if odd else best
+
     def signed(self, points):
         """Distances to the boundary, negative inside: (N,) for (N, 2) points."""
         import numpy as np

@@ -44,6 +44,12 @@ class Region:
             return np.maximum(0.0, np.hypot(points[:, 0] - cx, points[:, 1] - cy) - radius)
         return self._polygon_distances(points)
 
+    def signed_distance(self, point: tuple[float, float]) -> float:
+        """`signed_distances` for one point, the same bits (plain floats for a polygon)."""
+        if self.circle is not None:
+            return float(self.signed_distances([point])[0])
+        return self._polygon_distances.signed_one(float(point[0]), float(point[1]))
+
     def signed_distances(self, points):
         """Distances from an (N, 2) array of points to the region's boundary, negative inside: (N,)."""
         import numpy as np

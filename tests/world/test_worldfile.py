@@ -390,6 +390,21 @@ def test_polygon_distances_by_edge_are_the_same_bits():
         np.testing.assert_array_equal(distances(points), np.where(inside, 0.0, d.min(axis=1)))
 
 
+def test_one_points_signed_distance_is_the_same_bits_as_the_arrays():
+    from pmrobot.world.worldfile import load_world, shipped_worlds
+
+    rng = np.random.default_rng(1)
+    for path in shipped_worlds().values():
+        for region in load_world(path).regions:
+            outline = region.polygon if region.circle is None else [np.subtract(region.circle[0], region.circle[1]), np.add(region.circle[0], region.circle[1])]
+            (x0, y0), (x1, y1) = np.min(outline, axis=0) - 0.5, np.max(outline, axis=0) + 0.5
+            points = np.column_stack([rng.uniform(x0, x1, 300), rng.uniform(y0, y1, 300)])
+            many = region.signed_distances(points)
+            one = np.array([region.signed_distance(tuple(p)) for p in points])
+            assert (many < 0).any() and (many > 0).any()  # points inside and out
+            np.testing.assert_array_equal(one, many)
+
+
 def _circle_world(n: int, r: float = 1.5) -> str:
     ring = ", ".join(f"[{5 + r * math.cos(2 * math.pi * i / n):.6f}, {5 + r * math.sin(2 * math.pi * i / n):.6f}]" for i in range(n))
     return f"""name: cad

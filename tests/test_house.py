@@ -60,7 +60,7 @@ def imported_by(statement: str) -> set[str]:
 def test_importing_pmrobot_loads_no_layer():
     loaded = imported_by("import pmrobot")
     assert not {"pymunk", "torch", "matplotlib"} & loaded
-    assert loaded == {"pmrobot"}
+    assert loaded == {"pmrobot", "pmrobot.kernels"}  # the kernels' hold, before numpy (pmrobot.kernels)
 
 
 def test_the_learner_needs_neither_pymunk_nor_the_environment():

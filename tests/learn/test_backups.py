@@ -98,7 +98,9 @@ def test_safe_backup_settings_are_checked():
         with pytest.raises(ConfigError) as info:
             parse_config(text, "c.yaml")
         assert message in str(info.value), (text, str(info.value))
-    assert parse_config("learner: {kind: fitted, safe_backup: maximin, n_step: 5}").learner.safe_backup == "maximin"
+    assert parse_config("learner: {kind: fitted, safe_backup: maximin}").learner.safe_backup == "maximin"
+    with pytest.raises(ConfigError, match="n-step targets of the fitted learner need learner.safe_backup sum"):
+        parse_config("learner: {kind: fitted, safe_backup: maximin, n_step: 5}")  # a least margin does not chain over holds
 
 
 @pytest.mark.parametrize("kind", ["fitted", "online"])

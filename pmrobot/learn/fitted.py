@@ -412,13 +412,20 @@ class FittedLearner(GridActing):
         outputs on those targets and takes the optimiser's steps."""
         began = time.perf_counter()
         cfg, store, net = self.cfg, self.stores[seed], self.net.nets[seed]
-        if self.net.heads:  # the state in; the stored pair picks the head
-            inputs = torch.from_numpy(store.filled("states"))
-            pairs = torch.from_numpy(self.pair_indices(store.filled("actions")))
-        else:
-            inputs, pairs = torch.from_numpy(np.concatenate([store.filled("states"), store.filled("actions")], axis=1)), None
+        states, actions = store.filled("states"), store.filled("actions")
+
+        def net_inputs(rows: np.ndarray | None) -> tuple[torch.Tensor, torch.Tensor | None]:
+            """The net's inputs of the store's `rows` (None: all) and, with heads, each row's grid pair
+            (the state in; the stored pair picks the head): built for the rows a round uses only."""
+            s, a = (states, actions) if rows is None else (states[rows], actions[rows])
+            if self.net.heads:
+                return torch.from_numpy(s), torch.from_numpy(self.pair_indices(a))
+            return torch.from_numpy(np.concatenate([s, a], axis=1)), None
+
         masks = torch.from_numpy(store.filled("masks"))
         n, rng, mode = len(store), self.fit_rngs[seed], cfg.fit_targets
+        if mode == "store":
+            inputs, pairs = net_inputs(None)
         counts = masks.sum(0)  # over the whole store: a component with nothing to learn is one with no stored transition
         for _ in range(cfg.fit_iterations):
             if mode == "pool" and n > cfg.fit_target_pool:  # the minibatches draw from a pool drawn afresh
@@ -427,11 +434,10 @@ class FittedLearner(GridActing):
             else:
                 draws = [rng.integers(0, n, size=cfg.fit_batch_size) for _ in range(cfg.fit_batches)]  # the stream as drawn batch by batch
             if mode != "store":
-                rows, positions = np.unique(np.concatenate(draws), return_inverse=True)
-                rows = torch.from_numpy(rows)
+                unique, positions = np.unique(np.concatenate(draws), return_inverse=True)
+                rows = torch.from_numpy(unique)
                 batches = torch.from_numpy(positions.reshape(cfg.fit_batches, cfg.fit_batch_size))
-                x, m_all = inputs[rows], masks[rows]
-                p_all = pairs[rows] if pairs is not None else None
+                (x, p_all), m_all = net_inputs(unique), masks[rows]
             else:
                 rows, batches, x, m_all, p_all = None, [torch.from_numpy(d) for d in draws], inputs, masks, pairs
             with torch.no_grad():

@@ -11,6 +11,7 @@ import hashlib
 
 import torch
 
+from pmrobot.kernels import PINS, held
 from pmrobot.learn.config import load_config
 from pmrobot.learn.runfolder import read_csv
 from pmrobot.learn.training import train
@@ -31,6 +32,7 @@ def fingerprint(run) -> str:
 
 
 def test_a_short_run_of_the_shipped_recipe_learns_what_it_learned_when_pinned(tmp_path):
+    assert held() == PINS, "the suite must hold the kernels (tests/conftest.py imports pmrobot first), else the pin moves with the CPU"
     cfg = load_config(ROOT / "train" / "learned.yaml")
     cfg = dataclasses.replace(cfg, seed=7, trials=24, eval_every=12, checkpoint_every=24,
                               learner=dataclasses.replace(cfg.learner, fit_every=6))

@@ -142,6 +142,10 @@ def _ray_tasks(address: str | None):
         if address:
             ray.init(address=address, log_to_driver=False)
         else:
+            # Ray starts its workers at nice 15; a local pool's run at the user's own priority. Beside any
+            # other work (a test suite's other processes, say) nice-15 cells starved: a 4-trial cell took
+            # 30-50 s against 5 s in the pool. A value the user set is kept.
+            os.environ.setdefault("RAY_worker_niceness", "0")
             ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
     remote = ray.remote(num_cpus=1)(run_cell)
 

@@ -2,7 +2,7 @@
 `pmrobot compare --by-steps` (the table at matched budgets and the curves against environment steps),
 and one summary table over the worlds: per world and objective, the vector Q-net's last snapshot and
 each stock learner's, last and at the Q-net's budget, as absolute figures, arrivals and the share of
-the room from the best constant to the optimum closed (mean ± std, n). Writes side-by-side.md and
+the room from the best constant to the optimum closed (mean ± 95 % CI, n). Writes side-by-side.md and
 steps-<world>.png into the output folder.
 
     python train/studies/peers/side_by_side.py SWEEP_DIR... -o train/results/peers
@@ -20,6 +20,7 @@ from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.campaigns.by_steps import OWN, at_budget, matched_table, plot_step_curves, total_steps
 from pmrobot.experiments.campaigns.runstats import compare_runs
 from pmrobot.experiments.evaluation.claims import PREFIX, room_closed
+from pmrobot.experiments.evaluation.stats import ci95
 from pmrobot.files.atomic import atomic_write_text
 
 
@@ -33,21 +34,22 @@ def cells(sweeps: list[Path]) -> dict[str, list[Path]]:
     return out
 
 
-def _mean_std(values: list[float], fmt: str) -> str:
+def _mean_ci(values: list[float], fmt: str) -> str:
+    """'mean ± the 95 % CI's half-width' (Student t; the mean alone for one value)."""
     a = np.asarray(values, dtype=float)
     if not len(a):
         return "-"
-    return f"{fmt.format(a.mean())} ± {fmt.replace('+', '').format(a.std(ddof=1) if len(a) > 1 else 0.0)}"
+    return f"{fmt.format(a.mean())} ± {fmt.replace('+', '').format(float(ci95(a)) if len(a) > 1 else 0.0)}"
 
 
 def summary_cell(pairs: list[tuple[dict, dict]], objective: str, optimum: dict | None) -> str:
-    """'figure ± std; arrive k/n; room ± std' over (metrics, constant) pairs."""
+    """'figure ± CI; arrive k/n; room ± CI (n)' over (metrics, constant) pairs."""
     key, _, fmt = OWN[objective]
     arrived = [(m, c) for m, c in pairs if m["reached"]]
     rooms = [r for m, c in arrived if (r := room_closed({objective: m, PREFIX + objective: c}, optimum).get(objective)) is not None]
     contacts = sum(m["collisions"] for m, _ in pairs)
-    return (f"{_mean_std([m[key] for m, _ in arrived], fmt)}; {len(arrived)}/{len(pairs)} arrive"
-            f"{f', {contacts} contacts' if contacts else ''}; room {_mean_std(rooms, '{:+.2f}')} (n={len(rooms)})")
+    return (f"{_mean_ci([m[key] for m, _ in arrived], fmt)}; {len(arrived)}/{len(pairs)} arrive"
+            f"{f', {contacts} contacts' if contacts else ''}; room {_mean_ci(rooms, '{:+.2f}')} (n={len(rooms)})")
 
 
 def main() -> int:
@@ -87,11 +89,14 @@ def main() -> int:
             "Made by `python train/studies/peers/side_by_side.py " + " ".join(map(str, args.sweeps)) + f" -o {args.out}` "
             "(train/studies/peers/README.md). `train/learned.yaml` as it is, 1000 trials (all three behaviours from the same steps), "
             "beside Stable-Baselines3's PPO and DQN at their defaults on each objective's reward alone, 200,000 environment steps, the same "
-            "environment, controller and torque grid; fresh seeds 80-84; last snapshots. Each figure is mean ± std over the seeds that "
+            "environment, controller and torque grid; fresh seeds 80-84; last snapshots. Each figure is mean ± 95 % CI (Student t) over the seeds that "
             "arrive (energy, time [s], least distance from danger [m]); 'room': the share of the room from the best constant torque pair "
             "(the same for every learner of a world) to the reference optimum closed, 0 the constant, 1 the optimum, over the seeds that "
             "arrive where the constant leaves room. 'At our budget': the stock learner's greedy route at its last evaluation (every 10,000 "
-            "steps) within the mean of our runs' training steps on that world.", "", *summary, "", "## Per world", "", *sections]
+            "steps) within the mean of our runs' training steps on that world.", "", *summary, "", "## Per world", "",
+            "Each world's tables are `pmrobot compare --by-steps`'s: mean ± std over the seeds (n in brackets); its figure, every "
+            "behaviour's greedy score against the environment steps its learner trained (ours: the run's total, all three together).", "",
+            *sections]
     atomic_write_text(args.out / "side-by-side.md", "\n".join(text) + "\n")
     print(args.out / "side-by-side.md")
     return 0

@@ -28,6 +28,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[3]
+MOVED = ("ATEN_CPU_CAPABILITY", "MKL_CBWR", "NPY_DISABLE_CPU_FEATURES", "OPENBLAS_CORETYPE")
+"""the variables the variants set: each run starts without any of them"""
 VARIANTS = [
     ("the machine's own kernels", {}),
     ("torch's ATen at its scalar kernels", {"ATEN_CPU_CAPABILITY": "default"}),
@@ -80,8 +82,7 @@ def train_once(run: Path, env: dict) -> float:
 
 def hold_cost(pairs: int, tmp: Path) -> tuple[float, list[float], list[float]]:
     """(median held / median native, held seconds, native seconds) over `pairs` alternating runs."""
-    clean = {k: v for k, v in os.environ.items() if k not in ("ATEN_CPU_CAPABILITY", "MKL_CBWR", "NPY_DISABLE_CPU_FEATURES", "OPENBLAS_CORETYPE",
-                                                              "PMROBOT_KERNELS")}
+    clean = {k: v for k, v in os.environ.items() if k not in (*MOVED, "PMROBOT_KERNELS")}
     held, native = [], []
     for i in range(pairs):
         held.append(train_once(tmp / f"held{i}", clean))
@@ -109,7 +110,7 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for i, (label, variables) in enumerate(VARIANTS):
-            env = {k: v for k, v in os.environ.items() if k not in ("ATEN_CPU_CAPABILITY", "MKL_CBWR", "NPY_DISABLE_CPU_FEATURES", "OPENBLAS_CORETYPE")}
+            env = {k: v for k, v in os.environ.items() if k not in MOVED}
             env.update(PMROBOT_KERNELS="native", **variables)
             run = Path(tmp) / f"run{i}"
             seconds = train_once(run, env)

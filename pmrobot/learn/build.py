@@ -22,7 +22,7 @@ STORE_BYTES_LIMIT = 8 * 2**30
 
 def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None = None) -> GridActing:
     """The learner of `cfg` (its seed, or each of `seeds` side by side): the paper's online `Learner`,
-    or the `FittedLearner` (`learner.kind`). TrainingRefused if the fitted stores could outgrow memory."""
+    the `FittedLearner` or the `VectorActorCritic` (`learner.kind`). TrainingRefused if the fitted stores could outgrow memory."""
     offset, scale = env.input_offset, env.input_scale
     controllers = tuple(steered_field(cfg.env.controller, name) for name in OBJECTIVES)
     seeds = seeds or (cfg.seed,)
@@ -36,6 +36,10 @@ def make_learner(cfg: TrainConfig, env: WorldEnv, seeds: tuple[int, ...] | None 
                 f"past the limit of {STORE_BYTES_LIMIT / 2**30:.0f} GiB; lower store_capacity or train fewer seeds at once"
             )
         return FittedLearner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds, controllers)
+    if cfg.learner.kind == "actor_critic":
+        from pmrobot.learn.actor_critic import VectorActorCritic
+
+        return VectorActorCritic(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds, controllers)
     return Learner(cfg.learner, cfg.env.qnet_torque_bound, offset, scale, len(OBJECTIVES), seeds, controllers)
 
 
@@ -57,3 +61,11 @@ def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, GridActing]:
     except (RuntimeError, KeyError, TypeError, ValueError) as exc:  # tensors of other shapes than config.yaml's
         raise RunFileError(f"{model if model.exists() else checkpoint}: does not fit {run_dir / 'config.yaml'} ({exc})") from None
     return cfg, env, learner
+
+
+def require_values(cfg: TrainConfig, run_dir: Path, what: str) -> None:
+    """RunFileError if the run's learner has no values to weigh one behaviour against another (an
+    actor-critic's `q_grid` holds log-probabilities): `what` says what needed them."""
+    if cfg.learner.kind == "actor_critic":
+        raise RunFileError(f"{run_dir}: {what} weighs one behaviour's values against another's, and an actor-critic run "
+                           "(learner.kind actor_critic) has policies, not values; name one behaviour (energy, hasty, safe), or use a Q-net run")

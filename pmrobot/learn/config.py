@@ -28,12 +28,12 @@ from pmrobot.env.fields import TERRAIN_AT
 from pmrobot.env.rewards import ENERGY_MEASURES, ENERGY_TERMS, OBJECTIVES, PROGRESS_POTENTIALS, RECIPES, RewardConfig
 from pmrobot.env.settings import EnvConfig
 from pmrobot.files.yamlread import FileProblems, Invalid, NodeReader, read_text
-from pmrobot.learn.learner_config import FIT_LOSSES, FIT_NETS, FIT_TARGETS, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
+from pmrobot.learn.learner_config import AC_CRITICS, FIT_LOSSES, FIT_NETS, FIT_TARGETS, LEARNER_KINDS, SAFE_BACKUPS, LearnerConfig
 
 PEER_ALGOS = ("none", "ppo", "dqn")
 """peer.algo: none (the vector Q-net), or a stock learner of Stable-Baselines3 on one objective (pmrobot.learn.peer)"""
 
-CHOICES = {("peer", "algo"): PEER_ALGOS, ("peer", "objective"): OBJECTIVES, ("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "fit_net"): FIT_NETS, ("learner", "safe_backup"): SAFE_BACKUPS}
+CHOICES = {("peer", "algo"): PEER_ALGOS, ("peer", "objective"): OBJECTIVES, ("env", "field_terrain_at"): TERRAIN_AT, ("env", "energy_measure"): ENERGY_MEASURES, ("controller", "kind"): CONTROLLER_KINDS, ("controller", "field"): CONTROLLER_FIELDS, ("rewards", "recipe"): RECIPES, ("rewards", "energy_term"): ENERGY_TERMS, ("rewards", "progress"): PROGRESS_POTENTIALS, ("learner", "kind"): LEARNER_KINDS, ("learner", "fit_loss"): FIT_LOSSES, ("learner", "fit_targets"): FIT_TARGETS, ("learner", "fit_net"): FIT_NETS, ("learner", "safe_backup"): SAFE_BACKUPS, ("learner", "ac_critic"): AC_CRITICS}
 
 
 
@@ -150,6 +150,7 @@ MAX_FIT_BATCH = 65_536
 MAX_FIT_HIDDEN = 1024
 MAX_FIT_LAYERS = 8
 MAX_ACTION_HOLD = 100
+MAX_AC_ROLLOUT = 1_000_000
 MIN_FIELD_RESOLUTION_M = 0.005
 MAX_FIELD_NODES = 20_000_000
 """about 5 GB and minutes to compute (250 bytes and 9 us per node, measured)"""
@@ -213,6 +214,23 @@ def _check_ranges(reader: NodeReader, cfg: TrainConfig, nodes: dict) -> None:
          "maximin with the online learner needs learner.n_step 1 and learner.replay 0 (its one-step target)"),
         ("learner.fit_target_pool", 256 <= cfg.learner.fit_target_pool <= MAX_STORE_CAPACITY, f"must be in [256, {MAX_STORE_CAPACITY:,}] transitions"),
         ("learner.trial_streams", not cfg.learner.trial_streams or cfg.learner.kind == "fitted", "needs learner.kind fitted (the online learner's net changes every step, so its trials cannot run side by side)"),
+        ("learner.ac_hidden", 1 <= cfg.learner.ac_hidden <= MAX_FIT_HIDDEN, f"must be in [1, {MAX_FIT_HIDDEN}]"),
+        ("learner.ac_layers", 1 <= cfg.learner.ac_layers <= MAX_FIT_LAYERS, f"must be in [1, {MAX_FIT_LAYERS}]"),
+        ("learner.ac_lr", cfg.learner.ac_lr > 0, "must be positive"),
+        ("learner.ac_rollout", 1 <= cfg.learner.ac_rollout <= MAX_AC_ROLLOUT, f"must be in [1, {MAX_AC_ROLLOUT:,}] steps (about 200 bytes each)"),
+        ("learner.ac_epochs", 1 <= cfg.learner.ac_epochs <= 100, "must be in [1, 100]"),
+        ("learner.ac_batch_size", 2 <= cfg.learner.ac_batch_size <= MAX_FIT_BATCH, f"must be in [2, {MAX_FIT_BATCH:,}]"),
+        ("learner.ac_clip", 0 < cfg.learner.ac_clip < 1, "must be in (0, 1)"),
+        ("learner.ac_gae_lambda", 0 <= cfg.learner.ac_gae_lambda <= 1, "must be in [0, 1]"),
+        ("learner.ac_entropy", cfg.learner.ac_entropy >= 0, "must be 0 or more"),
+        ("learner.ac_value_coef", cfg.learner.ac_value_coef > 0, "must be positive"),
+        ("learner.ac_max_grad_norm", cfg.learner.ac_max_grad_norm > 0, "must be positive"),
+        *((f"learner.{key}", cfg.learner.kind != "actor_critic" or ok, f"learner.kind actor_critic {why}") for key, ok, why in (
+            ("random_trials", not cfg.learner.random_trials, "learns on-policy: set random_trials: false (every trial is a behaviour's own, exploring by its policy)"),
+            ("constant_trials", not cfg.learner.constant_trials, "learns on-policy: set constant_trials: false"),
+            ("safe_backup", cfg.learner.safe_backup == "sum", "learns the return of each objective's rewards: set safe_backup: sum"),
+            ("n_step", cfg.learner.n_step == 1, "uses GAE(lambda) returns (learner.ac_gae_lambda): set n_step: 1"),
+        )),
         ("peer.steps", 1 <= cfg.peer.steps <= MAX_PEER_STEPS, f"must be in [1, {MAX_PEER_STEPS:,}] environment steps (200,000 take about 2 minutes of PPO on one core)"),
         ("peer.eval_every", 0 <= cfg.peer.eval_every <= MAX_PEER_STEPS, "must be 0 (only at the end) or a number of environment steps"),
         ("peer.eval_every", cfg.peer.eval_every == 0 or cfg.peer.steps // cfg.peer.eval_every <= 10_000, "must leave at most 10,000 greedy rollouts (steps / eval_every)"),

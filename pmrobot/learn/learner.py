@@ -112,6 +112,12 @@ class GridActing:
         """Behaviour's argmax torque pair on the grid (first of ties), from one seed's (objectives, candidates)."""
         return self.grid[int(np.argmax(q_grid[behaviour]))]
 
+    def act(self, q_grid: np.ndarray, behaviour: int, reward: float, seed: int = 0, learning: bool = False) -> np.ndarray:
+        """Behaviour's torque pair from one seed's grid (objectives, candidates): the greedy one, explored
+        on (`explore`) in a learning trial; `reward`: the behaviour's last reward (Step 8's noise)."""
+        u_opt = self.greedy(q_grid, behaviour)
+        return self.explore(u_opt, reward, seed) if learning else u_opt
+
     def random_action(self, seed: int = 0) -> np.ndarray:
         """A random-behaviour trial's torque: uniform over the box."""
         return self.rngs[seed].uniform(-self.bound, self.bound, size=2)

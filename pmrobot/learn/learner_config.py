@@ -5,7 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-LEARNER_KINDS = ("online", "fitted")
+LEARNER_KINDS = ("online", "fitted", "actor_critic")
+AC_CRITICS = ("per_objective", "shared")
+"""the actor-critic's critic forms (`LearnerConfig.ac_critic`)"""
 FIT_LOSSES = ("mse", "huber")
 FIT_NETS = ("pair_input", "heads")
 """the fitted learner's net forms (`LearnerConfig.fit_net`)"""
@@ -65,7 +67,9 @@ class LearnerConfig:
     """which learner: `online`, the paper's (one SGD step per control step on the sigmoid nets, as
     the keys above say), or `fitted`, batch fitted vector Q-iteration (the `fit_*` keys below): every
     transition is stored and, every `fit_every` trials, a tanh network over (state, action) with one
-    output per objective is refitted on the whole store towards targets from its frozen self"""
+    output per objective is refitted on the whole store towards targets from its frozen self; or
+    `actor_critic`, a policy per behaviour and a critic with a head per objective that learns from
+    every behaviour's data (the `ac_*` keys, `pmrobot.learn.actor_critic`)"""
     fit_every: int = 30
     """fitted: refit after every this many trials (before the next one starts)"""
     fit_iterations: int = 2
@@ -129,6 +133,32 @@ class LearnerConfig:
     Dabney et al.'s ez-greedy, 2021), restarting with each trial"""
     store_capacity: int = 500_000
     """fitted: transitions the store keeps per seed (the oldest go first); it grows as filled"""
+    ac_hidden: int = 64
+    """actor_critic: tanh units per hidden layer of every actor and critic (SB3's MlpPolicy: 64)"""
+    ac_layers: int = 2
+    """actor_critic: hidden layers"""
+    ac_critic: str = "per_objective"
+    """actor_critic: `per_objective`, one value network per objective (as SB3's PPO keeps its value net
+    apart from its policy); `shared`, one trunk with a value head per objective, each head's loss in
+    units of its targets' spread"""
+    ac_lr: float = 0.0003
+    """actor_critic: Adam's step size for every network (PPO's default)"""
+    ac_rollout: int = 2048
+    """actor_critic: a behaviour learns once its finished episodes hold at least this many steps (PPO: 2048)"""
+    ac_epochs: int = 10
+    """actor_critic: passes over a rollout per update"""
+    ac_batch_size: int = 256
+    """actor_critic: steps per minibatch"""
+    ac_clip: float = 0.2
+    """actor_critic: PPO's clip on the likelihood ratio"""
+    ac_gae_lambda: float = 0.95
+    """actor_critic: GAE's lambda, and V-trace's for the heads learning from another behaviour's data"""
+    ac_entropy: float = 0.0
+    """actor_critic: the entropy bonus's weight"""
+    ac_value_coef: float = 0.5
+    """actor_critic: the value loss's weight"""
+    ac_max_grad_norm: float = 0.5
+    """actor_critic: each network's gradient is clipped to this norm"""
     safe_backup: str = "sum"
     """the safe objective's Bellman backup (`pmrobot.learn.backups`): `sum`, the return of its
     rewards (as every objective's); or `maximin`, the discounted safety Bellman equation on the

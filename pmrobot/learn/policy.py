@@ -70,7 +70,11 @@ class Policy:
 def load_policy(run_dir: str | Path, selector="hasty") -> Policy:
     """The run's final model (else its last checkpoint) driven by `selector`: a behaviour's name, a
     rules file, three weights (energy, hasty, safe), or a `pmrobot.learn.selection.Selector`."""
-    from pmrobot.learn.build import load_learner
+    from pmrobot.learn.build import load_learner, require_values
+    from pmrobot.learn.selection import Fixed
 
     cfg, env, learner = load_learner(Path(run_dir))
-    return Policy(learner, selector_from(selector), cfg, env.world)
+    chosen = selector_from(selector)
+    if not isinstance(chosen, Fixed):
+        require_values(cfg, Path(run_dir), f"the selector {chosen.name}")
+    return Policy(learner, chosen, cfg, env.world)

@@ -177,8 +177,7 @@ def run_programs(envs: list[WorldEnv], learner: GridActing | None, programs: lis
             return u_q[i]
         if spec.random:
             return learner.random_action(i)
-        u_opt = learner.greedy(q[i], spec.behaviour)
-        return learner.explore(u_opt, reward, i) if spec.mode == "learn" else u_opt
+        return learner.act(q[i], spec.behaviour, reward, i, spec.mode == "learn")
 
     def start(i: int, result: Episode | None) -> bool:
         """Begin seed i's next episode; False when its program has ended."""

@@ -45,6 +45,7 @@ def run_worlds(run_dir: Path) -> list[World]:
     return [load_world(Path(run_dir) / "world.yaml")]
 NET_KEYS = ("w1s", "w1a", "b1", "w2")
 FITTED_NET_KEY = "fit.out_mean"
+AC_NET_KEY = "ac.objectives"
 
 
 class RunFileError(Exception):
@@ -161,7 +162,7 @@ def _load(path: Path) -> dict:
 def _check_net(path: Path, net) -> dict:
     import torch
 
-    fitted = isinstance(net, dict) and FITTED_NET_KEY in net  # the fitted learner's net (pmrobot.learn.fitted)
+    fitted = isinstance(net, dict) and (FITTED_NET_KEY in net or AC_NET_KEY in net)  # the fitted learner's net, or the actor-critic's
     if fitted and all(isinstance(v, torch.Tensor) for v in net.values()):
         return net
     if not isinstance(net, dict) or any(not isinstance(net.get(k), torch.Tensor) for k in NET_KEYS):

@@ -198,7 +198,7 @@ def test_config_keys_of_the_fitted_learner_are_checked():
     with pytest.raises(ConfigError) as err:
         parse_config("learner:\n  kind: fited\n  fit_loss: l1\n  action_hold: 0\n  store_capacity: 100000000\n  fit_iterations: 1000\n  fit_batches: 1000\n")
     text = str(err.value)
-    for said in ("'fited' is not one of online, fitted; did you mean 'fitted'?", "'l1' is not one of mse, huber", "learner.action_hold", "learner.store_capacity", "fit_iterations x fit_batches"):
+    for said in ("'fited' is not one of online, fitted, actor_critic; did you mean 'fitted'?", "'l1' is not one of mse, huber", "learner.action_hold", "learner.store_capacity", "fit_iterations x fit_batches"):
         assert said in text, said
     assert parse_config("learner:\n  kind: fitted\n  fit_loss: huber\n").learner.fit_loss == "huber"
     with pytest.raises(ConfigError, match="'al' is not one of store, drawn, pool"):

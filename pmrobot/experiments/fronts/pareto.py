@@ -40,12 +40,13 @@ class ParetoError(Exception):
 def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> dict:
     """The points of one trained run: {"seed", "world", "points": [{"method", "label", "kind", ...metrics}]}."""
     from pmrobot.experiments.evaluation.run import episode_metrics
-    from pmrobot.learn.build import load_learner
+    from pmrobot.learn.build import load_learner, require_values
     from pmrobot.learn.policy import Policy
     from pmrobot.learn.rollouts import evaluate_greedy, run_policy
     from pmrobot.learn.selection import Weights, load_rules
 
     cfg, env, learner = load_learner(Path(run_dir))
+    require_values(cfg, Path(run_dir), "a Pareto front")
     points = []
     gammas = np.asarray(cfg.learner.gammas()[: len(OBJECTIVES)], dtype=float)
     obs0, _ = env.reset()

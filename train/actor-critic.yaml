@@ -4,7 +4,7 @@
 # updates (docs/learning.md). Its settings are PPO's defaults at SB3's, with the peers' minibatch.
 #   pmrobot train paper --config train/actor-critic.yaml
 seed: 0
-trials: 3000            # behaviours in turn (E, H, S, ...), no random trials: about 600,000 steps on paper
+trials: 4000            # behaviours in turn (E, H, S, ...), no random trials: about 550,000 env steps on paper (three PPOs at 200k: 600,000)
 eval_every: 30          # greedy rollouts of all behaviours every 30 trials (learning curves)
 checkpoint_every: 50
 env:

@@ -39,7 +39,7 @@ def test_config_errors_name_line_and_key():
 @pytest.mark.parametrize("path", [p for p in SHIPPED if p not in SWEEPS], ids=lambda p: p.name)
 def test_shipped_configs_load(path):
     cfg = load_config(path)
-    assert cfg.trials == (3000 if path.name == "general.yaml" else 1000) and cfg.recipe in ("paper", "aligned")
+    assert cfg.trials == {"general.yaml": 3000, "actor-critic.yaml": 4000}.get(path.name, 1000) and cfg.recipe in ("paper", "aligned")
 
 
 def test_the_default_config_is_train_paper_yaml():

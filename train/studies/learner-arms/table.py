@@ -35,7 +35,7 @@ def main() -> None:
     args = parser.parse_args()
     print("# The learner's arms on the paper world, design seeds\n")
     print("Made by `python train/studies/learner-arms/table.py " + " ".join(str(s) for s in args.sweeps) + "`. "
-          "Each cell: `train/learned.yaml` with the changes its sweep file in `train/studies/learner-arms/` names (round 1: one each), 1000 trials unless it says more, last "
+          "Each cell: `train/learned.yaml` with the changes its sweep file in `train/studies/learner-arms/` names (round 1: one each; the actor-critic arm is `train/actor-critic.yaml`), 1000 trials unless it says more, last "
           "snapshot. Energy: the energy behaviour's energy; hasty: the hasty behaviour's time [s]; safe: the safe behaviour's least "
           "distance from danger [m] (time inside danger and contacts in brackets where not zero). All arrive unless marked. "
           "Mean ± 95 % CI over the seeds (Student t), n in the first column.\n")

@@ -111,10 +111,10 @@ def test_compare_puts_a_peer_beside_our_run(ppo_run, tmp_path, capsys):
     from pmrobot.learn.runfolder import read_csv
 
     budget = sum(int(t["steps"]) for t in read_csv(ours / "metrics.csv"))
-    assert f"The Q-net's budget: the mean of its runs' training steps, {budget:,}" in table
+    assert f"Our learner's budget: the mean of its runs' training steps, {budget:,}" in table
     # the stock learner's row at our budget is its last greedy route within it (PPO evaluated every 300 steps)
     within = max(int(r["env_steps"]) for r in _rows(ppo_run / "evals.csv") if int(r["env_steps"]) <= budget)
-    assert f"| aligned · PPO safe (Stable-Baselines3) | {within:,} (the Q-net's budget) |" in table
+    assert f"| aligned · PPO safe (Stable-Baselines3) | {within:,} (our learner's budget) |" in table
     assert "#### safe: least distance from danger [m] (best constant 1.59, optimum 2.32)" in table
 
 

@@ -114,10 +114,10 @@ def matched_table(groups: dict[str, list[dict]]) -> list[str]:
                 kept = [(m, c) for m, c in zip(matched, constants) if m is not None]
                 if kept:
                     lines.append(_row(group, objective, [m for (_, m), _ in kept], [c for _, c in kept], optimum.get(objective),
-                                      f"{np.mean([s for (s, _), _ in kept]):,.0f} (the Q-net's budget)"))
+                                      f"{np.mean([s for (s, _), _ in kept]):,.0f} (our learner's budget)"))
         lines.append("")
     if budget is not None:
-        lines.append(f"The Q-net's budget: the mean of its runs' training steps, {budget:,.0f} (n={len(ours)}), all three behaviours together; "
+        lines.append(f"Our learner's budget: the mean of its runs' training steps, {budget:,.0f} (n={len(ours)}), all three behaviours together; "
                      "a stock learner's row at that budget is its greedy route at its last evaluation within it.")
     return lines
 

@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from pmrobot.env.rewards import OBJECTIVES
 from pmrobot.experiments.evaluation.stats import ci95
@@ -58,7 +59,8 @@ def median_trials(values: list[int | None]) -> str:
 def _recipe_group(result: dict) -> str:
     if result.get("peer"):  # a stock learner's run (pmrobot peer)
         return f"{result['recipe']} · {result['peer']['name']} (Stable-Baselines3)"
-    return f"{result['recipe']}{'' if result['cross_criticism'] else ' (no cross-criticism)'}"
+    learner = " · actor-critic" if result.get("learner") == "actor_critic" else ""  # the Q-net learners' labels are as they were
+    return f"{result['recipe']}{learner}{'' if result['cross_criticism'] else ' (no cross-criticism)'}"
 
 
 def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
@@ -75,6 +77,10 @@ def compare_runs(run_dirs: list[str | Path], group_of=_recipe_group) -> dict:
 
             result = evaluate_run(run_dir, figures=False)
         result["run"] = str(run_dir)  # where it is now, for the curves
+        if "learner" not in result and (run_dir / "config.yaml").exists():  # evaluated before evaluation.json named its learner
+            config = yaml.safe_load((run_dir / "config.yaml").read_text(encoding="utf-8"))
+            learner = config.get("learner") if isinstance(config, dict) else None
+            result["learner"] = learner.get("kind", "online") if isinstance(learner, dict) else "online"
         if result.get("optimum") is None:  # evaluated before the optimum existed, or without a match
             from pmrobot.experiments.optimum.gaps import optimum_of_run
 

@@ -85,6 +85,7 @@ def evaluate_run(run_dir: str | Path, figures: bool = True, selector=None, optim
         "recipe": cfg.recipe,
         "seed": cfg.seed,
         "cross_criticism": cfg.learner.cross_criticism,
+        "learner": cfg.learner.kind,
         "trials": cfg.trials,
         "behaviours": behaviours,
         "orderings": {},

@@ -2,8 +2,8 @@
 # so that each world's table stands beside the PPO there on the same seeds (never used for the actor-critic).
 #   pmrobot sweep train/studies/actor-critic/worlds.yaml --out runs/ac-worlds
 name: ac-worlds
-worlds: [../../../worlds/concave.yaml, ../../../worlds/crossing.yaml, ../../../worlds/gap.yaml, ../../../worlds/overlap.yaml,
-         ../../../worlds/trap.yaml, ../../../worlds/narrow.yaml, ../../../worlds/many.yaml, ../../../worlds/large.yaml]
+worlds: [../../../worlds/concave.yaml, ../../../worlds/crossing.yaml, ../../../worlds/gap.yaml, ../../../worlds/many.yaml,
+         ../../../worlds/overlap.yaml, ../../../worlds/trap.yaml, ../../../worlds/narrow.yaml, ../../../worlds/large.yaml]
 configs: [../../actor-critic.yaml]
 seeds: 80-84
 trials: 4000

@@ -63,9 +63,9 @@ def load_learner(run_dir: Path) -> tuple[TrainConfig, WorldEnv, GridActing]:
     return cfg, env, learner
 
 
-def require_values(cfg: TrainConfig, run_dir: Path, what: str) -> None:
+def require_values(cfg: TrainConfig, what: str) -> None:
     """RunFileError if the run's learner has no values to weigh one behaviour against another (an
     actor-critic's `q_grid` holds log-probabilities): `what` says what needed them."""
     if cfg.learner.kind == "actor_critic":
-        raise RunFileError(f"{run_dir}: {what} weighs one behaviour's values against another's, and an actor-critic run "
+        raise RunFileError(f"{what} weighs one behaviour's values against another's, and an actor-critic run "
                            "(learner.kind actor_critic) has policies, not values; name one behaviour (energy, hasty, safe), or use a Q-net run")

@@ -26,11 +26,15 @@ from pathlib import Path
 import numpy as np
 
 from pmrobot.env.world_env import WorldEnv
-from pmrobot.learn.selection import Selector, selector_from, situation
+from pmrobot.learn.selection import Fixed, Selector, selector_from, situation
 
 
 class Policy:
     def __init__(self, learner, selector: Selector, cfg, world):
+        if not isinstance(selector, Fixed):
+            from pmrobot.learn.build import require_values
+
+            require_values(cfg, f"the selector {selector.name}")
         self.learner, self.selector, self.config, self.world = learner, selector, cfg, world
         self.energy_used = 0.0
         self._held, self._u_q = 0, None  # calls since the last choice, and that choice (the learner's hold)
@@ -70,11 +74,7 @@ class Policy:
 def load_policy(run_dir: str | Path, selector="hasty") -> Policy:
     """The run's final model (else its last checkpoint) driven by `selector`: a behaviour's name, a
     rules file, three weights (energy, hasty, safe), or a `pmrobot.learn.selection.Selector`."""
-    from pmrobot.learn.build import load_learner, require_values
-    from pmrobot.learn.selection import Fixed
+    from pmrobot.learn.build import load_learner
 
     cfg, env, learner = load_learner(Path(run_dir))
-    chosen = selector_from(selector)
-    if not isinstance(chosen, Fixed):
-        require_values(cfg, Path(run_dir), f"the selector {chosen.name}")
-    return Policy(learner, chosen, cfg, env.world)
+    return Policy(learner, selector_from(selector), cfg, env.world)

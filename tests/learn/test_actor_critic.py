@@ -109,7 +109,7 @@ def test_an_update_moves_its_behaviours_actor_and_only_the_heads_that_learn(crit
     assert ac._rollouts[0][1] == [] and ac.updates[0] == [0, 1, 0]
 
 
-def test_actor_critic_runs_are_deterministic_resume_exactly_and_open_for_evaluation(tmp_path):
+def test_actor_critic_runs_are_deterministic_resume_exactly_and_open_for_evaluation(tmp_path, capsys):
     whole = train(PAPER, TINY, tmp_path / "whole")
     again = train(PAPER, TINY, tmp_path / "again")
     assert (whole / "metrics.csv").read_text() == (again / "metrics.csv").read_text()
@@ -136,6 +136,12 @@ def test_actor_critic_runs_are_deterministic_resume_exactly_and_open_for_evaluat
     assert run_policy(env, load_policy(whole, "safe")).steps == int(last["safe"]["steps"])
     with pytest.raises(RunFileError, match="has policies, not values"):
         load_policy(whole, (1.0, 1.0, 1.0))
+    from pmrobot.cli.main import main
+
+    capsys.readouterr()
+    assert main(["evaluate", str(whole), "--weights", "1,1,1", "--no-figures"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert "has policies, not values" in err and "\n" not in err
 
 
 def test_config_keys_of_the_actor_critic_are_checked():

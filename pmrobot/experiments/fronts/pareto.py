@@ -46,7 +46,7 @@ def run_points(run_dir: str | Path, divisions: int, rules: list[str | Path]) -> 
     from pmrobot.learn.selection import Weights, load_rules
 
     cfg, env, learner = load_learner(Path(run_dir))
-    require_values(cfg, Path(run_dir), "a Pareto front")
+    require_values(cfg, f"{run_dir}: a Pareto front")
     points = []
     gammas = np.asarray(cfg.learner.gammas()[: len(OBJECTIVES)], dtype=float)
     obs0, _ = env.reset()

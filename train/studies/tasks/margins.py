@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pmrobot.experiments.evaluation.claims import MARGINS  # noqa: E402
+from pmrobot.experiments.evaluation.stats import ci95  # noqa: E402
 from pmrobot.experiments.evaluation.tasks import CONTROLLER_KEYS, summarise  # noqa: E402
 
 PANELS = (("energy_over_constant_pct", "energy", "energy saved over the best constant [%]", MARGINS["energy"]),
@@ -70,6 +71,10 @@ def main() -> None:
         cells.append(", ".join(f"{o[k]['mean']:+.2f} ± {o[k]['ci95']:.2f}" for k in CONTROLLER_KEYS if k != "safe_danger_time_saved_over_controller_s")
                      + f" / {o['safe_danger_time_saved_over_controller_s']['mean']:+.2f} ± {o['safe_danger_time_saved_over_controller_s']['ci95']:.2f}")
         print(f"| {name} | {world} | {tasks['count']} | " + " | ".join(rates + cells) + " |")
+    means = {key: [d["mean"] for _, _, t in runs if (d := summarise(t["pairs"])["margins"][key])["n"]] for key, _, _, _ in PANELS}
+    print("\nOver the seeds, each seed's mean margin over its pairs' own constants (mean ± 95 % CI, n seeds): "
+          + "; ".join(f"{behaviour} {np.mean(means[key]):+.2f} ± {float(ci95(np.array(means[key]))) if len(means[key]) > 1 else 0.0:.2f} "
+                      f"(n = {len(means[key])})" for key, behaviour, _, _ in PANELS) + ".")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ arrive with all three behaviours, hold the paper's claims, and count by the bar'
 passes (all of it in at least 4 of 5 seeds), and safe's least distance from danger beside the stock
 PPO's on the safe reward alone (issue 41's side by side, seeds 80-84) where it ran. Trains nothing:
 
-    python train/studies/actor-critic/worlds_table.py runs/ac-report runs/ac-worlds --peers runs/peers-paper runs/peers-worlds \
+    python train/studies/actor-critic/worlds_table.py runs/ac-report runs/ac-worlds --peers runs/peers-paper runs/peers-worlds runs/peers-worlds-bar \
         > train/results/actor-critic/worlds.md
 """
 
@@ -28,11 +28,19 @@ def evaluations(sweeps: list[Path]) -> list[dict]:
     return [json.loads(p.read_text()) for s in sweeps for p in sorted(s.glob("cells/*/evaluation.json"))]
 
 
-def safe_figure(results: list[dict]) -> str:
-    d = np.array([r["behaviours"]["safe"]["min_danger_distance_m"] for r in results])
-    contacts = sum(r["behaviours"]["safe"]["collisions"] for r in results)
+KEYS = {"energy": ("energy", "{:.4f}"), "hasty": ("time_s", "{:.1f} s"), "safe": ("min_danger_distance_m", "{:.2f} m")}
+
+
+def figure(results: list[dict], behaviour: str) -> str:
+    """'mean ± 95 % CI (n, contacts)' of a behaviour's own measure over the runs where it arrives."""
+    key, fmt = KEYS[behaviour]
+    arrived = [r["behaviours"][behaviour] for r in results if r["behaviours"][behaviour]["reached"]]
+    if not arrived:
+        return f"none of {len(results)} arrive"
+    d = np.array([b[key] for b in arrived])
+    contacts = sum(b["collisions"] for b in arrived)
     half = float(ci95(d)) if len(d) > 1 else 0.0
-    return f"{d.mean():.2f} ± {half:.2f} (n={len(d)}{f', {contacts} contacts' if contacts else ''})"
+    return f"{fmt.format(d.mean())} ± {fmt.format(half)} (n={len(d)}{f' of {len(results)}' if len(d) < len(results) else ''}{f', {contacts} contacts' if contacts else ''})"
 
 
 def main() -> None:
@@ -43,18 +51,17 @@ def main() -> None:
     ours: dict[str, list[dict]] = defaultdict(list)
     for r in evaluations(args.sweeps):
         ours[r["world"]].append(r)
-    ppo: dict[str, list[dict]] = defaultdict(list)
+    ppo: dict[tuple[str, str], list[dict]] = defaultdict(list)
     for r in evaluations(args.peers):
-        if r["peer"]["algo"] == "ppo" and r["peer"]["objective"] == "safe":
-            ppo[r["world"]].append(r)
+        if r["peer"]["algo"] == "ppo":
+            ppo[r["world"], r["peer"]["objective"]].append(r)
     print("# The vector actor-critic on the shipped worlds\n")
     print("Made by `python train/studies/actor-critic/worlds_table.py " + " ".join(map(str, args.sweeps)) + " --peers "
           + " ".join(map(str, args.peers)) + "`. `train/actor-critic.yaml`, 4,000 trials, last snapshots; the paper world's runs are the "
           "report's (seeds 70-74), the other worlds' seeds 80-84. A world passes when all three arrive, the paper's claims hold and "
-          "every behaviour counts by the bar's rule in at least 4 of 5 seeds. Safe: least distance from danger [m], mean ± 95 % CI; "
-          "PPO: Stable-Baselines3's PPO on the safe reward alone, 200,000 steps, seeds 80-84 (issue 41's side by side).\n")
-    print("| world | seeds | all three arrive | claims hold | energy counts | hasty counts | safe counts | passes | safe, ours [m] | safe's best constant | safe, PPO [m] |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "every behaviour counts by the bar's rule in at least 4 of 5 seeds.\n")
+    print("| world | seeds | all three arrive | claims hold | energy counts | hasty counts | safe counts | passes |")
+    print("|---|---|---|---|---|---|---|---|")
     passed = 0
     for world in sorted(ours):
         rs = ours[world]
@@ -65,10 +72,21 @@ def main() -> None:
         every = sum(all(r["orderings"][c] for c in CLAIMS) and all(r["orderings"].get(f"{b}_beats_constant_or_near_optimum") for b in BEHAVIOURS) for r in rs)
         ok = n >= 5 and every >= 4
         passed += ok
-        constant = rs[0]["behaviours"]["constant_safe"]["min_danger_distance_m"]
         print(f"| {world} | {n} | {arrive}/{n} | {claims}/{n} | {counts['energy']}/{n} | {counts['hasty']}/{n} | {counts['safe']}/{n} | "
-              f"{'yes' if ok else 'no'} ({every}/{n}) | {safe_figure(rs)} | {constant:.2f} | {safe_figure(ppo[world]) if ppo.get(world) else '-'} |")
-    print(f"\n{passed} of {len(ours)} worlds pass (the bar: 7 of 9).")
+              f"{'yes' if ok else 'no'} ({every}/{n}) |")
+    print(f"\n{passed} of {len(ours)} worlds pass (the bar: 7 of 9).\n")
+    print("Each behaviour's own measure (energy; time [s]; least distance from danger [m]) over the runs where it arrives, mean ± 95 % CI, "
+          "beside its best constant, the reference optimum, and Stable-Baselines3's PPO on that objective's reward alone (200,000 steps, "
+          "seeds 80-84: issue 41's side by side) where it ran:\n")
+    print("| world | behaviour | best constant | optimum | ours | PPO |")
+    print("|---|---|---|---|---|---|")
+    for world in sorted(ours):
+        rs = ours[world]
+        for b, (key, fmt) in KEYS.items():
+            optimum = (rs[0].get("optimum") or {}).get(b)
+            peers = ppo.get((world, b))
+            print(f"| {world} | {b} | {fmt.format(rs[0]['behaviours'][f'constant_{b}'][key])} | {fmt.format(optimum[key]) if optimum else '-'} | "
+                  f"{figure(rs, b)} | {figure(peers, b) if peers else '-'} |")
 
 
 if __name__ == "__main__":

@@ -4,8 +4,8 @@ arrive with all three behaviours, hold the paper's claims, and count by the bar'
 passes (all of it in at least 4 of 5 seeds), and safe's least distance from danger beside the stock
 PPO's on the safe reward alone (issue 41's side by side, seeds 80-84) where it ran. Trains nothing:
 
-    python train/studies/actor-critic/worlds_table.py runs/ac-report runs/ac-worlds --peers runs/peers-paper runs/peers-worlds runs/peers-worlds-bar \
-        > train/results/actor-critic/worlds.md
+    python train/studies/actor-critic/worlds_table.py runs/ac-report runs/ac-worlds --peers runs/peers-paper runs/peers-worlds \
+        runs/peers-worlds-worlds-ppo-bar runs/peers-worlds-worlds-ppo-overlap runs/peers-worlds-worlds-ppo-bar-energy > train/results/actor-critic/worlds.md
 """
 
 from __future__ import annotations

@@ -52,6 +52,21 @@ def _mlp(widths: list[int], out_gain: float, generator: torch.Generator) -> torc
     return torch.nn.Sequential(*layers)
 
 
+def rollout_tensors(steps: list[tuple]) -> dict[str, torch.Tensor]:
+    """A rollout's steps (tuples in ROLLOUT_FIELDS order) as one tensor per field: what an update learns
+    from, and what a checkpoint keeps of a rollout not yet learnt from."""
+    columns = list(zip(*steps))
+    return {
+        "states": torch.from_numpy(np.stack(columns[0]).astype(np.float32)),
+        "actions": torch.tensor(columns[1], dtype=torch.int64),
+        "logp": torch.tensor(columns[2], dtype=torch.float32),
+        "rewards": torch.from_numpy(np.stack(columns[3]).astype(np.float32)),
+        "next_states": torch.from_numpy(np.stack(columns[4]).astype(np.float32)),
+        "terminal": torch.tensor(columns[5], dtype=torch.bool),
+        "last": torch.tensor(columns[6], dtype=torch.bool),
+    }
+
+
 class ActorCriticNets:
     """Each seed's actors (one per behaviour) and critics (one with a head per objective, or one per
     objective), as `torch.nn.ModuleDict`s, with an Adam optimiser per network."""
@@ -116,7 +131,6 @@ class VectorActorCritic(GridActing):
         self._acting = [self.net.actor_arrays(s) for s in range(n)]
         self._chosen: list[tuple[int, int, float] | None] = [None] * n  # (behaviour, pair, log-probability) of the last sampled choice
         self._episode: list[list[tuple]] = [[] for _ in range(n)]  # the running episode's steps (ROLLOUT_FIELDS)
-        self._episode_behaviour = [0] * n
         self._rollouts: list[list[list[tuple]]] = [[[] for _ in range(objectives)] for _ in range(n)]  # finished episodes' steps per behaviour
         self.updates = [[0] * objectives for _ in range(n)]
         """PPO updates so far, per seed and behaviour"""
@@ -167,7 +181,6 @@ class VectorActorCritic(GridActing):
             if chosen is None or not mask[s].any():
                 continue
             behaviour, pair, logp = chosen
-            self._episode_behaviour[s] = behaviour
             self._episode[s].append((states[s].copy(), pair, logp, np.asarray(rewards[s], dtype=np.float32).copy(), next_states[s].copy(),
                                      bool(terminal[s]), bool(ended[s])))
             if ended[s]:
@@ -212,16 +225,7 @@ class VectorActorCritic(GridActing):
         began = time.perf_counter()
         cfg, net = self.cfg, self.net
         steps = self._rollouts[seed][behaviour]
-        columns = list(zip(*steps))
-        rows = {
-            "states": torch.from_numpy(np.stack(columns[0]).astype(np.float32)),
-            "actions": torch.tensor(columns[1], dtype=torch.int64),
-            "logp": torch.tensor(columns[2], dtype=torch.float32),
-            "rewards": torch.from_numpy(np.stack(columns[3]).astype(np.float32)),
-            "next_states": torch.from_numpy(np.stack(columns[4]).astype(np.float32)),
-            "terminal": torch.tensor(columns[5], dtype=torch.bool),
-            "last": torch.tensor(columns[6], dtype=torch.bool),
-        }
+        rows = rollout_tensors(steps)
         targets, advantages = self.targets(seed, behaviour, rows)
         learns = torch.from_numpy(self.masks[behaviour].astype(np.float32))
         spread = targets.var(dim=0).clamp(min=1e-8) if net.shared else torch.ones(self.objectives)
@@ -272,12 +276,7 @@ class VectorActorCritic(GridActing):
         rollouts = {}
         for k, steps in enumerate(self._rollouts[seed]):
             if steps:
-                columns = list(zip(*steps))
-                rollouts[str(k)] = {
-                    "states": torch.from_numpy(np.stack(columns[0])), "actions": torch.tensor(columns[1]), "logp": torch.tensor(columns[2], dtype=torch.float64),
-                    "rewards": torch.from_numpy(np.stack(columns[3])), "next_states": torch.from_numpy(np.stack(columns[4])),
-                    "terminal": torch.tensor(columns[5]), "last": torch.tensor(columns[6]),
-                }
+                rollouts[str(k)] = rollout_tensors(steps)
         return {
             "net": self.net.parameters(seed),
             "optimisers": {name: opt.state_dict() for name, opt in self.net.optimisers[seed].items()},

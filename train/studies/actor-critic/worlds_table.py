@@ -1,11 +1,12 @@
 """Issue 42's nine-worlds bar for the actor-critic, world by world: of each world's runs, how many
 arrive with all three behaviours, hold the paper's claims, and count by the bar's rule per behaviour
 (beats its best constant by the margin, or is within the margin of the optimum), whether the world
-passes (all of it in at least 4 of 5 seeds), and safe's least distance from danger beside the stock
-PPO's on the safe reward alone (issue 41's side by side, seeds 80-84) where it ran. Trains nothing:
+passes (all of it in at least 4 of 5 seeds), and each behaviour's figures beside the stock PPO's on that
+objective's reward alone (issue 41's side by side, seeds 80-84), with PPO's own count by the same rule: a
+world no PPO passes by its counts is above the yardstick. Trains nothing:
 
     python train/studies/actor-critic/worlds_table.py runs/ac-report runs/ac-worlds --peers runs/peers-paper runs/peers-worlds \
-        runs/peers-worlds-worlds-ppo-bar runs/peers-worlds-worlds-ppo-overlap runs/peers-worlds-worlds-ppo-bar-energy > train/results/actor-critic/worlds.md
+        > train/results/actor-critic/worlds.md
 """
 
 from __future__ import annotations
@@ -75,6 +76,23 @@ def main() -> None:
         print(f"| {world} | {n} | {arrive}/{n} | {claims}/{n} | {counts['energy']}/{n} | {counts['hasty']}/{n} | {counts['safe']}/{n} | "
               f"{'yes' if ok else 'no'} ({every}/{n}) |")
     print(f"\n{passed} of {len(ours)} worlds pass (the bar: 7 of 9).\n")
+    print("The stock PPO by the same rule, one PPO per objective on its reward alone (seeds 80-84): how many of its seeds arrive and "
+          "count. The paper's claims compare the behaviours of one run, which three separate PPOs do not share, so a world PPO "
+          "passes here passes by its counts alone: an upper bound on the bar.\n")
+    print("| world | energy counts | hasty counts | safe counts | passes by its counts |")
+    print("|---|---|---|---|---|")
+    ppo_passed, ppo_worlds = 0, 0
+    for world in sorted({w for w, _ in ppo}):
+        cells = [ppo.get((world, b), []) for b in BEHAVIOURS]
+        counted = [sum(bool(r["behaviours"][b]["reached"] and r["orderings"].get(f"{b}_beats_constant_or_near_optimum")) for r in rs)
+                   for b, rs in zip(BEHAVIOURS, cells)]
+        complete = all(len(rs) >= 5 for rs in cells)
+        ok = complete and all(c >= 4 for c in counted)
+        ppo_passed += ok
+        ppo_worlds += complete
+        verdict = ("yes" if ok else "no") if complete else "not all run"
+        print(f"| {world} | " + " | ".join(f"{c}/{len(rs)}" if rs else "-" for c, rs in zip(counted, cells)) + f" | {verdict} |")
+    print(f"\nPPO passes {ppo_passed} of the {ppo_worlds} worlds where all three of its objectives ran.\n")
     print("Each behaviour's own measure (energy; time [s]; least distance from danger [m]) over the runs where it arrives, mean ± 95 % CI, "
           "beside its best constant, the reference optimum, and Stable-Baselines3's PPO on that objective's reward alone (200,000 steps, "
           "seeds 80-84: issue 41's side by side) where it ran:\n")

@@ -44,6 +44,22 @@ def figure(results: list[dict], behaviour: str) -> str:
     return f"{fmt.format(d.mean())} ± {fmt.format(half)} (n={len(d)}{f' of {len(results)}' if len(d) < len(results) else ''}{f', {contacts} contacts' if contacts else ''})"
 
 
+def mean_arrived(results: list[dict], behaviour: str) -> float | None:
+    """The mean of a behaviour's own measure over the runs where it arrives (None if none does)."""
+    key = KEYS[behaviour][0]
+    values = [r["behaviours"][behaviour][key] for r in results if r["behaviours"][behaviour]["reached"]]
+    return float(np.mean(values)) if values else None
+
+
+def margin(behaviour: str, mine: float | None, other: float | None) -> str:
+    """ours − other: energy in % of the other, time in s, distance from danger in m."""
+    if mine is None or other is None:
+        return "-"
+    if behaviour == "energy":
+        return f"{100 * (mine - other) / other:+.1f} %"
+    return f"{mine - other:+.2f} s" if behaviour == "hasty" else f"{mine - other:+.2f} m"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("sweeps", nargs="+", type=Path)
@@ -96,15 +112,20 @@ def main() -> None:
     print("Each behaviour's own measure (energy; time [s]; least distance from danger [m]) over the runs where it arrives, mean ± 95 % CI, "
           "beside its best constant, the reference optimum, and Stable-Baselines3's PPO on that objective's reward alone (200,000 steps, "
           "seeds 80-84: issue 41's side by side) where it ran:\n")
-    print("| world | behaviour | best constant | optimum | ours | PPO |")
-    print("|---|---|---|---|---|---|")
+    print("Margins are of the means over the seeds that arrive (ours minus the other; a difference inside the two intervals is not a finding):\n")
+    print("| world | behaviour | controller alone | best constant | optimum | ours | PPO | ours − controller | ours − constant | ours − PPO |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for world in sorted(ours):
         rs = ours[world]
         for b, (key, fmt) in KEYS.items():
             optimum = (rs[0].get("optimum") or {}).get(b)
             peers = ppo.get((world, b))
-            print(f"| {world} | {b} | {fmt.format(rs[0]['behaviours'][f'constant_{b}'][key])} | {fmt.format(optimum[key]) if optimum else '-'} | "
-                  f"{figure(rs, b)} | {figure(peers, b) if peers else '-'} |")
+            controller, constant = rs[0]["behaviours"]["potential_field"][key], rs[0]["behaviours"][f"constant_{b}"][key]
+            mine = mean_arrived(rs, b)
+            theirs = mean_arrived(peers, b) if peers else None
+            print(f"| {world} | {b} | {fmt.format(controller)} | {fmt.format(constant)} | {fmt.format(optimum[key]) if optimum else '-'} | "
+                  f"{figure(rs, b)} | {figure(peers, b) if peers else '-'} | {margin(b, mine, controller)} | {margin(b, mine, constant)} | "
+                  f"{margin(b, mine, theirs)} |")
 
 
 if __name__ == "__main__":

@@ -87,25 +87,47 @@ def observe(world: World, readout: Readout, danger: bool = False, far: float | N
 
 def observation_values(world: World, readout: Readout, danger: bool = False, far: float | None = None) -> list[float]:
     """`observe`'s values as a list of Python floats (the environment appends its further inputs
-    and converts once)."""
+    and converts once). Written out for speed (it runs every step): the same values, bit for bit, as
+    the nearest regions by `min` and `sorted` and the angles by `bearing`."""
     p, heading = readout.position, readout.heading
+    px, py = p
     far = far_distance(world) if far is None else far
     target, d = world.target_position, readout.region_distances
-    out = [math.dist(p, target), bearing(p, heading, target)]
-    obstacle = min((d[i] for i in world.indices_of("obstacle")), key=_distance, default=None)
-    slippery = sorted((d[i] for i in world.indices_of("slippery")), key=_distance)[:2]
-    found = [obstacle, *slippery, *[None] * (2 - len(slippery))]
+    pi, atan2 = math.pi, math.atan2
+    out = [math.dist(p, target), (atan2(target[1] - py, target[0] - px) - heading + pi) % _TWO_PI - pi]
+    obstacle = _nearest(d, world.indices_of("obstacle"))
+    first = second = None  # the two nearest slippery regions, as a stable sort by distance gives them
+    for i in world.indices_of("slippery"):
+        item = d[i]
+        if first is None or item[0] < first[0]:
+            first, second = item, first
+        elif second is None or item[0] < second[0]:
+            second = item
+    found = [obstacle, first, second]
     if danger:
-        found.append(min((d[i] for i in world.indices_of("danger")), key=_distance, default=None))
+        found.append(_nearest(d, world.indices_of("danger")))
     for k, nearest in enumerate(found):
         if nearest is None:
             out += [far, 0.0]
         else:
-            dist, q = nearest
-            out += [dist, bearing(p, heading, q) if dist > 0 else 0.0]
+            dist, (qx, qy) = nearest
+            out += [dist, (atan2(qy - py, qx - px) - heading + pi) % _TWO_PI - pi if dist > 0 else 0.0]
         if k == 2:
-            out += [p[0], p[1], readout.velocity[0], readout.velocity[1], wrap_angle(heading), readout.yaw_rate]
+            out += [px, py, readout.velocity[0], readout.velocity[1], (heading + pi) % _TWO_PI - pi, readout.yaw_rate]
     return out
+
+
+_TWO_PI = 2 * math.pi
+
+
+def _nearest(d: tuple, indices: tuple[int, ...]) -> tuple[float, tuple[float, float]] | None:
+    """The first of the nearest of d[i] over `indices` (as `min` by distance), None if there are none."""
+    best = None
+    for i in indices:
+        item = d[i]
+        if best is None or item[0] < best[0]:
+            best = item
+    return best
 
 
 def observation_bounds(world: World, max_speed: float = 10.0, max_yaw_rate: float = 50.0, danger: bool = False, far: float | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -447,7 +447,7 @@ class WorldEnv(gym.Env):
             "target_distance": target,
             "obstacle_clearance": clearance,
             "danger_distance": danger,
-            "danger_depth": self._danger_depth(self._readout, danger),
+            "danger_depth": 0.0 if danger > 0.0 else self._danger_depth(self._readout, danger),
             "collisions": self.sim.collisions,
             "time_s": self._steps * cfg.dt,
             "position": self._readout.position,

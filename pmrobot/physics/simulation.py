@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+from math import inf as INFINITY
 
 import numpy as np
 import pymunk
@@ -39,6 +40,9 @@ WALL_THICKNESS = 1.0
 ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY, DANGER_CATEGORY = 1, 2, 4, 8, 16
 ROBOT_TYPE, SOLID_TYPE = 1, 2
 
+C_BUFFERS = ("_query", "_segment", "_ray_start", "_ray_end", "_solid_filter", "_danger_filter")
+"""a Simulation's C structs for its queries: not picklable, made anew on unpickling"""
+
 CONTACT_MARGIN = 0.01
 """[m] added to the distance the robot can travel in a control step when deciding whether a contact
 is possible (see `Simulation.step`)"""
@@ -50,22 +54,30 @@ def _gauss_legendre(n: int) -> tuple[tuple[float, float], ...]:
     return tuple((float(x + 1) / 2, float(w) / 2) for x, w in zip(nodes, weights))
 
 
-def _first(item: tuple) -> float:
-    return item[0]
-
-
 class ShapeQuery:
     """`Shape.point_query` through the same C call without pymunk's Python wrapper, which costs several
     times the query itself; returns (signed distance, nearest point x, y), through `pmrobot.physics.chipmunk`
-    (pymunk's private API, checked at import); a test holds it equal to the public `point_query`."""
+    (pymunk's private API, checked at import); a test holds it equal to the public `point_query`.
+
+    `vector` is a C `cpVect` the caller may fill and pass to several calls (`lib.cpShapePointQuery(handle,
+    query.vector, query.info)`): converting a Python tuple costs about as much as the query itself."""
 
     def __init__(self):
         self.info = ffi.new("cpPointQueryInfo *")
+        self.vector = ffi.new("cpVect *")[0]  # a struct that owns its memory: set .x and .y, pass it by value
 
     def __call__(self, shape: pymunk.Shape, point: tuple[float, float]) -> tuple[float, float, float]:
-        distance = lib.cpShapePointQuery(shape_handle(shape), point, self.info)
+        vector = self.vector
+        vector.x, vector.y = point
+        distance = lib.cpShapePointQuery(shape_handle(shape), vector, self.info)
         nearest = self.info.point
         return distance, nearest.x, nearest.y
+
+
+def c_filter(shape_filter: pymunk.ShapeFilter):
+    """A pymunk ShapeFilter as a C `cpShapeFilter` struct, passed by value to the space's queries
+    without the conversion of a Python tuple at every call."""
+    return ffi.new("cpShapeFilter *", (shape_filter.group, shape_filter.categories, shape_filter.mask))[0]
 
 
 def convex_pieces(polygon: tuple[tuple[float, float], ...]) -> list[list[tuple[float, float]]]:
@@ -110,8 +122,7 @@ class Simulation:
         self._yaw_rate_rate = 2 * self._damping * p.half_track**2 / self.moment  # 1/s, yaw rate's
         self._substep = self._step_constants(dt / substeps, 3)
         self._whole_step = self._step_constants(dt, 5)  # one pymunk step per control step
-        self._query = ShapeQuery()
-        self._segment = ffi.new("cpSegmentQueryInfo *")  # Space.segment_query_first's result, without its wrapper
+        self._c_buffers()
         self._build_space()
         self.reset()
 
@@ -127,6 +138,14 @@ class Simulation:
         # step, mean over it of exp(-a t) and exp(-b t), integral of exp(-b t), quadrature
         return h, (1 - ea) / (a * h), (1 - eb) / (b * h), (1 - eb) / b, quadrature
 
+    def _c_buffers(self) -> None:
+        """The C structs the queries fill and pass (C_BUFFERS; rebuilt on unpickling)."""
+        self._query = ShapeQuery()
+        self._segment = ffi.new("cpSegmentQueryInfo *")  # Space.segment_query_first's result, without its wrapper
+        self._ray_start, self._ray_end = ffi.new("cpVect *")[0], ffi.new("cpVect *")[0]
+        if hasattr(self, "_solid_query"):
+            self._solid_filter, self._danger_filter = c_filter(self._solid_query), c_filter(self._danger_query)
+
     def _build_space(self) -> None:
         space = pymunk.Space()
         space.collision_slop = COLLISION_SLOP
@@ -137,6 +156,7 @@ class Simulation:
         self._terrain_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=TERRAIN_CATEGORY)
         self._solid_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=SOLID_CATEGORY)
         self._danger_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=DANGER_CATEGORY)
+        self._solid_filter, self._danger_filter = c_filter(self._solid_query), c_filter(self._danger_query)
         danger = pymunk.ShapeFilter(categories=TERRAIN_CATEGORY | DANGER_CATEGORY, mask=QUERY_CATEGORY)
 
         (x0, y0), (x1, y1) = self.world.bounds
@@ -149,10 +169,12 @@ class Simulation:
         ]
         shapes = [pymunk.Poly(static, wall) for wall in walls]
         self._shapes_of_region = []
+        self._handles_of_region = []  # the same shapes' C handles (region_distances)
         self._terrain_shapes = []  # (bounding box, sensor shape) of every slippery and danger piece
         for region in self.world.regions:
             pieces = self._region_shapes(static, region)
             self._shapes_of_region.append(pieces)
+            self._handles_of_region.append([shape_handle(shape) for shape in pieces])
             for shape in pieces:
                 if region.kind == "obstacle":
                     shapes.append(shape)
@@ -162,7 +184,7 @@ class Simulation:
                     shape.region = region
                     space.add(shape)
                     bb = shape.cache_bb()
-                    self._terrain_shapes.append(((bb.left, bb.bottom, bb.right, bb.top), shape))
+                    self._terrain_shapes.append(((bb.left, bb.bottom, bb.right, bb.top), shape, shape_handle(shape)))
         for shape in shapes:
             shape.filter = solid
             shape.collision_type = SOLID_TYPE
@@ -311,7 +333,7 @@ class Simulation:
         reach = self.dt * max(math.hypot(velocity.x, velocity.y), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
         position = lib.cpBodyGetPosition(b)
         # Space.point_query_nearest without its wrapper: the C call, NULL when nothing is in reach.
-        return lib.cpSpacePointQueryNearest(self._s, position, reach, self._solid_query, self._query.info) != NULL
+        return lib.cpSpacePointQueryNearest(self._s, position, reach, self._solid_filter, self._query.info) != NULL
 
     # Read-outs call pymunk's C getters directly (the values of body.position etc., without the
     # Python wrappers' Vec2d objects).
@@ -360,33 +382,43 @@ class Simulation:
         """The region of lowest torque scale containing `point`, or None on plain ground (the first
         such region in world order where scales tie)."""
         px, py = point
-        found = None
-        for (left, bottom, right, top), shape in self._terrain_shapes:
-            if left <= px <= right and bottom <= py <= top and self._query(shape, point)[0] < 0.0:
+        found, vector, info, query = None, self._query.vector, self._query.info, lib.cpShapePointQuery
+        vector.x, vector.y = px, py
+        for (left, bottom, right, top), shape, handle in self._terrain_shapes:
+            if left <= px <= right and bottom <= py <= top and query(handle, vector, info) < 0.0:
                 if found is None or shape.region.torque_scale < found.torque_scale:
                     found = shape.region
         return found
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        del state["_b"], state["_s"], state["_query"], state["_segment"]  # C handles: rebuilt on unpickling
+        for name in ("_b", "_s", "_handles_of_region", *C_BUFFERS):  # C handles: rebuilt on unpickling
+            del state[name]
+        state["_terrain_shapes"] = [piece[:2] for piece in state["_terrain_shapes"]]
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._b, self._s = body_handle(self.body), space_handle(self.space)
-        self._query = ShapeQuery()
-        self._segment = ffi.new("cpSegmentQueryInfo *")
+        self._handles_of_region = [[shape_handle(shape) for shape in pieces] for pieces in self._shapes_of_region]
+        self._terrain_shapes = [(bb, shape, shape_handle(shape)) for bb, shape in self._terrain_shapes]
+        self._c_buffers()
 
     def region_distances(self, point: tuple[float, float]) -> list[tuple[float, tuple[float, float]]]:
         """For each world region, in world order: (distance from `point` to it, nearest point).
 
         The distance is to the region's boundary, 0 inside; the nearest point is on the boundary.
         """
-        query, out = self._query, []
-        for pieces in self._shapes_of_region:
-            d, x, y = min((query(shape, point) for shape in pieces), key=_first) if len(pieces) > 1 else query(pieces[0], point)
-            out.append((d if d > 0.0 else 0.0, (x, y)))
+        vector, info, query, out = self._query.vector, self._query.info, lib.cpShapePointQuery, []
+        vector.x, vector.y = point
+        for handles in self._handles_of_region:
+            best = INFINITY
+            for handle in handles:  # the first of the nearest pieces
+                d = query(handle, vector, info)
+                if d < best:
+                    best, nearest = d, info.point
+                    x, y = nearest.x, nearest.y
+            out.append((best if best > 0.0 else 0.0, (x, y)))
         return out
 
     def ray_distances(self, angles, reach: float) -> tuple[list[float], list[float]]:
@@ -394,11 +426,14 @@ class Simulation:
         pymunk segment queries: (distance to the first obstacle or wall, distance to the first danger
         region) per beam [m]; `reach` where a beam meets nothing, 0 for danger when the centre is in it."""
         # Space.segment_query_first without its wrapper: the same C call, NULL where nothing is hit.
+        # The filters and both ends are C structs filled in place: converting Python tuples at each of the
+        # 2 x len(angles) calls cost more than the queries.
         space, info, query, (x, y) = self._s, self._segment, lib.cpSpaceSegmentQueryFirst, self.position
-        start, solid, danger = (x, y), self._solid_query, self._danger_query
+        start, end, solid, danger, cos, sin = self._ray_start, self._ray_end, self._solid_filter, self._danger_filter, math.cos, math.sin
+        start.x, start.y = x, y
         solids, dangers = [], []
-        for angle in angles:
-            end = (x + reach * math.cos(angle), y + reach * math.sin(angle))
+        for angle in angles.tolist() if isinstance(angles, np.ndarray) else angles:
+            end.x, end.y = x + reach * cos(angle), y + reach * sin(angle)
             solids.append(reach if query(space, start, end, 0.0, solid, info) == NULL else info.alpha * reach)
             dangers.append(reach if query(space, start, end, 0.0, danger, info) == NULL else info.alpha * reach)
         return solids, dangers

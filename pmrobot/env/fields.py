@@ -133,6 +133,8 @@ class CostFields:
         self.values = {name: self._filled(self._solve(target_phi, cost, free)) for name, cost in costs.items()}
         self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
         self._last: dict[str, tuple] = {}
+        self._cell: tuple | None = None  # the last sampled point, its cell's first node and weights
+        self._fx_max, self._fy_max = self.nx - 1.000001, self.ny - 1.000001
 
     def _slowness(self, world: World, points: np.ndarray) -> np.ndarray:
         """Each node's terrain price per metre (see FieldSettings.terrain_at)."""
@@ -179,17 +181,29 @@ class CostFields:
 
     def sample(self, name: str, point: tuple[float, float]) -> tuple[float, float, float]:
         """(value, d/dx, d/dy) of field `name` at `point`, bilinear between the four nodes around it
-        (points outside the bounds read the nearest edge). The last sample of each field is kept: in a
-        step the controller, the rewards and the observation all read the same point."""
+        (points outside the bounds read the nearest edge). The last sample of each field is kept, and
+        the last point's cell and weights: in a step the controller, the rewards and the observation
+        all read the same point, of several fields."""
         last = self._last.get(name)
         if last is not None and last[0] == point:
             return last[1]
-        fx = min(max((point[0] - self.x0) / self.hx, 0.0), self.nx - 1.000001)
-        fy = min(max((point[1] - self.y0) / self.hy, 0.0), self.ny - 1.000001)
-        i, j = int(fx), int(fy)
-        ax, ay = fx - i, fy - j
-        flat, k = self._flat[name], j * self.nx + i
-        v00, v10, v01, v11 = flat[k], flat[k + 1], flat[k + self.nx], flat[k + self.nx + 1]
+        cell = self._cell
+        if cell is None or cell[0] != point:
+            fx = (point[0] - self.x0) / self.hx  # clamped as min(max(f, 0.0), n - 1.000001) would
+            if fx < 0.0:
+                fx = 0.0
+            elif fx > self._fx_max:
+                fx = self._fx_max
+            fy = (point[1] - self.y0) / self.hy
+            if fy < 0.0:
+                fy = 0.0
+            elif fy > self._fy_max:
+                fy = self._fy_max
+            i, j = int(fx), int(fy)
+            self._cell = cell = (point, j * self.nx + i, fx - i, fy - j)
+        _, k, ax, ay = cell
+        flat, nx = self._flat[name], self.nx
+        v00, v10, v01, v11 = flat[k], flat[k + 1], flat[k + nx], flat[k + nx + 1]
         bottom, top = v00 + ax * (v10 - v00), v01 + ax * (v11 - v01)
         dx = ((1 - ay) * (v10 - v00) + ay * (v11 - v01)) / self.hx
         result = (bottom + ay * (top - bottom), dx, (top - bottom) / self.hy)
@@ -205,13 +219,13 @@ class CostFields:
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        del state["_flat"], state["_last"]  # rebuilt from the arrays: a pickled environment stays small
+        del state["_flat"], state["_last"], state["_cell"]  # rebuilt from the arrays: a pickled environment stays small
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._flat = {name: v.ravel().tolist() for name, v in self.values.items()}
-        self._last = {}
+        self._last, self._cell = {}, None
 
 
 def _chunks(points: np.ndarray, size: int = 20_000):

@@ -190,7 +190,7 @@ class WorldEnv(gym.Env):
         low, high, self.input_offset, self.input_scale = observation_layout(cfg, self.world)
         """input_offset, input_scale: (observation - offset) / scale is O(1), the learner's inputs"""
         if cfg.range_beams:
-            self._beam_angles = 2 * math.pi * np.arange(cfg.range_beams) / cfg.range_beams
+            self._beam_angles = (2 * math.pi * np.arange(cfg.range_beams) / cfg.range_beams).tolist()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.reward_space = spaces.Box(-np.inf, np.inf, shape=(self.reward_dim,), dtype=np.float32)
         self.fields = world_fields(cfg, self.world) if needs_fields(cfg) else None
@@ -222,8 +222,15 @@ class WorldEnv(gym.Env):
     def _distances(self, readout: Readout) -> tuple[float, float, float]:
         """(target distance, obstacle clearance, danger distance) [m]."""
         d = readout.region_distances
-        clearance = min([d[i][0] for i in self._obstacles], default=self._far) - self.world.robot.footprint_radius
-        danger = min([d[i][0] for i in self._danger], default=self._far)
+        clearance = danger = None  # the least distances, as min(..., default=far) gives them
+        for i in self._obstacles:
+            if clearance is None or d[i][0] < clearance:
+                clearance = d[i][0]
+        for i in self._danger:
+            if danger is None or d[i][0] < danger:
+                danger = d[i][0]
+        clearance = (self._far if clearance is None else clearance) - self.world.robot.footprint_radius
+        danger = self._far if danger is None else danger
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
     def _danger_depth(self, readout: Readout, danger: float) -> float:
@@ -272,7 +279,8 @@ class WorldEnv(gym.Env):
         if cfg.nearest_input:
             values.append(self._nearest)
         if cfg.range_beams:
-            solids, dangers = self.sim.ray_distances(self._beam_angles + readout.heading, cfg.range_m)
+            heading = readout.heading
+            solids, dangers = self.sim.ray_distances([angle + heading for angle in self._beam_angles], cfg.range_m)
             values += solids
             values += dangers
         return np.array(values, dtype=np.float32)
@@ -401,6 +409,7 @@ class WorldEnv(gym.Env):
         potential_before = self._potential
         collisions_before = self.sim.collisions
         scales = self.sim.step(u_r, u_l)
+        right, left = self.sim.last_terrain
         self._steps += 1
         self._readout = self._read()
         target, clearance, danger = self._distances(self._readout)
@@ -443,7 +452,7 @@ class WorldEnv(gym.Env):
             "u_c": (u_cr, u_cl),
             "u": (u_r, u_l),
             "wheel_scales": scales,
-            "terrain": tuple(None if r is None else r.name for r in self.sim.last_terrain),
+            "terrain": (None if right is None else right.name, None if left is None else left.name),
             "target_distance": target,
             "obstacle_clearance": clearance,
             "danger_distance": danger,

@@ -40,7 +40,7 @@ WALL_THICKNESS = 1.0
 ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY, DANGER_CATEGORY = 1, 2, 4, 8, 16
 ROBOT_TYPE, SOLID_TYPE = 1, 2
 
-C_BUFFERS = ("_query", "_segment", "_ray_start", "_ray_end", "_solid_filter", "_danger_filter")
+C_BUFFERS = ("_query", "_segment", "_ray_start", "_ray_end", "_body_vector", "_solid_filter", "_danger_filter")
 """a Simulation's C structs for its queries: not picklable, made anew on unpickling"""
 
 CONTACT_MARGIN = 0.01
@@ -143,6 +143,7 @@ class Simulation:
         self._query = ShapeQuery()
         self._segment = ffi.new("cpSegmentQueryInfo *")  # Space.segment_query_first's result, without its wrapper
         self._ray_start, self._ray_end = ffi.new("cpVect *")[0], ffi.new("cpVect *")[0]
+        self._body_vector = ffi.new("cpVect *")[0]  # the wheel model's new position and velocity
         if hasattr(self, "_solid_query"):
             self._solid_filter, self._danger_filter = c_filter(self._solid_query), c_filter(self._danger_query)
 
@@ -237,7 +238,9 @@ class Simulation:
             dx += weight * speed * math.cos(angle)
             dy += weight * speed * math.sin(angle)
         position = lib.cpBodyGetPosition(b)
-        lib.cpBodySetPosition(b, (position.x + dx - v * c * h, position.y + dy - v * s * h))
+        vector = self._body_vector
+        vector.x, vector.y = position.x + dx - v * c * h, position.y + dy - v * s * h
+        lib.cpBodySetPosition(b, vector)
         lib.cpBodySetAngle(b, lib.cpBodyGetAngle(b) + w_ss * h + (w - w_ss) * phi_b - w * h)
 
     def _update_velocity(self, body: pymunk.Body, gravity, damping: float, h: float) -> None:
@@ -253,7 +256,9 @@ class Simulation:
         w += h * l * (f_right - f_left) / self.moment
         b = self._b
         phi = lib.cpBodyGetAngle(b)
-        lib.cpBodySetVelocity(b, (v * math.cos(phi), v * math.sin(phi)))  # no lateral slip
+        vector = self._body_vector  # a C struct filled in place: cheaper than converting a tuple
+        vector.x, vector.y = v * math.cos(phi), v * math.sin(phi)
+        lib.cpBodySetVelocity(b, vector)  # no lateral slip
         lib.cpBodySetAngularVelocity(b, w)
 
     # -- public API -----------------------------------------------------------------------------
@@ -300,8 +305,9 @@ class Simulation:
 
     def step(self, u_r: float, u_l: float) -> tuple[float, float]:
         """Hold wheel torques (u_r, u_l) for one control step; returns the wheel scales used."""
-        self.last_terrain = self.wheel_terrain()
-        s_r, s_l = (1.0 if r is None else r.torque_scale for r in self.last_terrain)
+        self.last_terrain = right, left = self.wheel_terrain()
+        s_r = 1.0 if right is None else right.torque_scale
+        s_l = 1.0 if left is None else left.torque_scale
         self._drive_right = self._force_per_torque * s_r * u_r
         self._drive_left = self._force_per_torque * s_l * u_l
         drive = self._drive_right + self._drive_left
@@ -427,21 +433,27 @@ class Simulation:
         region) per beam [m]; `reach` where a beam meets nothing, 0 for danger when the centre is in it."""
         # Space.segment_query_first without its wrapper: the same C call, NULL where nothing is hit.
         # The filters and both ends are C structs filled in place: converting Python tuples at each of the
-        # 2 x len(angles) calls cost more than the queries.
+        # 2 x len(angles) calls cost more than the queries. Where nothing is hit the C call leaves alpha
+        # at 1 (its blank result), so alpha x reach is then reach itself.
         space, info, query, (x, y) = self._s, self._segment, lib.cpSpaceSegmentQueryFirst, self.position
         start, end, solid, danger, cos, sin = self._ray_start, self._ray_end, self._solid_filter, self._danger_filter, math.cos, math.sin
         start.x, start.y = x, y
         solids, dangers = [], []
-        for angle in angles.tolist() if isinstance(angles, np.ndarray) else angles:
-            end.x, end.y = x + reach * cos(angle), y + reach * sin(angle)
-            solids.append(reach if query(space, start, end, 0.0, solid, info) == NULL else info.alpha * reach)
-            dangers.append(reach if query(space, start, end, 0.0, danger, info) == NULL else info.alpha * reach)
+        for angle in angles.tolist() if isinstance(angles, np.ndarray) else angles:  # Python floats: faster
+            end.x = x + reach * cos(angle)
+            end.y = y + reach * sin(angle)
+            query(space, start, end, 0.0, solid, info)
+            solids.append(info.alpha * reach)
+            query(space, start, end, 0.0, danger, info)
+            dangers.append(info.alpha * reach)
         return solids, dangers
 
     def wheel_terrain(self) -> tuple[Region | None, Region | None]:
         """The region under the (right, left) wheel (lowest scale where regions overlap), or None."""
-        right, left = self.wheel_points()
-        return self.terrain_at(right), self.terrain_at(left)
+        p = lib.cpBodyGetPosition(self._b)  # wheel_points, written out
+        x, y, angle = p.x, p.y, lib.cpBodyGetAngle(self._b)
+        ox, oy = -math.sin(angle) * self._half_track, math.cos(angle) * self._half_track
+        return self.terrain_at((x - ox, y - oy)), self.terrain_at((x + ox, y + oy))
 
     def wheel_scales(self) -> tuple[float, float]:
         """Torque scale under the (right, left) wheel: 1 on plain ground, lowest where regions overlap."""

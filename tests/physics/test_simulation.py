@@ -1,6 +1,7 @@
 """The pymunk simulation: analytic cases, terrain under each wheel, collisions."""
 
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -212,6 +213,41 @@ def test_terrain_at_equals_pymunks_space_query(name):
         expected = min((hit.shape.region.torque_scale for hit in hits), default=None)
         found = sim.terrain_at(point)
         assert (None if found is None else found.torque_scale) == expected
+
+
+@pytest.mark.parametrize("name", ["paper", "concave", "overlap", "many"])
+def test_ray_distances_equal_pymunks_public_segment_query(name):
+    """The beams' raw C queries (C structs filled in place, alpha read without a NULL test) return
+    what pymunk's `Space.segment_query_first` returns, hits and misses, from robots in and out of danger."""
+    sim = Simulation(load_world(name))
+    rng = np.random.default_rng(2)
+    reach, checked = 4.0, 0
+    for point in random_points(sim, 60, seed=3):
+        sim.body.position = point
+        angles = rng.uniform(-np.pi, np.pi, 16).tolist()
+        solids, dangers = sim.ray_distances(angles, reach)
+        for angle, solid, danger in zip(angles, solids, dangers):
+            end = (point[0] + reach * math.cos(angle), point[1] + reach * math.sin(angle))
+            for got, query in ((solid, sim._solid_query), (danger, sim._danger_query)):
+                hit = sim.space.segment_query_first(point, end, 0.0, query)
+                assert got == (reach if hit is None else hit.alpha * reach)
+                checked += hit is not None
+    assert checked > 500, "the rays must hit something often enough to test the hits"
+
+
+def test_a_pickled_simulation_queries_as_the_original():
+    """The C structs the queries fill are rebuilt on unpickling: the copy reads what the original reads."""
+    sim = Simulation(load_world("paper"))
+    for _ in range(30):
+        sim.step(0.01, 0.012)
+    copy = pickle.loads(pickle.dumps(sim))
+    point = sim.position
+    assert copy.position == point
+    assert copy.region_distances(point) == sim.region_distances(point)
+    assert copy.ray_distances([0.0, 1.0, 2.0], 5.0) == sim.ray_distances([0.0, 1.0, 2.0], 5.0)
+    assert copy.wheel_terrain() == sim.wheel_terrain()
+    copy.step(0.01, 0.0), sim.step(0.01, 0.0)
+    assert copy.state().tolist() == sim.state().tolist()
 
 
 def test_pymunks_private_api_is_checked_at_import():

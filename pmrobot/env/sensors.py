@@ -35,6 +35,10 @@ DANGER_OBSERVATION_NAMES = ("danger_distance_m", "danger_angle_rad")
 """with the environment's `danger_inputs`: distance and angle to the nearest danger region, after the 14"""
 
 
+TWO_PI = 2 * math.pi
+"""wrap_angle's period (its expression written out where a step calls it: the same bits)"""
+
+
 def wrap_angle(angle: float) -> float:
     """The same angle in [-pi, pi)."""
     return (angle + math.pi) % (2 * math.pi) - math.pi
@@ -94,7 +98,7 @@ def observation_values(world: World, readout: Readout, danger: bool = False, far
     far = far_distance(world) if far is None else far
     target, d = world.target_position, readout.region_distances
     pi, atan2 = math.pi, math.atan2
-    out = [math.dist(p, target), (atan2(target[1] - py, target[0] - px) - heading + pi) % _TWO_PI - pi]
+    out = [math.dist(p, target), (atan2(target[1] - py, target[0] - px) - heading + pi) % TWO_PI - pi]
     obstacle = _nearest(d, world.indices_of("obstacle"))
     first = second = None  # the two nearest slippery regions, as a stable sort by distance gives them
     for i in world.indices_of("slippery"):
@@ -111,13 +115,10 @@ def observation_values(world: World, readout: Readout, danger: bool = False, far
             out += [far, 0.0]
         else:
             dist, (qx, qy) = nearest
-            out += [dist, (atan2(qy - py, qx - px) - heading + pi) % _TWO_PI - pi if dist > 0 else 0.0]
+            out += [dist, (atan2(qy - py, qx - px) - heading + pi) % TWO_PI - pi if dist > 0 else 0.0]
         if k == 2:
-            out += [px, py, readout.velocity[0], readout.velocity[1], (heading + pi) % _TWO_PI - pi, readout.yaw_rate]
+            out += [px, py, readout.velocity[0], readout.velocity[1], (heading + pi) % TWO_PI - pi, readout.yaw_rate]
     return out
-
-
-_TWO_PI = 2 * math.pi
 
 
 def _nearest(d: tuple, indices: tuple[int, ...]) -> tuple[float, tuple[float, float]] | None:

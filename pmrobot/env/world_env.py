@@ -14,13 +14,13 @@ from gymnasium import spaces
 from pmrobot.env.controller import potential_field
 from pmrobot.env.rewards import OBJECTIVES, RewardConfig, StepOutcome, electrical_energy, energy, reward_vector
 from pmrobot.env.sensors import (
+    TWO_PI,
     Readout,
     exposure_ahead,
     far_distance,
     observation_values,
     terrain_distance,
     wheel_speeds,
-    wrap_angle,
 )
 from pmrobot.env.settings import (
     FIELD_BEARINGS,
@@ -273,9 +273,10 @@ class WorldEnv(gym.Env):
         if cfg.time_input:
             values.append(1.0 - self._steps / self._max_steps)
         if cfg.field_inputs:
+            position, heading, sample = readout.position, readout.heading, self.fields.sample
             for name in FIELD_BEARINGS:
-                _, gx, gy = self.fields.sample(name, readout.position)
-                values.append(wrap_angle(math.atan2(-gy, -gx) - readout.heading) if gx or gy else 0.0)
+                _, gx, gy = sample(name, position)
+                values.append((math.atan2(-gy, -gx) - heading + math.pi) % TWO_PI - math.pi if gx or gy else 0.0)  # wrap_angle
         if cfg.nearest_input:
             values.append(self._nearest)
         if cfg.range_beams:

@@ -232,11 +232,12 @@ class Simulation:
         v_ss, w_ss = self._v_ss, self._w_ss
         _, _, _, phi_b, quadrature = self._constants
         dx = dy = 0.0
+        dv, dw, cos, sin = v - v_ss, w - w_ss, math.cos, math.sin  # the loop's differences, computed once
         for weight, t, ea, eb in quadrature:
-            speed = v_ss + (v - v_ss) * ea
-            angle = phi + w_ss * t + (w - w_ss) * eb
-            dx += weight * speed * math.cos(angle)
-            dy += weight * speed * math.sin(angle)
+            speed = v_ss + dv * ea
+            angle = phi + w_ss * t + dw * eb
+            dx += weight * speed * cos(angle)
+            dy += weight * speed * sin(angle)
         position = lib.cpBodyGetPosition(b)
         vector = self._body_vector
         vector.x, vector.y = position.x + dx - v * c * h, position.y + dy - v * s * h

@@ -66,16 +66,6 @@ def wheel_speeds(readout: Readout, half_track: float) -> tuple[float, float]:
     return forward + half_track * readout.yaw_rate, forward - half_track * readout.yaw_rate
 
 
-def nearest_of_kind(world: World, readout: Readout, kind: str, count: int = 1) -> list[tuple[float, tuple[float, float]]]:
-    """The `count` nearest regions of `kind` as (distance, nearest point), nearest first."""
-    d = readout.region_distances
-    return sorted((d[i] for i in world.indices_of(kind)), key=_distance)[:count]
-
-
-def _distance(item: tuple[float, tuple[float, float]]) -> float:
-    return item[0]
-
-
 def far_distance(world: World) -> float:
     """What an absent region reads as: the world's diagonal [m]."""
     w, h = world.size
@@ -99,7 +89,7 @@ def observation_values(world: World, readout: Readout, danger: bool = False, far
     target, d = world.target_position, readout.region_distances
     pi, atan2 = math.pi, math.atan2
     out = [math.dist(p, target), (atan2(target[1] - py, target[0] - px) - heading + pi) % TWO_PI - pi]
-    obstacle = _nearest(d, world.indices_of("obstacle"))
+    obstacle = nearest_region(d, world.indices_of("obstacle"))
     first = second = None  # the two nearest slippery regions, as a stable sort by distance gives them
     for i in world.indices_of("slippery"):
         item = d[i]
@@ -109,7 +99,7 @@ def observation_values(world: World, readout: Readout, danger: bool = False, far
             second = item
     found = [obstacle, first, second]
     if danger:
-        found.append(_nearest(d, world.indices_of("danger")))
+        found.append(nearest_region(d, world.indices_of("danger")))
     for k, nearest in enumerate(found):
         if nearest is None:
             out += [far, 0.0]
@@ -121,8 +111,9 @@ def observation_values(world: World, readout: Readout, danger: bool = False, far
     return out
 
 
-def _nearest(d: tuple, indices: tuple[int, ...]) -> tuple[float, tuple[float, float]] | None:
-    """The first of the nearest of d[i] over `indices` (as `min` by distance), None if there are none."""
+def nearest_region(d: tuple, indices: tuple[int, ...]) -> tuple[float, tuple[float, float]] | None:
+    """The first of the nearest of the region distances d[i] (distance, nearest point) over `indices`, as
+    `min` by distance picks it; None if there are none."""
     best = None
     for i in indices:
         item = d[i]

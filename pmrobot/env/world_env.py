@@ -18,6 +18,7 @@ from pmrobot.env.sensors import (
     Readout,
     exposure_ahead,
     far_distance,
+    nearest_region,
     observation_values,
     terrain_distance,
     wheel_speeds,
@@ -222,15 +223,9 @@ class WorldEnv(gym.Env):
     def _distances(self, readout: Readout) -> tuple[float, float, float]:
         """(target distance, obstacle clearance, danger distance) [m]."""
         d = readout.region_distances
-        clearance = danger = None  # the least distances, as min(..., default=far) gives them
-        for i in self._obstacles:
-            if clearance is None or d[i][0] < clearance:
-                clearance = d[i][0]
-        for i in self._danger:
-            if danger is None or d[i][0] < danger:
-                danger = d[i][0]
-        clearance = (self._far if clearance is None else clearance) - self.world.robot.footprint_radius
-        danger = self._far if danger is None else danger
+        obstacle, danger = nearest_region(d, self._obstacles), nearest_region(d, self._danger)
+        clearance = (self._far if obstacle is None else obstacle[0]) - self.world.robot.footprint_radius
+        danger = self._far if danger is None else danger[0]
         return math.dist(readout.position, self.world.target_position), max(0.0, clearance), danger
 
     def _danger_depth(self, readout: Readout, danger: float) -> float:

@@ -5,6 +5,7 @@ import json
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -194,9 +195,10 @@ def test_ray_backend_gives_the_local_pools_metrics(sweep_file, tmp_path):
     assert _metrics(local) == _metrics(remote)
 
 
-def _ctrl_c_sweep(tmp_path, cfg: str, world: str, seeds: str, workers: int, once: str) -> tuple:
+def _ctrl_c_sweep(tmp_path, cfg: str, world: str, seeds: str, workers: int, once: str, sigterm: bool = False) -> tuple:
     """Start `pmrobot sweep` in its own process group, send Ctrl-C to the group once a file matching
-    `once` appears under the output, and return (the process, its stderr, the output folder)."""
+    `once` appears under the output (`sigterm`: SIGTERM to the sweep process alone, as `kill` sends
+    it), and return (the process, its stderr, the output folder)."""
     import os
     import signal
     import time
@@ -210,7 +212,10 @@ def _ctrl_c_sweep(tmp_path, cfg: str, world: str, seeds: str, workers: int, once
     deadline = time.time() + 120
     while not list(out.glob(once)) and time.time() < deadline:
         time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGINT)
+    if sigterm:
+        os.kill(proc.pid, signal.SIGTERM)
+    else:
+        os.killpg(proc.pid, signal.SIGINT)
     _, stderr = proc.communicate(timeout=120)
     return proc, stderr, out, command, sweep_file
 
@@ -231,6 +236,39 @@ def test_ctrl_c_stops_a_sweep_and_the_same_command_finishes_it(tmp_path):
     whole = tmp_path / "whole"
     run_sweep(load_sweep(sweep_file), whole, log=_quiet)
     assert _metrics(out) == _metrics(whole)
+
+
+@pytest.mark.expensive
+@pytest.mark.skipif(not Path("/proc/self/cmdline").exists(), reason="lists processes through /proc")
+def test_sigterm_to_the_sweep_alone_stops_its_workers_too(tmp_path):
+    """SIGTERM to the sweep process only (`kill PID`, a scheduler's stop) while cells train: the
+    workers checkpoint and end with it (they used to train on, orphaned), and the command finishes the rest."""
+    import time
+
+    proc, stderr, out, command, sweep_file = _ctrl_c_sweep(
+        tmp_path, "trials: 60\neval_every: 10\ncheckpoint_every: 5\n", "paper.yaml", "0, 1", 2, "cells/*/checkpoint.pt", sigterm=True
+    )
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and "run the same command again" in stderr
+
+    def survivors() -> list[str]:
+        found = []
+        for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+            try:
+                if str(sweep_file).encode() in cmdline.read_bytes():
+                    found.append(cmdline.parent.name)
+            except OSError:  # the process ended while listed
+                pass
+        return found
+
+    deadline = time.time() + 10
+    while survivors() and time.time() < deadline:
+        time.sleep(0.1)
+    assert survivors() == [], "a worker outlived the stopped sweep"
+    assert not all((p / "model.pt").exists() for p in (out / "cells").iterdir()), "stopped before the end"
+    again = subprocess.run(command, capture_output=True, text=True, cwd=ROOT)
+    assert again.returncode == 0, again.stderr
+    assert all((p / "evaluation.json").exists() for p in (out / "cells").iterdir())
 
 
 @pytest.mark.expensive

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import multiprocessing
 import os
 import shutil
 import signal
@@ -198,17 +199,49 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, _request_stop)
 
 
+def _to_workers(signum: int) -> None:
+    """Send `signum` to this process's worker processes (the pool's)."""
+    for child in multiprocessing.active_children():
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(child.pid, signum)
+
+
+def _stop_on_sigterm(signum, frame) -> None:
+    """SIGTERM to the sweep process alone (`kill`, a scheduler) stops the sweep as Ctrl-C to the whole
+    group does: the workers are told as a terminal would tell them, and the sweep waits for them.
+    Without it the sweep died at once and its workers trained on, orphaned."""
+    _to_workers(signal.SIGINT)
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigterm_stops():
+    try:
+        previous = signal.signal(signal.SIGTERM, _stop_on_sigterm)
+    except ValueError:  # not the main thread: the signals are the caller's
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def _local_tasks(workers: int):
     def submit(cells_and_dirs):
         pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
-        try:
-            futures = {pool.submit(run_cell, c.world, c.config, str(d), c.evaluate_worlds): c for c, d in cells_and_dirs}
-            for future in as_completed(futures):
-                yield futures[future], future.result()
-        except KeyboardInterrupt:
-            # The workers got the Ctrl-C too: each running cell ends its trial and checkpoints.
-            pool.shutdown(wait=True, cancel_futures=True)
-            raise
+        with _sigterm_stops():
+            try:
+                futures = {pool.submit(run_cell, c.world, c.config, str(d), c.evaluate_worlds): c for c, d in cells_and_dirs}
+                for future in as_completed(futures):
+                    yield futures[future], future.result()
+            except KeyboardInterrupt:
+                # The workers got the Ctrl-C too: each running cell ends its trial and checkpoints. A
+                # second SIGTERM while they do goes on to them (a training stops at once on a second signal).
+                with contextlib.suppress(ValueError):
+                    signal.signal(signal.SIGTERM, lambda signum, frame: _to_workers(signal.SIGTERM))
+                pool.shutdown(wait=True, cancel_futures=True)
+                raise
         pool.shutdown(wait=True)
 
     return submit

@@ -40,7 +40,7 @@ WALL_THICKNESS = 1.0
 ROBOT_CATEGORY, SOLID_CATEGORY, TERRAIN_CATEGORY, QUERY_CATEGORY, DANGER_CATEGORY = 1, 2, 4, 8, 16
 ROBOT_TYPE, SOLID_TYPE = 1, 2
 
-C_BUFFERS = ("_query", "_segment", "_ray_start", "_ray_end", "_body_vector", "_solid_filter", "_danger_filter")
+C_BUFFERS = ("_query", "_segment", "_ray_start", "_ray_end", "_body_vector")
 """a Simulation's C structs for its queries: not picklable, made anew on unpickling"""
 
 CONTACT_MARGIN = 0.01
@@ -78,6 +78,11 @@ def c_filter(shape_filter: pymunk.ShapeFilter):
     """A pymunk ShapeFilter as a C `cpShapeFilter` struct, passed by value to the space's queries
     without the conversion of a Python tuple at every call."""
     return ffi.new("cpShapeFilter *", (shape_filter.group, shape_filter.categories, shape_filter.mask))[0]
+
+
+SOLID_FILTER = c_filter(pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=SOLID_CATEGORY))
+DANGER_FILTER = c_filter(pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=DANGER_CATEGORY))
+"""the queries' filters as C structs, the same as a Simulation's `_solid_query` and `_danger_query`"""
 
 
 def convex_pieces(polygon: tuple[tuple[float, float], ...]) -> list[list[tuple[float, float]]]:
@@ -144,8 +149,6 @@ class Simulation:
         self._segment = ffi.new("cpSegmentQueryInfo *")  # Space.segment_query_first's result, without its wrapper
         self._ray_start, self._ray_end = ffi.new("cpVect *")[0], ffi.new("cpVect *")[0]
         self._body_vector = ffi.new("cpVect *")[0]  # the wheel model's new position and velocity
-        if hasattr(self, "_solid_query"):
-            self._solid_filter, self._danger_filter = c_filter(self._solid_query), c_filter(self._danger_query)
 
     def _build_space(self) -> None:
         space = pymunk.Space()
@@ -157,7 +160,6 @@ class Simulation:
         self._terrain_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=TERRAIN_CATEGORY)
         self._solid_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=SOLID_CATEGORY)
         self._danger_query = pymunk.ShapeFilter(categories=QUERY_CATEGORY, mask=DANGER_CATEGORY)
-        self._solid_filter, self._danger_filter = c_filter(self._solid_query), c_filter(self._danger_query)
         danger = pymunk.ShapeFilter(categories=TERRAIN_CATEGORY | DANGER_CATEGORY, mask=QUERY_CATEGORY)
 
         (x0, y0), (x1, y1) = self.world.bounds
@@ -340,7 +342,7 @@ class Simulation:
         reach = self.dt * max(math.hypot(velocity.x, velocity.y), abs(self._v_ss)) + CONTACT_MARGIN + self.world.robot.footprint_radius
         position = lib.cpBodyGetPosition(b)
         # Space.point_query_nearest without its wrapper: the C call, NULL when nothing is in reach.
-        return lib.cpSpacePointQueryNearest(self._s, position, reach, self._solid_filter, self._query.info) != NULL
+        return lib.cpSpacePointQueryNearest(self._s, position, reach, SOLID_FILTER, self._query.info) != NULL
 
     # Read-outs call pymunk's C getters directly (the values of body.position etc., without the
     # Python wrappers' Vec2d objects).
@@ -437,7 +439,7 @@ class Simulation:
         # 2 x len(angles) calls cost more than the queries. Where nothing is hit the C call leaves alpha
         # at 1 (its blank result), so alpha x reach is then reach itself.
         space, info, query, (x, y) = self._s, self._segment, lib.cpSpaceSegmentQueryFirst, self.position
-        start, end, solid, danger, cos, sin = self._ray_start, self._ray_end, self._solid_filter, self._danger_filter, math.cos, math.sin
+        start, end, solid, danger, cos, sin = self._ray_start, self._ray_end, SOLID_FILTER, DANGER_FILTER, math.cos, math.sin
         start.x, start.y = x, y
         solids, dangers = [], []
         for angle in angles.tolist() if isinstance(angles, np.ndarray) else angles:  # Python floats: faster
